@@ -1,0 +1,84 @@
+cmake_minimum_required(VERSION 3.25)
+project(graincal VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+
+option(GRAINCAL_WERROR "Treat warnings as errors" OFF)
+set(GRAINCAL_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
+if(GRAINCAL_WERROR)
+  list(APPEND GRAINCAL_WARNINGS -Werror)
+endif()
+
+find_package(fmt REQUIRED)
+find_package(NLopt REQUIRED)
+find_package(nlohmann_json REQUIRED)
+find_package(tomlplusplus REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(Eigen3 REQUIRED NO_MODULE)
+find_package(tl-expected REQUIRED)
+find_package(Threads REQUIRED)
+find_package(VTK REQUIRED COMPONENTS CommonCore CommonDataModel IOXML)
+find_package(GTest REQUIRED)
+
+# The graincal git commit, recorded in every result's provenance.
+execute_process(COMMAND git rev-parse --short=12 HEAD
+  WORKING_DIRECTORY ${CMAKE_SOURCE_DIR} OUTPUT_VARIABLE GRAINCAL_GIT_COMMIT
+  OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+if(NOT GRAINCAL_GIT_COMMIT)
+  set(GRAINCAL_GIT_COMMIT "unknown")
+endif()
+
+# All logic lives in the library; new files under src/ join it without editing this file.
+file(GLOB_RECURSE GRAINCAL_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/*.cpp)
+add_library(graincal STATIC ${GRAINCAL_SOURCES})
+target_include_directories(graincal PUBLIC ${CMAKE_SOURCE_DIR}/src)
+target_compile_options(graincal PRIVATE ${GRAINCAL_WARNINGS})
+target_compile_definitions(graincal PUBLIC
+  GRAINCAL_VERSION="${PROJECT_VERSION}"
+  GRAINCAL_GIT_COMMIT="${GRAINCAL_GIT_COMMIT}"
+  GRAINCAL_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+target_link_libraries(graincal PUBLIC fmt::fmt NLopt::nlopt nlohmann_json::nlohmann_json
+  tomlplusplus::tomlplusplus Eigen3::Eigen tl::expected Threads::Threads
+  VTK::CommonCore VTK::CommonDataModel VTK::IOXML)
+
+# The thin CLI: one file per subcommand.
+file(GLOB GRAINCAL_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/calib/*.cpp)
+add_executable(calib ${GRAINCAL_CLI_SOURCES})
+target_compile_options(calib PRIVATE ${GRAINCAL_WARNINGS})
+target_link_libraries(calib PRIVATE graincal CLI11::CLI11)
+
+enable_testing()
+include(GoogleTest)
+file(GLOB GRAINCAL_UNIT_TESTS CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/unit/*.cpp)
+add_executable(graincal_tests ${GRAINCAL_UNIT_TESTS})
+target_compile_options(graincal_tests PRIVATE ${GRAINCAL_WARNINGS})
+target_link_libraries(graincal_tests PRIVATE graincal GTest::gtest_main)
+target_compile_definitions(graincal_tests PRIVATE
+  GRAINCAL_TEST_DATA="${CMAKE_SOURCE_DIR}/tests/data"
+  GRAINCAL_CALIB_EXE="$<TARGET_FILE:calib>")
+gtest_discover_tests(graincal_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
+
+# Long LIGGGHTS runs: their own label, not in the default suite (ctest -L long).
+file(GLOB GRAINCAL_LONG_TESTS CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/long/*.cpp)
+if(GRAINCAL_LONG_TESTS)
+  add_executable(graincal_long_tests ${GRAINCAL_LONG_TESTS})
+  target_compile_options(graincal_long_tests PRIVATE ${GRAINCAL_WARNINGS})
+  target_link_libraries(graincal_long_tests PRIVATE graincal GTest::gtest_main)
+  target_compile_definitions(graincal_long_tests PRIVATE
+    GRAINCAL_TEST_DATA="${CMAKE_SOURCE_DIR}/tests/data")
+  gtest_discover_tests(graincal_long_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS long)
+endif()
+
+# Benchmarks print side-by-side ratios; they are targets, never timed tests.
+file(GLOB GRAINCAL_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/bench/*.cpp)
+foreach(bench_source ${GRAINCAL_BENCH_SOURCES})
+  get_filename_component(bench_name ${bench_source} NAME_WE)
+  add_executable(${bench_name} EXCLUDE_FROM_ALL ${bench_source})
+  target_link_libraries(${bench_name} PRIVATE graincal)
+endforeach()

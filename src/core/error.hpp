@@ -1,0 +1,34 @@
+#pragma once
+// Error types shared by every module.
+// Invalid configuration throws ConfigError (the message names file, line and field);
+// recoverable failures (a subprocess, a parse) travel as tl::expected<T, Failure>.
+#include <stdexcept>
+#include <string>
+
+#include <tl/expected.hpp>
+
+namespace graincal {
+
+class ConfigError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// A classified failure of a simulation or a parse. `kind` is one short word a report can
+// group by; `message` is for people.
+struct Failure {
+  enum class Kind { engine_error, lost_atoms, timeout, nan, crashed, parse, io };
+  Kind kind;
+  std::string message;
+};
+
+std::string to_string(Failure::Kind kind);
+
+template <class T>
+using Expected = tl::expected<T, Failure>;
+
+inline tl::unexpected<Failure> fail(Failure::Kind kind, std::string message) {
+  return tl::unexpected<Failure>(Failure{kind, std::move(message)});
+}
+
+}  // namespace graincal

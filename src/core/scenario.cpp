@@ -1,0 +1,39 @@
+#include "core/scenario.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+namespace graincal {
+
+double SizeDistribution::mean_radius_m() const {
+  double weighted = 0, total = 0;
+  for (std::size_t i = 0; i < radius_m.size(); ++i) {
+    weighted += radius_m[i] * mass_fraction[i];
+    total += mass_fraction[i];
+  }
+  return total > 0 ? weighted / total : 0;
+}
+
+double SizeDistribution::min_radius_m() const {
+  return radius_m.empty() ? 0 : *std::min_element(radius_m.begin(), radius_m.end());
+}
+
+double SizeDistribution::max_radius_m() const {
+  return radius_m.empty() ? 0 : *std::max_element(radius_m.begin(), radius_m.end());
+}
+
+double rayleigh_time_s(const ElasticMaterial& particle, double radius_m) {
+  return std::numbers::pi * radius_m * std::sqrt(particle.density_kg_m3 / particle.shear_modulus_pa) /
+         (0.1631 * particle.poisson_ratio + 0.8766);
+}
+
+double timestep_s(const Scenario& scenario) {
+  // The stiffer of the run's two materials (fill and compression) sets the step.
+  const double radius = scenario.sizes.min_radius_m();
+  const double t_material = rayleigh_time_s(scenario.material.particle, radius);
+  const double t_fill = rayleigh_time_s(scenario.fill_material.particle, radius);
+  return scenario.numerics.timestep_rayleigh_fraction * std::min(t_material, t_fill);
+}
+
+}  // namespace graincal

@@ -1,0 +1,99 @@
+#pragma once
+// The Scenario: plain data holding every number one simulation needs, in SI units.
+// Both engines (LIGGGHTS deck writer and native kernel) read only a Scenario.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace graincal {
+
+struct ElasticMaterial {
+  std::string name;
+  double shear_modulus_pa = 0;
+  double poisson_ratio = 0;
+  double density_kg_m3 = 0;
+  double youngs_modulus_pa() const { return 2.0 * shear_modulus_pa * (1.0 + poisson_ratio); }
+};
+
+// Properties of one contact pair (particle-particle or particle-wall).
+struct PairProperties {
+  double restitution = 0.5;       // coefficient of restitution c_r (normal)
+  double static_friction = 0.5;   // Coulomb coefficient mu_s
+  double rolling_friction = 0.0;  // CDT rolling-friction coefficient mu_r
+};
+
+struct MaterialSet {
+  std::string name;
+  ElasticMaterial particle;
+  ElasticMaterial wall;
+  PairProperties particle_particle;
+  PairProperties particle_wall;
+  std::string source;  // provenance of the numbers
+};
+
+// Particle sizes as a discrete distribution: radius_m[i] with mass fraction mass_fraction[i]
+// (fractions sum to 1). A continuous range is discretised into classes by the loader.
+struct SizeDistribution {
+  std::vector<double> radius_m;
+  std::vector<double> mass_fraction;
+  double mean_radius_m() const;  // mass-weighted
+  double min_radius_m() const;
+  double max_radius_m() const;
+};
+
+// The cylinder oedometer: a steel cylinder, base at z = 0, piston from the top.
+struct Oedometer {
+  double diameter_m = 0.1;
+  double height_m = 0.08;
+  double fill_height_m = 0.06;  // the bed is levelled to this height before loading
+};
+
+// The Instron protocol, at laboratory speeds.
+struct Protocol {
+  double preload_force_n = 100;
+  double preload_speed_m_s = 25e-3 / 60;  // 25 mm/min
+  double target_force_n = 785;
+  double loading_speed_m_s = 500e-3 / 60;  // 500 mm/min
+  double unloading_speed_m_s = 500e-3 / 60;
+  double end_force_n = 10;
+};
+
+// How a sample is filled; part of the model (the packing depends on it).
+struct FillSettings {
+  double insertion_height_m = 0;  // top of insertion region; 0: the cylinder height
+  double insertion_time_s = 0.3;  // particles are inserted over this time
+  double settle_time_s = 0.3;     // settling after insertion and again after levelling
+  double kinetic_energy_settled_j_per_particle = 1e-9;  // settle ends earlier below this
+  // true: fill with the reference material (fixed values) so that every parameter set
+  // compresses the same packing for a given seed; false: fill with the candidate parameters.
+  bool fill_with_reference_material = true;
+};
+
+struct Numerics {
+  double timestep_rayleigh_fraction = 0.25;  // dt = fraction * Rayleigh time (seeds' formula)
+  double piston_speedup = 2.4;   // simulated loading/unloading speed = lab speed * this
+  double preload_speedup = 20;   // simulated approach and preload speed = lab speed * this
+  double output_interval_s = 2e-4;  // one output row per this much simulated time
+  double wall_time_limit_s = 1800;  // a run taking longer is stopped and reported as hung
+  FillSettings fill;
+};
+
+struct Scenario {
+  MaterialSet material;
+  MaterialSet fill_material;  // used for filling (equals material unless fill with reference)
+  SizeDistribution sizes;
+  Oedometer apparatus;
+  Protocol protocol;
+  Numerics numerics;
+  std::uint32_t packing_seed = 1;
+  double sample_mass_kg = 0;  // fill mass where known (0: fill to fill_height)
+  double compliance_m_per_n = 0;  // machine compliance added to displacement (an Effect)
+};
+
+// Rayleigh time of the seeds' formula: T_R = pi R sqrt(rho/G) / (0.1631 nu + 0.8766),
+// evaluated for the smallest particle (sunflower_oedometer_calibration.txt,
+// mixed_flow_dryer_particle_motion.txt).
+double rayleigh_time_s(const ElasticMaterial& particle, double radius_m);
+double timestep_s(const Scenario& scenario);
+
+}  // namespace graincal

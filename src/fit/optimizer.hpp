@@ -1,0 +1,39 @@
+#pragma once
+// The optimizer sees only a function of a parameter vector in the unit box [0,1]^n
+// (the parameter space maps it to physical values, log or linear). It knows nothing of DEM.
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace graincal {
+
+struct OptimizerSettings {
+  std::string algorithm = "bobyqa";  // bobyqa | neldermead | sbplx | cobyla (local); crs2 | isres | direct (global)
+  int max_evaluations = 40;
+  double relative_x_tolerance = 1e-3;  // on the unit box
+  double relative_f_tolerance = 1e-4;
+  double initial_step = 0.15;          // on the unit box
+  unsigned random_seed = 1;
+};
+
+struct EvaluationRecord {
+  std::vector<double> unit_x;
+  double objective = 0;
+};
+
+struct OptimizationResult {
+  std::vector<double> best_unit_x;
+  double best_objective = 0;
+  int evaluations = 0;
+  std::string stop_reason;
+  std::vector<EvaluationRecord> history;
+};
+
+using ScalarObjective = std::function<double(const std::vector<double>& unit_x)>;
+
+// Minimises `objective` over [0,1]^n from `start_unit_x`. An exception thrown by the
+// objective stops NLopt (nlopt::forced_stop) and is rethrown here after optimize() returns.
+OptimizationResult minimize(const ScalarObjective& objective, const std::vector<double>& start_unit_x,
+                            const OptimizerSettings& settings);
+
+}  // namespace graincal
