@@ -1,0 +1,39 @@
+#pragma once
+// Writes LIGGGHTS input decks for the oedometer test from a Scenario. Pure text generation:
+// it knows nothing of processes or files on disk; the caller writes DeckFiles out.
+#include <map>
+#include <string>
+#include <vector>
+
+#include "core/packing.hpp"
+#include "core/scenario.hpp"
+
+namespace graincal::liggghts {
+
+// File name -> contents. The deck is always "in.deck"; meshes and data files sit beside it.
+using DeckFiles = std::map<std::string, std::string>;
+
+// Output file names the decks write, read back by the output parser.
+inline constexpr const char* kDeckName = "in.deck";
+inline constexpr const char* kPackingDump = "packing.dump";
+inline constexpr const char* kSeriesFile = "series.txt";
+inline constexpr const char* kPeakDump = "peak.dump";
+inline constexpr const char* kLogFile = "log.liggghts";
+
+// Stage 1: fill by insertion, settle, level at the fill height (or insert the known fill
+// mass), settle again, then dump the packing with full precision.
+DeckFiles write_fill_deck(const Scenario& scenario);
+
+// Stage 2: read the packing, switch to the scenario's material, move the piston to contact,
+// preload, load until the piston force reaches the target, unload to the end force.
+// Writes one row of series.txt every output interval and a dump at peak load.
+DeckFiles write_compression_deck(const Scenario& scenario, const Packing& packing);
+
+// The whitelist every piece of user text passes before it may reach a deck.
+// Throws ConfigError naming `field` when `text` is not a plain identifier.
+std::string checked_identifier(const std::string& text, const std::string& field);
+
+// Numbers reach decks only through this: full precision, finite or ConfigError.
+std::string number(double value, const std::string& field);
+
+}  // namespace graincal::liggghts

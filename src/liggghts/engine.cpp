@@ -1,0 +1,196 @@
+#include "liggghts/engine.hpp"
+
+#include <unistd.h>
+
+#include <cmath>
+#include <fstream>
+#include <map>
+#include <mutex>
+#include <numbers>
+#include <sstream>
+
+#include <fmt/format.h>
+
+#include "core/hash.hpp"
+#include "core/scenario_json.hpp"
+#include "liggghts/deck_writer.hpp"
+#include "liggghts/output_parser.hpp"
+#include "runner/process.hpp"
+
+namespace graincal::liggghts {
+namespace fs = std::filesystem;
+namespace {
+
+// Bump when the decks change in a way their text does not show (none so far).
+constexpr const char* kDeckFormat = "graincal-deck-1";
+
+std::string read_text(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream buffer;
+  buffer << in.rdbuf();
+  return buffer.str();
+}
+
+void write_files(const fs::path& dir, const DeckFiles& files) {
+  fs::create_directories(dir);
+  for (const auto& [name, text] : files) std::ofstream(dir / name, std::ios::binary) << text;
+}
+
+// One lock per packing hash: parallel evaluations that need the same fill wait for it.
+std::mutex& fill_lock(const std::string& key) {
+  static std::mutex table_mutex;
+  static std::map<std::string, std::mutex> locks;
+  std::lock_guard guard(table_mutex);
+  return locks[key];
+}
+
+}  // namespace
+
+LiggghtsEngine::LiggghtsEngine(LiggghtsOptions options) : options_(std::move(options)) {}
+
+std::string LiggghtsEngine::version() const {
+  if (version_.empty()) {
+    // `liggghts -h` prints the banner and exits; the version is part of every cache key.
+    const fs::path tmp = fs::temp_directory_path() / fmt::format("graincal-version-{}", ::getpid());
+    fs::create_directories(tmp);
+    ProcessSpec spec{{options_.executable, "-h"}, tmp, tmp / "out.txt", 30, {}};
+    run_process(spec);
+    version_ = parse_version(read_text(tmp / "out.txt"));
+    fs::remove_all(tmp);
+  }
+  return version_;
+}
+
+std::string LiggghtsEngine::fingerprint(const Scenario& scenario) const {
+  // The compression deck follows from the scenario and the packing, and the packing from
+  // the fill deck; hashing the fill deck and the whole scenario covers both.
+  return std::string(kDeckFormat) + "\n" + version() + "\n" + write_fill_deck(scenario).at(kDeckName) + "\n" +
+         to_json(scenario).dump();
+}
+
+namespace {
+
+ProcessSpec liggghts_process(const LiggghtsOptions& options, const fs::path& dir, double limit_s) {
+  ProcessSpec spec;
+  if (options.mpi_ranks > 1) {
+    spec.argv = {"mpirun", "-np", std::to_string(options.mpi_ranks), "--oversubscribe", "--bind-to", "none"};
+    spec.environment = {{"OMPI_ALLOW_RUN_AS_ROOT", "1"}, {"OMPI_ALLOW_RUN_AS_ROOT_CONFIRM", "1"},
+                        {"OMPI_MCA_btl_vader_single_copy_mechanism", "none"}};
+  }
+  for (const char* arg : {options.executable.c_str(), "-in", kDeckName, "-log", kLogFile}) spec.argv.push_back(arg);
+  spec.work_dir = dir;
+  spec.output_path = dir / "screen.txt";
+  spec.time_limit_s = limit_s;
+  return spec;
+}
+
+// Turns a finished process into a failure, if it was one.
+std::optional<Failure> check_run(const ProcessOutcome& outcome, const fs::path& dir, const std::string& done_marker,
+                                 double limit_s) {
+  const std::string log = read_text(dir / kLogFile) + "\n" + read_text(dir / "screen.txt");
+  if (outcome.timed_out)
+    return Failure{Failure::Kind::timeout, fmt::format("LIGGGHTS did not finish within {:.0f} s in {}", limit_s, dir.string())};
+  if (outcome.failed_to_start)
+    return Failure{Failure::Kind::crashed, "could not start LIGGGHTS (is it installed? see scripts/setup.sh)"};
+  if (auto failure = classify_log(log)) {
+    failure->message += fmt::format(" (in {})", dir.string());
+    return failure;
+  }
+  if (outcome.signal != 0)
+    return Failure{Failure::Kind::crashed, fmt::format("LIGGGHTS was killed by signal {} in {}", outcome.signal, dir.string())};
+  if (outcome.exit_code != 0)
+    return Failure{Failure::Kind::crashed, fmt::format("LIGGGHTS exited with code {} in {}", outcome.exit_code, dir.string())};
+  if (!has_line_starting(log, done_marker))
+    return Failure{Failure::Kind::engine_error, fmt::format("LIGGGHTS stopped before {} in {}", done_marker, dir.string())};
+  return std::nullopt;
+}
+
+}  // namespace
+
+Expected<fs::path> LiggghtsEngine::fill(const Scenario& scenario, const ProgressFn& progress) const {
+  const DeckFiles deck = write_fill_deck(scenario);
+  const std::string key = hash_hex(std::string(kDeckFormat) + version() + deck.at(kDeckName));
+  const fs::path dir = options_.packing_cache_dir / key;
+  std::lock_guard guard(fill_lock(key));
+  if (fs::exists(dir / "done")) return dir;
+  fs::remove_all(dir);
+  write_files(dir, deck);
+  const double limit = scenario.numerics.wall_time_limit_s;
+  const auto tick = [&](double elapsed) {
+    if (!progress) return;
+    Progress p{"fill", 0, 0, 0, 0, elapsed};
+    if (auto t = last_series_time(read_text(dir / "fill_progress.txt"))) p.simulated_time_s = *t;
+    progress(p);
+  };
+  const ProcessOutcome outcome = run_process(liggghts_process(options_, dir, limit), tick);
+  if (auto failure = check_run(outcome, dir, "GRAINCAL_FILL_DONE", limit)) return tl::unexpected(*failure);
+  std::ofstream(dir / "done") << "ok\n";
+  return dir;
+}
+
+Expected<SimulationResult> LiggghtsEngine::run(const Scenario& s, const fs::path& work_dir,
+                                               const ProgressFn& progress) const {
+  auto fill_dir = fill(s, progress);
+  if (!fill_dir) return tl::unexpected(fill_dir.error());
+  auto packing = parse_dump(read_text(*fill_dir / kPackingDump), (*fill_dir / kPackingDump).string());
+  if (!packing) return tl::unexpected(packing.error());
+
+  const DeckFiles deck = write_compression_deck(s, *packing);
+  write_files(work_dir, deck);
+  std::ofstream(work_dir / "scenario.json") << to_json(s).dump(2) << "\n";
+  const double limit = s.numerics.wall_time_limit_s;
+  const auto tick = [&](double elapsed) {
+    if (!progress) return;
+    Progress p{"compress", 0, 0, 0, 0, elapsed};
+    const std::string text = read_text(work_dir / kSeriesFile);
+    const auto end = text.find_last_not_of("\n ");
+    if (end != std::string::npos) {
+      std::istringstream row(text.substr(text.rfind('\n', end) + 1));
+      double t = 0, stage = 0, z = 0, f = 0;
+      if (row >> t >> stage >> z >> f) {
+        p.simulated_time_s = t;
+        p.stage = static_cast<int>(stage);
+        p.piston_force_n = f;
+        // Loading dominates the run; count it by force reached, unloading as the last tenth.
+        p.fraction_done = stage < 3 ? 0.05 : stage < 4 ? 0.05 + 0.85 * std::min(1.0, f / s.protocol.target_force_n) : 0.95;
+      }
+    }
+    progress(p);
+  };
+  const ProcessOutcome outcome = run_process(liggghts_process(options_, work_dir, limit), tick);
+  if (auto failure = check_run(outcome, work_dir, "GRAINCAL_COMPRESSION_DONE", limit)) return tl::unexpected(*failure);
+
+  auto series = parse_series(read_text(work_dir / kSeriesFile), (work_dir / kSeriesFile).string());
+  if (!series) return tl::unexpected(series.error());
+  auto peak = parse_dump(read_text(work_dir / kPeakDump), (work_dir / kPeakDump).string());
+  if (!peak) return tl::unexpected(peak.error());
+
+  SimulationResult result;
+  result.series = std::move(*series);
+  result.particle_count = packing->spheres.size();
+  result.particle_mass_kg = packing->solid_volume_m3() * s.material.particle.density_kg_m3;
+  const double radius = s.apparatus.diameter_m / 2;
+  // Levelled beds are cut at the fill height; a bed of known mass ends at its top grain.
+  const double bed_height = s.sample_mass_kg > 0 ? packing->top_m() : s.apparatus.fill_height_m;
+  result.bed_height_after_fill_m = bed_height;
+  result.fill_porosity = 1 - packing->solid_volume_m3() / (std::numbers::pi * radius * radius * bed_height);
+  // Overlaps at peak load, where they are largest.
+  double peak_piston_z = 0;
+  {
+    const std::string log = read_text(work_dir / kLogFile);
+    const auto pos = log.rfind("\nGRAINCAL_PEAK_PISTON_Z ");
+    if (pos != std::string::npos) peak_piston_z = std::stod(log.substr(pos + 24));
+  }
+  const OverlapStats overlaps = overlap_stats(*peak, radius, peak_piston_z);
+  result.max_overlap_ratio = overlaps.max_ratio;
+  result.mean_overlap_ratio = overlaps.mean_ratio;
+  result.timestep_s = timestep_s(s);
+  result.rayleigh_time_s = rayleigh_time_s(s.material.particle, s.sizes.min_radius_m());
+  result.steps = result.series.time_s.empty() ? 0 : result.series.time_s.back() / result.timestep_s;
+  result.wall_time_s = outcome.wall_time_s;
+  result.engine = name();
+  result.engine_version = version();
+  return result;
+}
+
+}  // namespace graincal::liggghts

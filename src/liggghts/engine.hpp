@@ -1,0 +1,31 @@
+#pragma once
+// The LIGGGHTS engine: deck writer -> runner -> output parser.
+#include <filesystem>
+#include <string>
+
+#include "core/engine.hpp"
+
+namespace graincal::liggghts {
+
+struct LiggghtsOptions {
+  std::string executable = "liggghts";
+  int mpi_ranks = 1;                          // > 1 runs under mpirun -np
+  std::filesystem::path packing_cache_dir;    // fills are shared here, keyed by their deck's hash
+};
+
+class LiggghtsEngine final : public Engine {
+ public:
+  explicit LiggghtsEngine(LiggghtsOptions options);
+  std::string name() const override { return "liggghts"; }
+  std::string version() const override;
+  std::string fingerprint(const Scenario& scenario) const override;
+  Expected<SimulationResult> run(const Scenario& scenario, const std::filesystem::path& work_dir,
+                                 const ProgressFn& progress) const override;
+
+ private:
+  Expected<std::filesystem::path> fill(const Scenario& scenario, const ProgressFn& progress) const;
+  LiggghtsOptions options_;
+  mutable std::string version_;
+};
+
+}  // namespace graincal::liggghts

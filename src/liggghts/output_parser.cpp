@@ -1,0 +1,149 @@
+#include "liggghts/output_parser.hpp"
+
+#include <charconv>
+#include <cmath>
+#include <numbers>
+#include <sstream>
+#include <vector>
+
+#include <fmt/format.h>
+
+namespace graincal::liggghts {
+namespace {
+
+std::vector<std::string> split_ws(const std::string& line) {
+  std::vector<std::string> out;
+  std::istringstream in(line);
+  for (std::string word; in >> word;) out.push_back(word);
+  return out;
+}
+
+bool to_double(const std::string& word, double& value) {
+  // LIGGGHTS writes "nan"/"inf" as text; from_chars reads them and the caller rejects them.
+  const auto* end = word.data() + word.size();
+  auto [ptr, ec] = std::from_chars(word.data(), end, value);
+  return ec == std::errc() && ptr == end;
+}
+
+}  // namespace
+
+Expected<Packing> parse_dump(const std::string& text, const std::string& source_name) {
+  std::istringstream in(text);
+  std::string line;
+  std::size_t line_no = 0;
+  std::size_t last_atoms_line = 0;
+  std::vector<std::string> columns;
+  std::vector<std::string> lines;
+  while (std::getline(in, line)) {
+    lines.push_back(line);
+    ++line_no;
+    if (line.rfind("ITEM: ATOMS", 0) == 0) {
+      last_atoms_line = line_no;
+      columns = split_ws(line.substr(11));
+    }
+  }
+  if (last_atoms_line == 0) return fail(Failure::Kind::parse, source_name + ": no 'ITEM: ATOMS' section");
+  auto column = [&](const std::string& name) -> int {
+    for (std::size_t k = 0; k < columns.size(); ++k)
+      if (columns[k] == name) return static_cast<int>(k);
+    return -1;
+  };
+  const int cx = column("x"), cy = column("y"), cz = column("z"), cr = column("radius"), cm = column("mass"),
+            cd = column("density");
+  if (cx < 0 || cy < 0 || cz < 0 || cr < 0 || (cm < 0 && cd < 0))
+    return fail(Failure::Kind::parse, source_name + ": dump lacks one of the columns x y z radius mass");
+  Packing packing;
+  for (std::size_t k = last_atoms_line; k < lines.size(); ++k) {
+    const auto words = split_ws(lines[k]);
+    if (words.empty()) continue;
+    if (words.size() < columns.size())
+      return fail(Failure::Kind::parse, fmt::format("{}:{}: expected {} columns, found {}", source_name, k + 1,
+                                                    columns.size(), words.size()));
+    double v[5];
+    const int idx[5] = {cx, cy, cz, cr, cm >= 0 ? cm : cd};
+    for (int c = 0; c < 5; ++c)
+      if (!to_double(words[idx[c]], v[c]) || !std::isfinite(v[c]))
+        return fail(Failure::Kind::nan, fmt::format("{}:{}: '{}' is not a finite number", source_name, k + 1, words[idx[c]]));
+    Sphere s{v[0], v[1], v[2], v[3], 0};
+    s.density_kg_m3 = cm >= 0 ? v[4] / (4.0 / 3.0 * std::numbers::pi * v[3] * v[3] * v[3]) : v[4];
+    packing.spheres.push_back(s);
+  }
+  if (packing.spheres.empty()) return fail(Failure::Kind::parse, source_name + ": the dump holds no atoms");
+  return packing;
+}
+
+Expected<TimeSeries> parse_series(const std::string& text, const std::string& source_name) {
+  TimeSeries series;
+  std::istringstream in(text);
+  std::string line;
+  std::size_t line_no = 0;
+  while (std::getline(in, line)) {
+    ++line_no;
+    if (line.empty() || line[0] == '#') continue;
+    const auto words = split_ws(line);
+    if (words.size() != 9)
+      return fail(Failure::Kind::parse,
+                  fmt::format("{}:{}: expected 9 columns, found {}", source_name, line_no, words.size()));
+    double v[9];
+    for (int c = 0; c < 9; ++c)
+      if (!to_double(words[c], v[c]) || !std::isfinite(v[c]))
+        return fail(Failure::Kind::nan, fmt::format("{}:{}: '{}' is not a finite number", source_name, line_no, words[c]));
+    series.time_s.push_back(v[0]);
+    series.stage.push_back(static_cast<int>(v[1]));
+    series.piston_z_m.push_back(v[2]);
+    series.piston_force_n.push_back(v[3]);
+    series.base_force_n.push_back(v[4]);
+    series.wall_vertical_force_n.push_back(v[5]);
+    series.wall_radial_force_n.push_back(v[6]);
+    series.kinetic_energy_j.push_back(v[7]);
+    series.bed_height_m.push_back(v[8]);
+  }
+  if (series.size() == 0) return fail(Failure::Kind::parse, source_name + ": no data rows");
+  return series;
+}
+
+std::optional<Failure> classify_log(const std::string& log_text) {
+  std::istringstream in(log_text);
+  std::string line;
+  while (std::getline(in, line)) {
+    // Only printed lines start with the marker; the log also echoes the deck's commands.
+    if (line.rfind("GRAINCAL_ERROR ", 0) == 0) return Failure{Failure::Kind::engine_error, line.substr(15)};
+    if (line.find("Lost atoms") != std::string::npos || line.find("lost atoms") != std::string::npos)
+      return Failure{Failure::Kind::lost_atoms, line};
+    if (line.rfind("ERROR", 0) == 0) {
+      if (line.find("Lost atoms") != std::string::npos) return Failure{Failure::Kind::lost_atoms, line};
+      return Failure{Failure::Kind::engine_error, line};
+    }
+  }
+  // NaN in any thermo row means the integration blew up.
+  if (log_text.find(" nan ") != std::string::npos || log_text.find(" -nan ") != std::string::npos)
+    return Failure{Failure::Kind::nan, "NaN in the LIGGGHTS output (the time step is too large or grains blew apart)"};
+  return std::nullopt;
+}
+
+bool has_line_starting(const std::string& text, const std::string& marker) {
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);)
+    if (line.rfind(marker, 0) == 0) return true;
+  return false;
+}
+
+std::string parse_version(const std::string& log_text) {
+  const auto pos = log_text.find("LIGGGHTS (Version ");
+  if (pos == std::string::npos) return "unknown";
+  const auto start = pos + 18;
+  const auto end = log_text.find(',', start);
+  return log_text.substr(start, end == std::string::npos ? std::string::npos : end - start);
+}
+
+std::optional<double> last_series_time(const std::string& series_text) {
+  const auto end = series_text.find_last_not_of("\n ");
+  if (end == std::string::npos) return std::nullopt;
+  const auto start = series_text.rfind('\n', end);
+  const auto words = split_ws(series_text.substr(start == std::string::npos ? 0 : start + 1, end + 1));
+  double t = 0;
+  if (words.empty() || !to_double(words[0], t)) return std::nullopt;
+  return t;
+}
+
+}  // namespace graincal::liggghts

@@ -1,0 +1,31 @@
+#pragma once
+// Pure text-to-data parsers for what the LIGGGHTS decks write.
+#include <optional>
+#include <string>
+
+#include "core/error.hpp"
+#include "core/packing.hpp"
+#include "core/result.hpp"
+
+namespace graincal::liggghts {
+
+// The last snapshot of a `dump custom` file with columns x y z radius and mass (or density).
+Expected<Packing> parse_dump(const std::string& text, const std::string& source_name);
+
+// series.txt as the compression deck writes it (one row per output interval).
+Expected<TimeSeries> parse_series(const std::string& text, const std::string& source_name);
+
+// Classifies a finished run from its screen log: an ERROR line, lost atoms, NaN values, or
+// a graincal check in the deck. Returns nothing when the log shows no failure.
+std::optional<Failure> classify_log(const std::string& log_text);
+
+// True when a line of `text` starts with `marker` (a deck's print output, not its echo).
+bool has_line_starting(const std::string& text, const std::string& marker);
+
+// The banner's version, e.g. "LIGGGHTS-PUBLIC 3.8.0".
+std::string parse_version(const std::string& log_text);
+
+// The last "Step Atoms KinEng ..." progress: the newest step number in the log, if any.
+std::optional<double> last_series_time(const std::string& series_text);
+
+}  // namespace graincal::liggghts
