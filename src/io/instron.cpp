@@ -1,0 +1,411 @@
+#include "io/instron.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cctype>
+#include <charconv>
+#include <cmath>
+#include <fstream>
+#include <numbers>
+#include <optional>
+#include <random>
+#include <sstream>
+#include <stdexcept>
+#include <string_view>
+
+#include <fmt/format.h>
+
+#include "core/error.hpp"
+
+namespace graincal {
+namespace {
+
+namespace fs = std::filesystem;
+
+// ---- Errors: one format for every message, "<file>[:<line>][: field '<column>']: <problem>".
+
+struct Where {
+  const fs::path& path;
+  std::size_t line = 0;  // 1-based; 0: the whole file
+  std::string_view field = {};
+};
+
+[[noreturn]] void fail_at(const Where& where, std::string_view problem) {
+  std::string message = where.path.string();
+  if (where.line > 0) message += fmt::format(":{}", where.line);
+  if (!where.field.empty()) message += fmt::format(": field '{}'", where.field);
+  throw ConfigError(fmt::format("{}: {}", message, problem));
+}
+
+std::string lower(std::string_view text) {
+  std::string out(text);
+  std::transform(out.begin(), out.end(), out.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return out;
+}
+
+std::string_view trim(std::string_view text) {
+  const auto first = text.find_first_not_of(" \t");
+  if (first == std::string_view::npos) return {};
+  return text.substr(first, text.find_last_not_of(" \t") - first + 1);
+}
+
+// ---- Lines: the file without BOM and CR, blank lines dropped, 1-based numbers kept.
+
+struct Line {
+  std::size_t number;
+  std::string text;
+};
+
+std::vector<Line> read_lines(const fs::path& path) {
+  if (!fs::exists(path)) fail_at({path}, "file not found");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) fail_at({path}, "cannot open file");
+  std::stringstream buffer;
+  buffer << in.rdbuf();
+  std::string content = buffer.str();
+  if (content.starts_with("\xEF\xBB\xBF")) content.erase(0, 3);
+
+  std::vector<Line> lines;
+  std::istringstream stream(content);
+  std::string text;
+  for (std::size_t number = 1; std::getline(stream, text); ++number) {
+    if (!text.empty() && text.back() == '\r') text.pop_back();
+    if (!trim(text).empty()) lines.push_back({number, text});
+  }
+  if (lines.empty()) fail_at({path}, "file is empty");
+  return lines;
+}
+
+// ---- Fields.
+
+// Delimiters outside quotes decide: any tab makes a tab file, else any ';' a semicolon file
+// (these two allow decimal commas, so commas cannot decide), else comma.
+char detect_delimiter(const std::vector<Line>& lines) {
+  bool has_semicolon = false;
+  for (const Line& line : lines) {
+    bool quoted = false;
+    for (char c : line.text) {
+      if (c == '"') quoted = !quoted;
+      if (quoted) continue;
+      if (c == '\t') return '\t';
+      has_semicolon = has_semicolon || c == ';';
+    }
+  }
+  return has_semicolon ? ';' : ',';
+}
+
+// Splits one line; a quoted field may hold delimiters and "" for a quote. Fields are trimmed.
+std::vector<std::string> split_fields(std::string_view text, char delimiter) {
+  std::vector<std::string> fields(1);
+  bool quoted = false;
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    const char c = text[i];
+    if (c == '"' && quoted && i + 1 < text.size() && text[i + 1] == '"') {
+      fields.back() += '"';
+      ++i;
+    } else if (c == '"') {
+      quoted = !quoted;
+    } else if (c == delimiter && !quoted) {
+      fields.emplace_back();
+    } else {
+      fields.back() += c;
+    }
+  }
+  for (std::string& field : fields) field = std::string(trim(field));
+  return fields;
+}
+
+std::optional<double> to_number(std::string text, char delimiter) {
+  if (delimiter != ',') std::replace(text.begin(), text.end(), ',', '.');
+  std::string_view view = text;
+  if (view.starts_with('+')) view.remove_prefix(1);  // from_chars rejects a leading '+'
+  double value = 0;
+  const auto [end, error] = std::from_chars(view.data(), view.data() + view.size(), value);
+  if (error != std::errc() || end != view.data() + view.size() || view.empty()) return {};
+  return value;
+}
+
+double parse_number(const std::string& text, char delimiter, const Where& where) {
+  const std::optional<double> value = to_number(text, delimiter);
+  if (!value) fail_at(where, fmt::format("cannot read '{}' as a number", text));
+  if (!std::isfinite(*value)) fail_at(where, fmt::format("value '{}' is not finite", text));
+  return *value;
+}
+
+// ---- Columns.
+
+enum class Quantity { time, displacement, load };
+constexpr std::array quantity_names{"Time", "Extension", "Load"};
+
+struct Unit {
+  std::string_view name;  // compared case-insensitively
+  double to_si;
+};
+
+std::optional<Quantity> quantity_of(std::string_view name) {
+  const std::string key = lower(name);
+  if (key == "time") return Quantity::time;
+  if (key == "extension" || key == "position" || key == "displacement" ||
+      key == "compressive extension")
+    return Quantity::displacement;
+  if (key == "load" || key == "force" || key == "compressive load") return Quantity::load;
+  return {};
+}
+
+std::optional<double> unit_to_si(Quantity quantity, std::string_view unit) {
+  static const std::array<std::vector<Unit>, 3> units{{
+      {{"s", 1.0}, {"ms", 1e-3}, {"min", 60.0}},
+      {{"mm", 1e-3}, {"m", 1.0}, {"in", 0.0254}},
+      {{"n", 1.0}, {"kn", 1e3}, {"lbf", 4.4482216152605}},
+  }};
+  const std::string key = lower(unit);
+  for (const Unit& candidate : units[static_cast<std::size_t>(quantity)])
+    if (candidate.name == key) return candidate.to_si;
+  return {};
+}
+
+// "Load (kN)" -> {"Load", "kN"}; "Load" -> {"Load", ""}; "(kN)" -> {"", "kN"}.
+std::pair<std::string, std::string> split_name_unit(std::string_view label) {
+  const auto open = label.rfind('(');
+  if (open == std::string_view::npos || !label.ends_with(')')) return {std::string(label), ""};
+  return {std::string(trim(label.substr(0, open))),
+          std::string(trim(label.substr(open + 1, label.size() - open - 2)))};
+}
+
+struct Column {
+  std::size_t index = 0;
+  std::string label;  // as written in the file, for messages
+  std::string unit;
+  double to_si = 1;
+};
+
+using Columns = std::array<std::optional<Column>, 3>;  // indexed by Quantity
+
+// The first occurrence of each quantity among the labels.
+Columns find_columns(const std::vector<std::string>& labels) {
+  Columns columns;
+  for (std::size_t i = 0; i < labels.size(); ++i) {
+    const auto [name, unit] = split_name_unit(labels[i]);
+    const std::optional<Quantity> quantity = quantity_of(name);
+    if (!quantity) continue;
+    auto& column = columns[static_cast<std::size_t>(*quantity)];
+    if (!column) column = Column{i, labels[i], unit};
+  }
+  return columns;
+}
+
+std::size_t count_found(const Columns& columns) {
+  return static_cast<std::size_t>(std::count_if(columns.begin(), columns.end(),
+                                                [](const auto& c) { return c.has_value(); }));
+}
+
+// A units row follows the names when none of its fields is a number: "(s),(mm),(N)".
+bool is_units_row(const std::vector<std::string>& fields, char delimiter) {
+  return std::none_of(fields.begin(), fields.end(),
+                      [&](const std::string& f) { return to_number(f, delimiter).has_value(); });
+}
+
+// Units come from "Name (unit)", else from the units row; then each converts to SI.
+void resolve_units(Columns& columns, const std::vector<std::string>* units_row,
+                   std::size_t units_line, const Where& names_at) {
+  for (std::size_t q = 0; q < columns.size(); ++q) {
+    Column& column = *columns[q];
+    Where where{names_at.path, names_at.line, column.label};
+    if (column.unit.empty() && units_row && column.index < units_row->size()) {
+      const std::string& cell = (*units_row)[column.index];
+      column.unit = cell.starts_with('(') ? split_name_unit(cell).second : cell;
+      where.line = units_line;
+    }
+    if (column.unit.empty()) fail_at(where, "no unit given");
+    const std::optional<double> to_si = unit_to_si(static_cast<Quantity>(q), column.unit);
+    if (!to_si) fail_at(where, fmt::format("unknown unit '{}'", column.unit));
+    column.to_si = *to_si;
+  }
+}
+
+// ---- The file's parts.
+
+HeaderLines parse_header(const std::vector<Line>& lines, std::size_t end, char delimiter) {
+  HeaderLines header;
+  for (std::size_t i = 0; i < end; ++i) {
+    std::vector<std::string> fields = split_fields(lines[i].text, delimiter);
+    std::string value;
+    for (std::size_t f = 1; f < fields.size(); ++f)
+      value += (f > 1 ? std::string(1, delimiter) : "") + fields[f];
+    header.emplace_back(fields[0], value);
+  }
+  return header;
+}
+
+// A `Synthetic` key says so by its value; any other header line says so by the word itself.
+bool says_synthetic(const HeaderLines& header) {
+  for (const auto& [key, value] : header) {
+    if (lower(key) == "synthetic") {
+      const std::string answer = lower(value);
+      return answer != "false" && answer != "no" && answer != "0";
+    }
+    if (lower(key).find("synthetic") != std::string::npos ||
+        lower(value).find("synthetic") != std::string::npos)
+      return true;
+  }
+  return false;
+}
+
+// The column-name line is the first naming at least two of Time, Extension and Load: a single
+// match could be a header key such as "Time".
+std::size_t find_names_line(const std::vector<Line>& lines, char delimiter, const fs::path& path) {
+  for (std::size_t i = 0; i < lines.size(); ++i)
+    if (count_found(find_columns(split_fields(lines[i].text, delimiter))) >= 2) return i;
+  fail_at({path}, "no column-name line with Time, Extension and Load columns");
+}
+
+Curve parse_rows(const std::vector<Line>& lines, std::size_t first, const Columns& columns,
+                 const std::vector<std::string>& labels, char delimiter, const fs::path& path) {
+  Curve curve;
+  std::array<std::vector<double>*, 3> targets{&curve.time_s, &curve.displacement_m,
+                                              &curve.force_n};
+  for (std::size_t i = first; i < lines.size(); ++i) {
+    const std::vector<std::string> fields = split_fields(lines[i].text, delimiter);
+    if (fields.size() < labels.size())
+      fail_at({path, lines[i].number, labels[fields.size()]},
+              fmt::format("missing (row has {} of {} fields)", fields.size(), labels.size()));
+    for (std::size_t q = 0; q < columns.size(); ++q) {
+      const Column& column = *columns[q];
+      const Where where{path, lines[i].number, column.label};
+      targets[q]->push_back(parse_number(fields[column.index], delimiter, where) * column.to_si);
+    }
+  }
+  if (curve.size() < 2)
+    fail_at({path}, fmt::format("needs at least 2 data rows, found {}", curve.size()));
+  return curve;
+}
+
+// Bluehill can record compression as negative extension and load. Positive is compression
+// inside graincal, so a mostly negative load (more negative than positive readings) flips both.
+void make_compression_positive(Curve& curve) {
+  const auto negative = std::count_if(curve.force_n.begin(), curve.force_n.end(),
+                                      [](double f) { return f < 0; });
+  const auto positive = std::count_if(curve.force_n.begin(), curve.force_n.end(),
+                                      [](double f) { return f > 0; });
+  if (negative <= positive) return;
+  for (double& f : curve.force_n) f = -f;
+  for (double& d : curve.displacement_m) d = -d;
+}
+
+// ---- Noise.
+
+// Linear interpolation in time onto t0, t0 + 1/hz, ... up to the last time.
+Curve resample_uniform(const Curve& clean, double sampling_hz) {
+  const std::vector<double>& t = clean.time_s;
+  const double span_s = t.back() - t.front();
+  // The small epsilon keeps the last grid point when the span is a whole number of steps.
+  const auto count = static_cast<std::size_t>(std::floor(span_s * sampling_hz + 1e-9)) + 1;
+  Curve out;
+  std::size_t j = 0;
+  for (std::size_t i = 0; i < count; ++i) {
+    const double time = t.front() + static_cast<double>(i) / sampling_hz;
+    while (j + 2 < t.size() && t[j + 1] <= time) ++j;
+    const double step = t[j + 1] - t[j];
+    const double w = step > 0 ? std::clamp((time - t[j]) / step, 0.0, 1.0) : 1.0;
+    out.time_s.push_back(time);
+    out.displacement_m.push_back(clean.displacement_m[j] +
+                                 w * (clean.displacement_m[j + 1] - clean.displacement_m[j]));
+    out.force_n.push_back(clean.force_n[j] + w * (clean.force_n[j + 1] - clean.force_n[j]));
+  }
+  return out;
+}
+
+// std::normal_distribution and std::uniform_real_distribution differ between standard
+// libraries, so the transforms are written here: only std::mt19937 is specified bit for bit.
+class NoiseSource {
+ public:
+  explicit NoiseSource(std::uint32_t seed) : engine_(seed) {}
+
+  // In (0, 1), never 0, so that log() below is finite.
+  double uniform() { return (static_cast<double>(engine_()) + 0.5) / 4294967296.0; }
+
+  // Box-Muller: two uniforms give two independent standard normals; the second is kept.
+  double normal() {
+    if (spare_) return *std::exchange(spare_, std::nullopt);
+    const double radius = std::sqrt(-2.0 * std::log(uniform()));
+    const double angle = 2.0 * std::numbers::pi * uniform();
+    spare_ = radius * std::sin(angle);
+    return radius * std::cos(angle);
+  }
+
+ private:
+  std::mt19937 engine_;
+  std::optional<double> spare_;
+};
+
+std::string csv_quoted(std::string_view text) {
+  std::string out = "\"";
+  for (char c : text) out += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return out + "\"";
+}
+
+}  // namespace
+
+InstronData read_instron_csv(const std::filesystem::path& path) {
+  const std::vector<Line> lines = read_lines(path);
+  const char delimiter = detect_delimiter(lines);
+  const std::size_t names = find_names_line(lines, delimiter, path);
+  const std::vector<std::string> labels = split_fields(lines[names].text, delimiter);
+  Columns columns = find_columns(labels);
+  for (std::size_t q = 0; q < columns.size(); ++q)
+    if (!columns[q])
+      fail_at({path, lines[names].number}, fmt::format("no {} column", quantity_names[q]));
+
+  std::size_t first_row = names + 1;
+  std::optional<std::vector<std::string>> units_row;
+  if (first_row < lines.size()) {
+    std::vector<std::string> fields = split_fields(lines[first_row].text, delimiter);
+    if (is_units_row(fields, delimiter)) units_row = std::move(fields);
+  }
+  resolve_units(columns, units_row ? &*units_row : nullptr,
+                units_row ? lines[first_row].number : 0, {path, lines[names].number});
+  if (units_row) ++first_row;
+
+  InstronData data{path, parse_header(lines, names, delimiter), {}, false};
+  data.curve = parse_rows(lines, first_row, columns, labels, delimiter, path);
+  make_compression_positive(data.curve);
+  data.synthetic = says_synthetic(data.header);
+  return data;
+}
+
+Curve add_instron_noise(const Curve& clean, const InstronNoise& noise, std::uint32_t seed) {
+  if (clean.size() < 2 || clean.time_s.size() != clean.size() ||
+      clean.force_n.size() != clean.size())
+    throw std::invalid_argument("add_instron_noise: needs at least 2 points of equal length");
+  if (!std::is_sorted(clean.time_s.begin(), clean.time_s.end()))
+    throw std::invalid_argument("add_instron_noise: time must not decrease");
+  if (!(noise.sampling_hz > 0))
+    throw std::invalid_argument("add_instron_noise: sampling_hz must be positive");
+
+  Curve noisy = resample_uniform(clean, noise.sampling_hz);
+  NoiseSource source(seed);
+  // Per sample: load first, then position, so a seed gives the same file everywhere.
+  for (std::size_t i = 0; i < noisy.size(); ++i) {
+    noisy.force_n[i] += noise.load_relative * std::abs(noisy.force_n[i]) * source.normal();
+    noisy.displacement_m[i] += noise.position_absolute_m * (2.0 * source.uniform() - 1.0);
+  }
+  return noisy;
+}
+
+void write_instron_csv(const std::filesystem::path& path, const Curve& curve,
+                       const HeaderLines& header) {
+  if (curve.time_s.size() != curve.size() || curve.force_n.size() != curve.size())
+    throw std::invalid_argument("write_instron_csv: curve columns differ in length");
+  std::ofstream out(path, std::ios::binary);
+  if (!out) fail_at({path}, "cannot write file");
+  for (const auto& [key, value] : header)
+    out << csv_quoted(key) << ',' << csv_quoted(value) << '\n';
+  out << "\"Time (s)\",\"Extension (mm)\",\"Load (N)\"\n";
+  for (std::size_t i = 0; i < curve.size(); ++i)
+    out << fmt::format("{:.9g},{:.9g},{:.9g}\n", curve.time_s[i], curve.displacement_m[i] * 1e3,
+                       curve.force_n[i]);
+  if (!out.flush()) fail_at({path}, "cannot write file");
+}
+
+}  // namespace graincal

@@ -1,0 +1,54 @@
+#pragma once
+// Instron Bluehill CSV exports: reader, writer, and Instron-like measurement noise.
+//
+// Units are converted at this edge: inside graincal time is in s, displacement in m, force in N.
+// Compression is positive: Bluehill may record compression as negative extension and load; the
+// reader then flips both signs (see read_instron_csv).
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "core/curve.hpp"
+
+namespace graincal {
+
+using HeaderLines = std::vector<std::pair<std::string, std::string>>;
+
+struct InstronData {
+  std::filesystem::path path;
+  HeaderLines header;  // the key,value lines above the column names, in file order
+  Curve curve;         // SI, positive in compression
+  bool synthetic = false;  // the header says the data are synthetic, not measured
+};
+
+// Reads a Bluehill export: header block of key,value lines, a column-name line with Time,
+// Extension and Load columns (aliases: Position, Displacement, Compressive extension; Force,
+// Compressive load; case-insensitive), units as `Name (unit)` or in a separate units row, then
+// numeric rows. Delimiter (comma, semicolon, tab) is detected; with ; or tab a decimal comma is
+// accepted. Handles a UTF-8 BOM, CRLF, quoted fields and blank lines.
+// If most nonzero loads are negative, extension and load are both negated (compression positive).
+// Throws ConfigError "<file>[:<line>][: field '<column>']: <problem>" on anything it cannot read.
+InstronData read_instron_csv(const std::filesystem::path& path);
+
+// Measurement noise of an Instron 5581 with its load cell.
+struct InstronNoise {
+  double load_relative = 0.005;         // Gaussian sigma as a fraction of the reading (0.5 %)
+  double position_absolute_m = 0.02e-3;  // uniform in +-this (stated +-0.02 mm accuracy)
+  double sampling_hz = 500;             // the export's data rate
+};
+
+// Resamples `clean` onto a uniform time grid at sampling_hz (linear in time), then adds load
+// and position noise. Deterministic for a seed on every standard library (hand-written
+// transforms over std::mt19937). Throws std::invalid_argument for fewer than 2 points,
+// decreasing time or a non-positive sampling rate.
+Curve add_instron_noise(const Curve& clean, const InstronNoise& noise, std::uint32_t seed);
+
+// Writes a Bluehill-style CSV that read_instron_csv reads back: quoted "key","value" header
+// lines, "Time (s)","Extension (mm)","Load (N)", then rows with 9 significant digits.
+// Throws ConfigError if the file cannot be written.
+void write_instron_csv(const std::filesystem::path& path, const Curve& curve,
+                       const HeaderLines& header);
+
+}  // namespace graincal
