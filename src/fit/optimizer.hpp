@@ -5,16 +5,10 @@
 #include <string>
 #include <vector>
 
+#include "core/job.hpp"
+
 namespace graincal {
 
-struct OptimizerSettings {
-  std::string algorithm = "bobyqa";  // bobyqa | neldermead | sbplx | cobyla (local); crs2 | isres | direct (global)
-  int max_evaluations = 40;
-  double relative_x_tolerance = 1e-3;  // on the unit box
-  double relative_f_tolerance = 1e-4;
-  double initial_step = 0.15;          // on the unit box
-  unsigned random_seed = 1;
-};
 
 struct EvaluationRecord {
   std::vector<double> unit_x;

@@ -1,0 +1,111 @@
+#include "evaluate/evaluator.hpp"
+
+#include <fstream>
+#include <sstream>
+#include <thread>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include "core/hash.hpp"
+#include "core/scenario_json.hpp"
+
+namespace graincal {
+namespace fs = std::filesystem;
+namespace {
+
+void write_atomically(const fs::path& path, const std::string& text) {
+  const fs::path tmp = path.string() + ".tmp";
+  std::ofstream(tmp, std::ios::binary) << text;
+  fs::rename(tmp, path);
+}
+
+std::string read_text(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream buffer;
+  buffer << in.rdbuf();
+  return buffer.str();
+}
+
+Failure::Kind kind_from_string(const std::string& s) {
+  for (auto k : {Failure::Kind::engine_error, Failure::Kind::lost_atoms, Failure::Kind::timeout, Failure::Kind::nan,
+                 Failure::Kind::crashed, Failure::Kind::parse, Failure::Kind::io})
+    if (to_string(k) == s) return k;
+  return Failure::Kind::engine_error;
+}
+
+}  // namespace
+
+Evaluator::Evaluator(const Engine& engine, fs::path run_dir, int parallel_runs, ProgressBoard* board)
+    : engine_(engine), run_dir_(std::move(run_dir)), parallel_runs_(std::max(1, parallel_runs)), board_(board) {
+  fs::create_directories(run_dir_ / "sims");
+}
+
+std::string Evaluator::key_of(const Scenario& scenario) const { return hash_hex(engine_.fingerprint(scenario)); }
+
+SimulationOutcome Evaluator::run_one(const Scenario& scenario) {
+  SimulationOutcome outcome{key_of(scenario), fail(Failure::Kind::io, "not run"), false};
+  const fs::path dir = folder_of(outcome.key);
+  if (fs::exists(dir / "result.json")) {
+    try {
+      outcome.result = simulation_result_from_json(nlohmann::json::parse(read_text(dir / "result.json")));
+      outcome.from_cache = true;
+      ++cache_hits_;
+      return outcome;
+    } catch (const std::exception&) {
+      // A damaged cache entry is simply run again.
+    }
+  }
+  if (fs::exists(dir / "failure.json")) {
+    const auto j = nlohmann::json::parse(read_text(dir / "failure.json"), nullptr, false);
+    if (!j.is_discarded()) {
+      outcome.result = fail(kind_from_string(j.value("kind", "")), j.value("message", ""));
+      outcome.from_cache = true;
+      ++cache_hits_;
+      return outcome;
+    }
+  }
+  fs::create_directories(dir);
+  const auto progress = [&](const Progress& p) {
+    if (board_) board_->simulation_progress(outcome.key, p);
+  };
+  try {
+    outcome.result = engine_.run(scenario, dir, progress);
+  } catch (const std::exception& e) {
+    // An engine must not take the calibration down: report the run as failed.
+    outcome.result = fail(Failure::Kind::crashed, std::string("engine threw: ") + e.what());
+  }
+  ++simulations_run_;
+  if (outcome.result) {
+    write_atomically(dir / "result.json", to_json(*outcome.result).dump());
+    if (board_)
+      board_->simulation_done(outcome.key, fmt::format("done: {} grains, {:.0f} s wall", outcome.result->particle_count,
+                                                       outcome.result->wall_time_s));
+  } else {
+    // Deterministic failures are remembered; a time-out may pass on a quieter machine.
+    if (outcome.result.error().kind != Failure::Kind::timeout)
+      write_atomically(dir / "failure.json", nlohmann::json{{"kind", to_string(outcome.result.error().kind)},
+                                                           {"message", outcome.result.error().message}}
+                                                 .dump());
+    if (board_)
+      board_->simulation_done(outcome.key, fmt::format("FAILED ({}): {}", to_string(outcome.result.error().kind),
+                                                       outcome.result.error().message));
+  }
+  return outcome;
+}
+
+std::vector<SimulationOutcome> Evaluator::run_all(const std::vector<Scenario>& scenarios) {
+  std::vector<SimulationOutcome> outcomes(scenarios.size(), SimulationOutcome{"", fail(Failure::Kind::io, "not run"), false});
+  std::atomic<std::size_t> next{0};
+  const auto worker = [&] {
+    for (std::size_t k = next++; k < scenarios.size(); k = next++) outcomes[k] = run_one(scenarios[k]);
+  };
+  const int threads = std::min<int>(parallel_runs_, static_cast<int>(scenarios.size()));
+  std::vector<std::thread> pool;
+  for (int t = 1; t < threads; ++t) pool.emplace_back(worker);
+  worker();
+  for (auto& t : pool) t.join();
+  return outcomes;
+}
+
+}  // namespace graincal

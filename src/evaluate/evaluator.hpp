@@ -1,0 +1,39 @@
+#pragma once
+// Runs scenarios through an engine with a persistent cache: every finished simulation is
+// stored under the hash of its engine fingerprint (deck text and engine version), so that a
+// killed job resumes without redoing any of them. Runs up to N simulations at once.
+#include <atomic>
+#include <filesystem>
+#include <vector>
+
+#include "core/engine.hpp"
+#include "evaluate/progress.hpp"
+
+namespace graincal {
+
+struct SimulationOutcome {
+  std::string key;
+  Expected<SimulationResult> result;
+  bool from_cache = false;
+};
+
+class Evaluator {
+ public:
+  Evaluator(const Engine& engine, std::filesystem::path run_dir, int parallel_runs, ProgressBoard* board = nullptr);
+  std::vector<SimulationOutcome> run_all(const std::vector<Scenario>& scenarios);
+  std::string key_of(const Scenario& scenario) const;
+  std::filesystem::path folder_of(const std::string& key) const { return run_dir_ / "sims" / key; }
+  int simulations_run() const { return simulations_run_; }
+  int cache_hits() const { return cache_hits_; }
+  const Engine& engine() const { return engine_; }
+
+ private:
+  SimulationOutcome run_one(const Scenario& scenario);
+  const Engine& engine_;
+  std::filesystem::path run_dir_;
+  int parallel_runs_;
+  ProgressBoard* board_;
+  std::atomic<int> simulations_run_{0}, cache_hits_{0};
+};
+
+}  // namespace graincal

@@ -1,0 +1,411 @@
+#include "io/config.hpp"
+
+#include <cmath>
+#include <optional>
+#include <set>
+
+#include <fmt/format.h>
+#include <toml++/toml.h>
+
+#include "core/error.hpp"
+#include "io/instron.hpp"
+
+namespace graincal {
+namespace fs = std::filesystem;
+namespace {
+
+// A TOML table with its file and dotted path, so that every error names file, line, field.
+class Section {
+ public:
+  Section(const toml::table& table, std::string file, std::string path)
+      : table_(&table), file_(std::move(file)), path_(std::move(path)) {}
+
+  std::string field(const std::string& key) const { return path_.empty() ? key : path_ + "." + key; }
+
+  [[noreturn]] void error_at(const toml::node* node, const std::string& key, const std::string& problem) const {
+    const auto line = node ? node->source().begin.line : table_->source().begin.line;
+    throw ConfigError(fmt::format("{}:{}: field '{}': {}", file_, line, field(key), problem));
+  }
+
+  bool has(const std::string& key) const { return table_->contains(key); }
+
+  double number(const std::string& key, std::optional<double> fallback = std::nullopt) const {
+    const toml::node* node = table_->get(key);
+    if (!node) {
+      if (fallback) return *fallback;
+      error_at(nullptr, key, "missing");
+    }
+    std::optional<double> value = node->value<double>();
+    if (!value || !(node->is_floating_point() || node->is_integer())) error_at(node, key, "expected a number");
+    if (!std::isfinite(*value)) error_at(node, key, "must be finite");
+    return *value;
+  }
+
+  double positive(const std::string& key, std::optional<double> fallback = std::nullopt) const {
+    const double v = number(key, fallback);
+    if (!(v > 0)) error_at(table_->get(key), key, fmt::format("must be > 0, got {}", v));
+    return v;
+  }
+
+  double in_range(const std::string& key, double lo, double hi, std::optional<double> fallback = std::nullopt) const {
+    const double v = number(key, fallback);
+    if (v < lo || v > hi) error_at(table_->get(key), key, fmt::format("must be in [{}, {}], got {}", lo, hi, v));
+    return v;
+  }
+
+  std::string text(const std::string& key, std::optional<std::string> fallback = std::nullopt) const {
+    const toml::node* node = table_->get(key);
+    if (!node) {
+      if (fallback) return *fallback;
+      error_at(nullptr, key, "missing");
+    }
+    auto value = node->value<std::string>();
+    if (!value || !node->is_string()) error_at(node, key, "expected a string");
+    return *value;
+  }
+
+  bool boolean(const std::string& key, bool fallback) const {
+    const toml::node* node = table_->get(key);
+    if (!node) return fallback;
+    if (!node->is_boolean()) error_at(node, key, "expected true or false");
+    return *node->value<bool>();
+  }
+
+  std::vector<double> numbers(const std::string& key) const {
+    const toml::node* node = table_->get(key);
+    if (!node) error_at(nullptr, key, "missing");
+    const toml::array* array = node->as_array();
+    if (!array || array->empty()) error_at(node, key, "expected a non-empty array of numbers");
+    std::vector<double> out;
+    for (const auto& item : *array) {
+      auto v = item.value<double>();
+      if (!v || !std::isfinite(*v)) error_at(&item, key, "expected a number in the array");
+      out.push_back(*v);
+    }
+    return out;
+  }
+
+  std::vector<std::string> texts(const std::string& key) const {
+    const toml::node* node = table_->get(key);
+    if (!node) return {};
+    const toml::array* array = node->as_array();
+    if (!array) error_at(node, key, "expected an array of strings");
+    std::vector<std::string> out;
+    for (const auto& item : *array) {
+      auto v = item.value<std::string>();
+      if (!v) error_at(&item, key, "expected a string in the array");
+      out.push_back(*v);
+    }
+    return out;
+  }
+
+  std::optional<Section> sub(const std::string& key) const {
+    const toml::node* node = table_->get(key);
+    if (!node) return std::nullopt;
+    if (!node->is_table()) error_at(node, key, "expected a table");
+    return Section(*node->as_table(), file_, field(key));
+  }
+
+  Section required_sub(const std::string& key) const {
+    auto s = sub(key);
+    if (!s) error_at(nullptr, key, "missing section");
+    return *s;
+  }
+
+  std::vector<Section> array_of_tables(const std::string& key) const {
+    std::vector<Section> out;
+    const toml::node* node = table_->get(key);
+    if (!node) return out;
+    const toml::array* array = node->as_array();
+    if (!array) error_at(node, key, "expected [[" + field(key) + "]] tables");
+    for (std::size_t k = 0; k < array->size(); ++k) {
+      const toml::table* t = (*array)[k].as_table();
+      if (!t) error_at(&(*array)[k], key, "expected a table");
+      out.emplace_back(*t, file_, fmt::format("{}[{}]", field(key), k));
+    }
+    return out;
+  }
+
+  // Unknown keys are errors: a typo must not silently fall back to a default.
+  void only(const std::set<std::string>& allowed) const {
+    for (const auto& [key, node] : *table_)
+      if (!allowed.count(std::string(key.str())))
+        error_at(&node, std::string(key.str()), "unknown field");
+  }
+
+  const std::string& file() const { return file_; }
+
+ private:
+  const toml::table* table_;
+  std::string file_;
+  std::string path_;
+};
+
+toml::table parse_file(const fs::path& path) {
+  if (!fs::exists(path)) throw ConfigError(fmt::format("{}: file not found", path.string()));
+  try {
+    return toml::parse_file(path.string());
+  } catch (const toml::parse_error& e) {
+    throw ConfigError(fmt::format("{}:{}: {}", path.string(), e.source().begin.line, e.description()));
+  }
+}
+
+ElasticMaterial read_elastic(const Section& s) {
+  s.only({"name", "shear_modulus_pa", "poisson_ratio", "density_kg_m3"});
+  ElasticMaterial m;
+  m.name = s.text("name", "");
+  m.shear_modulus_pa = s.positive("shear_modulus_pa");
+  m.poisson_ratio = s.in_range("poisson_ratio", 0.0, 0.5);
+  m.density_kg_m3 = s.positive("density_kg_m3");
+  return m;
+}
+
+PairProperties read_pair(const Section& s) {
+  s.only({"restitution", "static_friction", "rolling_friction"});
+  PairProperties p;
+  // c_r = 0 makes beta undefined (ln 0); 1 is the elastic limit LIGGGHTS accepts.
+  p.restitution = s.in_range("restitution", 1e-3, 1.0);
+  p.static_friction = s.in_range("static_friction", 0.0, 10.0);
+  p.rolling_friction = s.in_range("rolling_friction", 0.0, 10.0, 0.0);
+  return p;
+}
+
+MaterialSet read_material(const Section& s) {
+  s.only({"name", "source", "particle", "wall", "particle_particle", "particle_wall"});
+  MaterialSet m;
+  m.name = s.text("name");
+  m.source = s.text("source");
+  m.particle = read_elastic(s.required_sub("particle"));
+  m.wall = read_elastic(s.required_sub("wall"));
+  m.particle_particle = read_pair(s.required_sub("particle_particle"));
+  m.particle_wall = read_pair(s.required_sub("particle_wall"));
+  return m;
+}
+
+Oedometer read_apparatus(const Section& s) {
+  s.only({"type", "diameter_m", "height_m", "fill_height_m"});
+  const std::string type = s.text("type", "cylinder_oedometer");
+  if (type != "cylinder_oedometer") s.error_at(nullptr, "type", "only 'cylinder_oedometer' is supported");
+  Oedometer o;
+  o.diameter_m = s.positive("diameter_m");
+  o.height_m = s.positive("height_m");
+  o.fill_height_m = s.positive("fill_height_m");
+  if (o.fill_height_m > o.height_m)
+    s.error_at(nullptr, "fill_height_m", fmt::format("{} m exceeds the cylinder height {} m", o.fill_height_m, o.height_m));
+  return o;
+}
+
+Protocol read_protocol(const Section& s) {
+  s.only({"preload_force_n", "preload_speed_m_s", "target_force_n", "loading_speed_m_s", "unloading_speed_m_s",
+          "end_force_n"});
+  Protocol p;
+  p.preload_force_n = s.positive("preload_force_n");
+  p.preload_speed_m_s = s.positive("preload_speed_m_s");
+  p.target_force_n = s.positive("target_force_n");
+  p.loading_speed_m_s = s.positive("loading_speed_m_s");
+  p.unloading_speed_m_s = s.positive("unloading_speed_m_s", p.loading_speed_m_s);
+  p.end_force_n = s.positive("end_force_n");
+  if (p.target_force_n <= p.preload_force_n)
+    s.error_at(nullptr, "target_force_n", "must exceed preload_force_n");
+  if (p.end_force_n >= p.target_force_n) s.error_at(nullptr, "end_force_n", "must be below target_force_n");
+  return p;
+}
+
+SizeDistribution read_particles(const Section& s) {
+  s.only({"distribution", "radius_m", "mass_fraction", "min_radius_m", "max_radius_m", "classes"});
+  SizeDistribution d;
+  const std::string kind = s.text("distribution");
+  if (kind == "discrete") {
+    d.radius_m = s.numbers("radius_m");
+    d.mass_fraction = s.numbers("mass_fraction");
+    if (d.radius_m.size() != d.mass_fraction.size())
+      s.error_at(nullptr, "mass_fraction", "needs one entry per radius");
+  } else if (kind == "uniform") {
+    // Uniform in radius by number, discretised into equal-width classes; the mass fraction
+    // of a class is proportional to r^3 at its centre.
+    const double lo = s.positive("min_radius_m"), hi = s.positive("max_radius_m");
+    if (hi < lo) s.error_at(nullptr, "max_radius_m", "must be >= min_radius_m");
+    const int classes = static_cast<int>(s.in_range("classes", 1, 20, 5));
+    for (int k = 0; k < classes; ++k) {
+      const double r = classes == 1 ? lo : lo + (hi - lo) * (k + 0.5) / classes;
+      d.radius_m.push_back(r);
+      d.mass_fraction.push_back(r * r * r);
+    }
+  } else {
+    s.error_at(nullptr, "distribution", fmt::format("'{}' is not 'discrete' or 'uniform'", kind));
+  }
+  double total = 0;
+  for (std::size_t k = 0; k < d.radius_m.size(); ++k) {
+    if (!(d.radius_m[k] > 0)) s.error_at(nullptr, "radius_m", "radii must be > 0");
+    if (d.mass_fraction[k] < 0) s.error_at(nullptr, "mass_fraction", "fractions must be >= 0");
+    total += d.mass_fraction[k];
+  }
+  if (!(total > 0)) s.error_at(nullptr, "mass_fraction", "fractions must not all be zero");
+  for (auto& f : d.mass_fraction) f /= total;
+  return d;
+}
+
+Numerics read_numerics(const Section& s, std::vector<std::uint32_t>* seeds) {
+  s.only({"timestep_rayleigh_fraction", "packing_seeds", "piston_speedup", "preload_speedup", "output_interval_s",
+          "wall_time_limit_s", "fill"});
+  Numerics n;
+  n.timestep_rayleigh_fraction = s.in_range("timestep_rayleigh_fraction", 0.01, 0.5, 0.25);
+  n.piston_speedup = s.positive("piston_speedup", n.piston_speedup);
+  n.preload_speedup = s.positive("preload_speedup", n.preload_speedup);
+  n.output_interval_s = s.positive("output_interval_s", n.output_interval_s);
+  n.wall_time_limit_s = s.positive("wall_time_limit_s", n.wall_time_limit_s);
+  if (seeds && s.has("packing_seeds")) {
+    seeds->clear();
+    for (double v : s.numbers("packing_seeds")) {
+      if (v < 1 || v != std::floor(v) || v > 1e6) s.error_at(nullptr, "packing_seeds", "seeds are integers 1..1000000");
+      seeds->push_back(static_cast<std::uint32_t>(v));
+    }
+  }
+  if (auto f = s.sub("fill")) {
+    f->only({"insertion_height_m", "insertion_time_s", "settle_time_s", "kinetic_energy_settled_j_per_particle",
+             "fill_with_reference_material"});
+    n.fill.insertion_height_m = f->number("insertion_height_m", 0.0);
+    n.fill.insertion_time_s = f->positive("insertion_time_s", n.fill.insertion_time_s);
+    n.fill.settle_time_s = f->positive("settle_time_s", n.fill.settle_time_s);
+    n.fill.kinetic_energy_settled_j_per_particle =
+        f->positive("kinetic_energy_settled_j_per_particle", n.fill.kinetic_energy_settled_j_per_particle);
+    n.fill.fill_with_reference_material = f->boolean("fill_with_reference_material", true);
+  }
+  return n;
+}
+
+fs::path resolve(const fs::path& base_file, const std::string& relative) {
+  const fs::path p(relative);
+  return p.is_absolute() ? p : base_file.parent_path() / p;
+}
+
+// The shared scenario sections of a job or scenario file.
+Scenario read_scenario(const Section& root, const fs::path& path, std::vector<std::uint32_t>* seeds) {
+  Scenario s;
+  s.material = load_material_file(resolve(path, root.text("material")));
+  s.fill_material = s.material;
+  s.apparatus = read_apparatus(root.required_sub("apparatus"));
+  s.protocol = read_protocol(root.required_sub("protocol"));
+  s.sizes = read_particles(root.required_sub("particles"));
+  if (auto n = root.sub("numerics")) s.numerics = read_numerics(*n, seeds);
+  if (2 * s.sizes.max_radius_m() * 4 > s.apparatus.diameter_m)
+    root.error_at(nullptr, "particles", "the largest grain is wider than a quarter of the cylinder diameter");
+  return s;
+}
+
+Scale read_scale(const Section& s) {
+  const std::string scale = s.text("scale", "linear");
+  if (scale == "linear") return Scale::linear;
+  if (scale == "log") return Scale::log;
+  s.error_at(nullptr, "scale", fmt::format("'{}' is not 'linear' or 'log'", scale));
+}
+
+// Default targets for the parameter names users write most.
+std::vector<std::string> default_targets(const std::string& name) {
+  if (name == "shear_modulus_pa") return {"particle.shear_modulus_pa"};
+  if (name == "static_friction") return {"particle_particle.static_friction"};
+  if (name == "restitution") return {"particle_particle.restitution"};
+  if (name == "rolling_friction") return {"particle_particle.rolling_friction"};
+  if (name == "wall_static_friction") return {"particle_wall.static_friction"};
+  return {name};
+}
+
+}  // namespace
+
+MaterialSet load_material_file(const fs::path& path) {
+  const toml::table table = parse_file(path);
+  return read_material(Section(table, path.string(), ""));
+}
+
+Scenario load_scenario_file(const fs::path& path) {
+  const toml::table table = parse_file(path);
+  Section root(table, path.string(), "");
+  root.only({"material", "apparatus", "protocol", "particles", "numerics", "packing_seed", "sample_mass_kg"});
+  Scenario s = read_scenario(root, path, nullptr);
+  s.packing_seed = static_cast<std::uint32_t>(root.in_range("packing_seed", 1, 1e6, 1));
+  s.sample_mass_kg = root.number("sample_mass_kg", 0.0);
+  return s;
+}
+
+CalibrationJob load_job_file(const fs::path& path) {
+  const toml::table table = parse_file(path);
+  Section root(table, path.string(), "");
+  root.only({"name", "engine", "mpi_ranks", "parallel_runs", "run_dir", "material", "apparatus", "protocol",
+             "particles", "numerics", "test", "free", "objective", "optimizer"});
+  CalibrationJob job;
+  job.source_path = path;
+  job.name = root.text("name");
+  job.engine = root.text("engine", "liggghts");
+  if (job.engine != "liggghts" && job.engine != "native")
+    root.error_at(nullptr, "engine", fmt::format("'{}' is not 'liggghts' or 'native'", job.engine));
+  job.mpi_ranks = static_cast<int>(root.in_range("mpi_ranks", 1, 64, 1));
+  job.parallel_runs = static_cast<int>(root.in_range("parallel_runs", 1, 64, 2));
+  job.run_dir = resolve(path, root.text("run_dir", "runs/" + job.name));
+  const Scenario base = read_scenario(root, path, &job.packing_seeds);
+
+  const auto tests = root.array_of_tables("test");
+  if (tests.empty()) root.error_at(nullptr, "test", "at least one [[test]] with a measurement is needed");
+  for (const auto& t : tests) {
+    t.only({"name", "measurement", "diameter_m", "fill_height_m", "sample_mass_kg", "target_force_n"});
+    TestCase test;
+    test.scenario = base;
+    test.name = t.text("name");
+    test.measurement_path = resolve(path, t.text("measurement"));
+    if (t.has("diameter_m")) test.scenario.apparatus.diameter_m = t.positive("diameter_m");
+    if (t.has("fill_height_m")) test.scenario.apparatus.fill_height_m = t.positive("fill_height_m");
+    if (t.has("target_force_n")) test.scenario.protocol.target_force_n = t.positive("target_force_n");
+    test.scenario.sample_mass_kg = t.number("sample_mass_kg", 0.0);
+    const InstronData data = read_instron_csv(test.measurement_path);
+    test.measured = data.curve;
+    test.measured_is_synthetic = data.synthetic;
+    job.tests.push_back(std::move(test));
+  }
+
+  const auto free = root.array_of_tables("free");
+  if (free.empty()) root.error_at(nullptr, "free", "at least one [[free]] parameter is needed");
+  for (const auto& f : free) {
+    f.only({"name", "targets", "lower", "upper", "start", "scale"});
+    FreeParameter p;
+    p.name = f.text("name");
+    p.targets = f.texts("targets");
+    if (p.targets.empty()) p.targets = default_targets(p.name);
+    for (const auto& target : p.targets) {
+      const auto& known = known_targets();
+      if (std::find(known.begin(), known.end(), target) == known.end())
+        f.error_at(nullptr, "targets", fmt::format("unknown target '{}' (known: {})", target, fmt::join(known, ", ")));
+    }
+    p.lower = f.number("lower");
+    p.upper = f.number("upper");
+    if (!(p.upper > p.lower)) f.error_at(nullptr, "upper", "must exceed lower");
+    p.scale = read_scale(f);
+    if (p.scale == Scale::log && !(p.lower > 0)) f.error_at(nullptr, "lower", "a log-scaled parameter needs lower > 0");
+    p.start = f.number("start", p.scale == Scale::log ? std::sqrt(p.lower * p.upper) : 0.5 * (p.lower + p.upper));
+    if (p.start < p.lower || p.start > p.upper) f.error_at(nullptr, "start", "must lie within [lower, upper]");
+    job.free.push_back(p);
+  }
+
+  if (auto o = root.sub("objective")) {
+    o->only({"grid_points", "loading_weight", "unloading_weight", "loading_start_fraction"});
+    job.objective.grid_points = static_cast<int>(o->in_range("grid_points", 5, 1000, 40));
+    job.objective.loading_weight = o->in_range("loading_weight", 0, 1e6, 1);
+    job.objective.unloading_weight = o->in_range("unloading_weight", 0, 1e6, 1);
+    job.objective.loading_start_fraction = o->in_range("loading_start_fraction", 0, 0.9, 0.05);
+  }
+  if (auto o = root.sub("optimizer")) {
+    o->only({"algorithm", "max_evaluations", "relative_x_tolerance", "relative_f_tolerance", "initial_step",
+             "random_seed"});
+    job.optimizer.algorithm = o->text("algorithm", "bobyqa");
+    const std::set<std::string> algorithms{"bobyqa", "neldermead", "sbplx", "cobyla", "crs2", "isres", "direct"};
+    if (!algorithms.count(job.optimizer.algorithm))
+      o->error_at(nullptr, "algorithm", fmt::format("'{}' is not one of bobyqa, neldermead, sbplx, cobyla, crs2, isres, direct",
+                                                    job.optimizer.algorithm));
+    job.optimizer.max_evaluations = static_cast<int>(o->in_range("max_evaluations", 1, 100000, 40));
+    job.optimizer.relative_x_tolerance = o->positive("relative_x_tolerance", 1e-3);
+    job.optimizer.relative_f_tolerance = o->positive("relative_f_tolerance", 1e-4);
+    job.optimizer.initial_step = o->in_range("initial_step", 1e-4, 0.5, 0.15);
+    job.optimizer.random_seed = static_cast<unsigned>(o->in_range("random_seed", 0, 1e9, 1));
+  }
+  return job;
+}
+
+}  // namespace graincal
