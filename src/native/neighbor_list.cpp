@@ -1,0 +1,140 @@
+#include "native/neighbor_list.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace graincal::native {
+
+bool NeighborList::needs_rebuild(const Particles& p) const {
+  if (x0_.size() != p.size()) return true;
+  const double limit_sq = 0.25 * skin_m_ * skin_m_;  // (skin/2)^2
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const double dx = p.x[i] - x0_[i], dy = p.y[i] - y0_[i], dz = p.z[i] - z0_[i];
+    if (dx * dx + dy * dy + dz * dz > limit_sq) return true;
+  }
+  return false;
+}
+
+void NeighborList::build(const Particles& p) {
+  ++builds_;
+  const std::size_t n = p.size();
+  std::vector<std::uint32_t> old_start = std::move(row_start), old_partner = std::move(partner);
+  std::vector<double> old_sx = std::move(shear_x), old_sy = std::move(shear_y),
+                      old_sz = std::move(shear_z);
+  row_start.assign(n + 1, 0);
+  partner.clear();
+  shear_x.clear();
+  shear_y.clear();
+  shear_z.clear();
+  x0_ = p.x;
+  y0_ = p.y;
+  z0_ = p.z;
+  if (n == 0) return;
+
+  // Cells at least as large as the longest neighbour distance: 27 cells cover all pairs.
+  const double rmax = *std::max_element(p.radius.begin(), p.radius.end());
+  const double cell = 2 * rmax + skin_m_;
+  const auto [xmin, xmax] = std::minmax_element(p.x.begin(), p.x.end());
+  const auto [ymin, ymax] = std::minmax_element(p.y.begin(), p.y.end());
+  const auto [zmin, zmax] = std::minmax_element(p.z.begin(), p.z.end());
+  const double lo[3] = {*xmin, *ymin, *zmin};
+  auto cells_along = [&](double a, double b) {
+    return static_cast<int>(std::floor((b - a) / cell)) + 1;
+  };
+  const int nc[3] = {cells_along(*xmin, *xmax), cells_along(*ymin, *ymax),
+                     cells_along(*zmin, *zmax)};
+  const std::size_t ncells = static_cast<std::size_t>(nc[0]) * nc[1] * nc[2];
+  auto coord = [&](double v, int d) {
+    return std::min(static_cast<int>((v - lo[d]) / cell), nc[d] - 1);
+  };
+
+  // Counting sort of particles into cells.
+  cell_of_.resize(n);
+  cell_start_.assign(ncells + 1, 0);
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::size_t c =
+        (static_cast<std::size_t>(coord(p.z[i], 2)) * nc[1] + coord(p.y[i], 1)) * nc[0] +
+        coord(p.x[i], 0);
+    cell_of_[i] = static_cast<std::uint32_t>(c);
+    ++cell_start_[c + 1];
+  }
+  for (std::size_t c = 0; c < ncells; ++c) cell_start_[c + 1] += cell_start_[c];
+  cell_items_.resize(n);
+  {
+    std::vector<std::uint32_t> fill(cell_start_.begin(), cell_start_.end() - 1);
+    for (std::size_t i = 0; i < n; ++i) cell_items_[fill[cell_of_[i]]++] = static_cast<std::uint32_t>(i);
+  }
+
+  for (std::size_t i = 0; i < n; ++i) {
+    const int cx = coord(p.x[i], 0), cy = coord(p.y[i], 1), cz = coord(p.z[i], 2);
+    const std::size_t first = partner.size();
+    for (int dz = -1; dz <= 1; ++dz)
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx) {
+          const int x = cx + dx, y = cy + dy, z = cz + dz;
+          if (x < 0 || y < 0 || z < 0 || x >= nc[0] || y >= nc[1] || z >= nc[2]) continue;
+          const std::size_t c = (static_cast<std::size_t>(z) * nc[1] + y) * nc[0] + x;
+          for (std::uint32_t k = cell_start_[c]; k < cell_start_[c + 1]; ++k) {
+            const std::uint32_t j = cell_items_[k];
+            if (j <= i) continue;
+            const double ddx = p.x[i] - p.x[j], ddy = p.y[i] - p.y[j], ddz = p.z[i] - p.z[j];
+            const double cut = p.radius[i] + p.radius[j] + skin_m_;
+            if (ddx * ddx + ddy * ddy + ddz * ddz < cut * cut) partner.push_back(j);
+          }
+        }
+    std::sort(partner.begin() + static_cast<std::ptrdiff_t>(first), partner.end());
+    row_start[i + 1] = static_cast<std::uint32_t>(partner.size());
+  }
+
+  // Carry the history over: both rows are sorted, so a merge finds the surviving pairs.
+  shear_x.assign(partner.size(), 0);
+  shear_y.assign(partner.size(), 0);
+  shear_z.assign(partner.size(), 0);
+  if (old_start.size() == n + 1) {
+    for (std::size_t i = 0; i < n; ++i) {
+      std::uint32_t a = old_start[i], b = row_start[i];
+      while (a < old_start[i + 1] && b < row_start[i + 1]) {
+        if (old_partner[a] < partner[b]) {
+          ++a;
+        } else if (partner[b] < old_partner[a]) {
+          ++b;
+        } else {
+          shear_x[b] = old_sx[a];
+          shear_y[b] = old_sy[a];
+          shear_z[b] = old_sz[a];
+          ++a;
+          ++b;
+        }
+      }
+    }
+  }
+}
+
+void NeighborList::compact(const std::vector<char>& keep) {
+  const std::size_t n_old = keep.size();
+  std::vector<std::uint32_t> new_index(n_old, 0);
+  std::uint32_t count = 0;
+  for (std::size_t i = 0; i < n_old; ++i)
+    if (keep[i]) new_index[i] = count++;
+  std::vector<std::uint32_t> start{0}, part;
+  std::vector<double> sx, sy, sz;
+  for (std::size_t i = 0; i < n_old; ++i) {
+    if (!keep[i]) continue;
+    for (std::uint32_t k = row_start[i]; k < row_start[i + 1]; ++k) {
+      if (!keep[partner[k]]) continue;
+      part.push_back(new_index[partner[k]]);  // order-preserving: rows stay sorted
+      sx.push_back(shear_x[k]);
+      sy.push_back(shear_y[k]);
+      sz.push_back(shear_z[k]);
+    }
+    start.push_back(static_cast<std::uint32_t>(part.size()));
+  }
+  row_start = std::move(start);
+  partner = std::move(part);
+  shear_x = std::move(sx);
+  shear_y = std::move(sy);
+  shear_z = std::move(sz);
+  x0_.clear();  // forces a rebuild, which merges this history in
+}
+
+}  // namespace graincal::native

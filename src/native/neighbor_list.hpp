@@ -1,0 +1,35 @@
+#pragma once
+// Half pair list (j > i) from cell lists with a skin, holding each pair's shear history.
+// Rebuilt when some particle has moved more than skin/2 since the last build (then no pair
+// can have come within contact unseen). History survives a rebuild by matching (i, j).
+#include <cstdint>
+#include <vector>
+
+#include "native/particles.hpp"
+
+namespace graincal::native {
+
+class NeighborList {
+ public:
+  explicit NeighborList(double skin_m = 0) : skin_m_(skin_m) {}
+
+  bool needs_rebuild(const Particles& p) const;
+  void build(const Particles& p);
+  // After Particles::compact with the same mask: drops and renumbers pairs, keeps history.
+  void compact(const std::vector<char>& keep);
+
+  double skin_m() const { return skin_m_; }
+  std::size_t builds() const { return builds_; }
+
+  // CSR rows: pairs of i are [row_start[i], row_start[i+1]); partner[k] > i, sorted.
+  std::vector<std::uint32_t> row_start, partner;
+  std::vector<double> shear_x, shear_y, shear_z;
+
+ private:
+  double skin_m_;
+  std::size_t builds_ = 0;
+  std::vector<double> x0_, y0_, z0_;  // positions at the last build
+  std::vector<std::uint32_t> cell_of_, cell_start_, cell_items_;  // scratch, kept to reuse
+};
+
+}  // namespace graincal::native

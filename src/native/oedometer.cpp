@@ -1,0 +1,293 @@
+#include "native/oedometer.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <numbers>
+#include <random>
+#include <stdexcept>
+
+#include <fmt/format.h>
+
+#include "core/error.hpp"
+#include "native/simulation.hpp"
+#include "native/vtk_output.hpp"
+
+namespace graincal::native {
+
+namespace {
+
+constexpr double pi = std::numbers::pi;
+
+double sphere_volume(double r) { return 4.0 / 3.0 * pi * r * r * r; }
+
+// Solid volume fraction of the insertion column: random sequential insertion jams near 0.38
+// in 3D, so a looser column keeps the number of rejected tries small.
+constexpr double insertion_volume_fraction = 0.25;
+// A settled random packing of spheres in a cylinder of 10-15 diameters is about 0.6 solid;
+// 15 % more is inserted so that the levelling step has something to cut.
+constexpr double fill_solid_fraction = 0.6 * 1.15;
+
+void set_materials(Simulation& sim, const MaterialSet& m) {
+  sim.particle_particle = mix_pair(m.particle, m.particle, m.particle_particle);
+  const PairCoefficients wall = mix_pair(m.particle, m.wall, m.particle_wall);
+  sim.base.coefficients = wall;
+  sim.side.coefficients = wall;
+  sim.piston.coefficients = wall;
+  sim.particles.set_density(m.particle.density_kg_m3);
+}
+
+// Runs the whole test on one Simulation and fills the result.
+class OedometerRun {
+ public:
+  OedometerRun(const Scenario& s, std::filesystem::path work_dir, const ProgressFn& on_progress)
+      : s_(s),
+        dir_(std::move(work_dir)),
+        on_progress_(on_progress),
+        // Skin 0.4 r_min: few rebuilds while grains fall, a short pair list when packed.
+        sim_(timestep_s(s), 0.4 * s.sizes.min_radius_m()),
+        start_(std::chrono::steady_clock::now()) {
+    if (s.sizes.radius_m.empty() || s.sizes.radius_m.size() != s.sizes.mass_fraction.size())
+      throw ConfigError("native oedometer: size distribution is empty or inconsistent");
+    sim_.side = CylinderWall{true, 0.5 * s.apparatus.diameter_m, {}};
+    sim_.base = PlaneWall{true, 0.0, 1.0, 0.0, {}};
+    sim_.piston = PlaneWall{false, 0.0, -1.0, 0.0, {}};
+    set_materials(sim_, s.fill_material);
+    next_output_s_ = 0;
+    result_.engine = "native";
+    result_.engine_version = GRAINCAL_VERSION;
+    result_.timestep_s = sim_.dt_s;
+    result_.rayleigh_time_s = sim_.dt_s / s.numerics.timestep_rayleigh_fraction;
+  }
+
+  void load(const std::vector<Sphere>& packing) {
+    for (const Sphere& p : packing)
+      sim_.particles.add({p.x_m, p.y_m, p.z_m}, p.radius_m, s_.fill_material.particle.density_kg_m3);
+    sim_.compute_forces();
+  }
+
+  // Settles under gravity for at least min_time_s and at most max_time_s; stops earlier once
+  // the kinetic energy per particle is below the settings' threshold.
+  void settle(double min_time_s, double max_time_s) {
+    const double t_end = sim_.time_s() + max_time_s, t_min = sim_.time_s() + min_time_s;
+    const double threshold = s_.numerics.fill.kinetic_energy_settled_j_per_particle;
+    while (sim_.time_s() < t_end) {
+      advance(Stage::fill);
+      if (sim_.time_s() > t_min && steps_ % 100 == 0 &&
+          sim_.translational_kinetic_energy_j() < threshold * static_cast<double>(sim_.particles.size()))
+        break;
+    }
+  }
+
+  // Deletes the particles whose centre is above the fill height.
+  void level() {
+    std::vector<char> keep(sim_.particles.size());
+    for (std::size_t i = 0; i < keep.size(); ++i)
+      keep[i] = sim_.particles.z[i] <= s_.apparatus.fill_height_m;
+    sim_.remove(keep);
+    sim_.compute_forces();
+  }
+
+  void record_fill() {
+    const Particles& p = sim_.particles;
+    double solid = 0, mass = 0;
+    for (std::size_t i = 0; i < p.size(); ++i) solid += sphere_volume(p.radius[i]);
+    set_materials(sim_, s_.material);
+    for (std::size_t i = 0; i < p.size(); ++i) mass += p.mass[i];
+    const double rc = sim_.side.radius_m;
+    result_.bed_height_after_fill_m = sim_.bed_top_m();
+    result_.fill_porosity = 1.0 - solid / (pi * rc * rc * result_.bed_height_after_fill_m);
+    result_.particle_count = p.size();
+    result_.particle_mass_kg = mass;
+    weight_n_ = mass * -sim_.gravity_z_m_s2;
+    frame();
+  }
+
+  void compress() {
+    sim_.compute_forces();  // forces with the compression material
+    const Protocol& pr = s_.protocol;
+    const double approach_speed = pr.preload_speed_m_s * s_.numerics.preload_speedup;
+    sim_.piston.active = true;
+    // Just above the highest particle: 5 % of the smallest radius.
+    sim_.piston.z_m = sim_.bed_top_m() + 0.05 * s_.sizes.min_radius_m();
+    sim_.piston.velocity_z_m_s = -approach_speed;
+    double peak = 0;
+    move_piston(Stage::approach, [](double f) { return f > 0; });
+    move_piston(Stage::preload, [&](double f) { return f >= pr.preload_force_n; });
+    frame();
+    sim_.piston.velocity_z_m_s = -pr.loading_speed_m_s * s_.numerics.piston_speedup;
+    move_piston(Stage::loading, [&](double f) { return f >= pr.target_force_n; });
+    peak = piston_force();
+    result_.mean_overlap_ratio = sim_.mean_overlap_ratio();
+    frame();
+    sim_.piston.velocity_z_m_s = pr.unloading_speed_m_s * s_.numerics.piston_speedup;
+    move_piston(Stage::unloading, [&](double f) { return f <= pr.end_force_n; });
+    frame();
+    (void)peak;
+  }
+
+  SimulationResult finish() {
+    result_.steps = static_cast<double>(steps_);
+    result_.wall_time_s = elapsed_s();
+    if (!dir_.empty()) pvd_.write(dir_ / "vtk" / "particles.pvd");
+    report(Stage::unloading, true);
+    return std::move(result_);
+  }
+
+  Simulation& sim() { return sim_; }
+
+ private:
+  double piston_force() const { return -sim_.loads().piston_n.z; }
+
+  template <class Done>
+  void move_piston(Stage stage, Done done) {
+    while (!done(piston_force())) {
+      advance(stage);
+      if (sim_.piston.z_m <= sim_.base.z_m)
+        throw std::runtime_error("native oedometer: the piston reached the base");
+      if (stage == Stage::unloading && sim_.piston.z_m > s_.apparatus.height_m + 1.0)
+        throw std::runtime_error("native oedometer: unloading never fell to the end force");
+    }
+  }
+
+  void advance(Stage stage) {
+    sim_.step();
+    ++steps_;
+    particle_steps_ += static_cast<double>(sim_.particles.size());
+    if (stage != Stage::fill)
+      result_.max_overlap_ratio = std::max(result_.max_overlap_ratio, sim_.step_max_overlap_ratio());
+    if (sim_.time_s() >= next_output_s_) {
+      next_output_s_ += s_.numerics.output_interval_s;
+      output_row(stage);
+    }
+  }
+
+  void output_row(Stage stage) {
+    TimeSeries& ts = result_.series;
+    const WallLoads& w = sim_.loads();
+    const double ke = sim_.translational_kinetic_energy_j();
+    if (!std::isfinite(ke)) throw std::runtime_error("native oedometer: kinetic energy is not finite");
+    ts.time_s.push_back(sim_.time_s());
+    ts.stage.push_back(static_cast<int>(stage));
+    ts.piston_z_m.push_back(sim_.piston.active ? sim_.piston.z_m : s_.apparatus.height_m);
+    ts.piston_force_n.push_back(piston_force());
+    ts.base_force_n.push_back(w.base_n.z);
+    ts.wall_vertical_force_n.push_back(w.side_n.z);
+    ts.wall_radial_force_n.push_back(w.side_radial_n);
+    ts.kinetic_energy_j.push_back(ke);
+    ts.bed_height_m.push_back(sim_.bed_top_m());
+    if (ts.size() % 200 == 0) report(stage, false);
+    if (elapsed_s() > s_.numerics.wall_time_limit_s)
+      throw std::runtime_error(fmt::format("native oedometer: wall time limit {} s exceeded",
+                                           s_.numerics.wall_time_limit_s));
+  }
+
+  void report(Stage stage, bool) {
+    if (!on_progress_) return;
+    on_progress_(Progress{stage, sim_.time_s(), static_cast<double>(steps_), particle_steps_,
+                          elapsed_s(), piston_force(), sim_.particles.size()});
+  }
+
+  void frame() {
+    if (dir_.empty()) return;
+    const std::string name = fmt::format("particles_{:04d}.vtp", frames_);
+    write_particles_vtp(dir_ / "vtk" / name, sim_);
+    write_geometry_vtp(dir_ / "vtk" / fmt::format("geometry_{:04d}.vtp", frames_), sim_,
+                       s_.apparatus.height_m);
+    pvd_.add(sim_.time_s(), name);
+    ++frames_;
+  }
+
+  double elapsed_s() const {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+  }
+
+  const Scenario& s_;
+  std::filesystem::path dir_;
+  const ProgressFn& on_progress_;
+  Simulation sim_;
+  std::chrono::steady_clock::time_point start_;
+  SimulationResult result_;
+  PvdSeries pvd_;
+  double next_output_s_ = 0;
+  long steps_ = 0;
+  double particle_steps_ = 0;
+  double weight_n_ = 0;
+  int frames_ = 0;
+};
+
+}  // namespace
+
+std::vector<Sphere> insert_random_packing(const Scenario& s) {
+  const SizeDistribution& sd = s.sizes;
+  const double rc = 0.5 * s.apparatus.diameter_m;
+  const double area = pi * rc * rc;
+  // Number fractions from mass fractions: n_k ~ w_k / r_k^3 (same density).
+  std::vector<double> weights;
+  for (std::size_t k = 0; k < sd.radius_m.size(); ++k)
+    weights.push_back(sd.mass_fraction[k] / std::pow(sd.radius_m[k], 3));
+  std::mt19937 rng(s.packing_seed);
+  std::discrete_distribution<std::size_t> pick(weights.begin(), weights.end());
+  std::vector<double> radii;
+  double solid = 0;
+  const double density = s.fill_material.particle.density_kg_m3;
+  const double target_solid = s.sample_mass_kg > 0 ? s.sample_mass_kg / density
+                                                   : fill_solid_fraction * area * s.apparatus.fill_height_m;
+  while (solid < target_solid) {
+    radii.push_back(sd.radius_m[pick(rng)]);
+    solid += sphere_volume(radii.back());
+  }
+  const double top = std::max({s.numerics.fill.insertion_height_m, s.apparatus.height_m,
+                               solid / (insertion_volume_fraction * area)});
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  std::vector<Sphere> out;
+  out.reserve(radii.size());
+  for (double r : radii) {
+    for (int attempt = 0;; ++attempt) {
+      if (attempt > 100000) throw std::runtime_error("native fill: cannot place a particle");
+      // Uniform in the disk of radius rc - r and in z between r and top - r.
+      const double rho = (rc - r) * std::sqrt(unit(rng)), phi = 2 * pi * unit(rng);
+      const Sphere c{rho * std::cos(phi), rho * std::sin(phi), r + (top - 2 * r) * unit(rng), r};
+      bool free = true;
+      for (const Sphere& o : out) {
+        const double dx = c.x_m - o.x_m, dy = c.y_m - o.y_m, dz = c.z_m - o.z_m;
+        const double rs = r + o.radius_m;
+        if (dx * dx + dy * dy + dz * dz < rs * rs) {
+          free = false;
+          break;
+        }
+      }
+      if (free) {
+        out.push_back(c);
+        break;
+      }
+    }
+  }
+  return out;
+}
+
+SimulationResult run_oedometer(const Scenario& s, const std::filesystem::path& work_dir,
+                               const ProgressFn& on_progress) {
+  OedometerRun run(s, work_dir, on_progress);
+  run.load(insert_random_packing(s));
+  const FillSettings& fill = s.numerics.fill;
+  // The whole column is inserted at once; it falls during insertion_time and settles after.
+  run.settle(fill.insertion_time_s, fill.insertion_time_s + fill.settle_time_s);
+  run.level();
+  run.settle(0.1 * fill.settle_time_s, fill.settle_time_s);
+  run.record_fill();
+  run.compress();
+  return run.finish();
+}
+
+SimulationResult run_oedometer_from_packing(const Scenario& s, const std::vector<Sphere>& packing,
+                                            const std::filesystem::path& work_dir,
+                                            const ProgressFn& on_progress) {
+  OedometerRun run(s, work_dir, on_progress);
+  run.load(packing);
+  run.settle(0.1 * s.numerics.fill.settle_time_s, s.numerics.fill.settle_time_s);
+  run.record_fill();
+  run.compress();
+  return run.finish();
+}
+
+}  // namespace graincal::native

@@ -1,0 +1,49 @@
+#pragma once
+// The oedometer test on the native kernel, the same protocol as the LIGGGHTS deck:
+// fill (random non-overlapping insertion, settle), level to fill_height, settle, switch to
+// the candidate material, then piston approach/preload, loading and unloading.
+#include <filesystem>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "core/result.hpp"
+#include "core/scenario.hpp"
+
+namespace graincal::native {
+
+struct Sphere {
+  double x_m = 0, y_m = 0, z_m = 0, radius_m = 0;
+};
+
+struct Progress {
+  Stage stage = Stage::fill;
+  double time_s = 0;          // simulated
+  double steps = 0;
+  double particle_steps = 0;  // sum over steps of the particle count (throughput)
+  double wall_time_s = 0;
+  double piston_force_n = 0;
+  std::size_t particle_count = 0;
+};
+
+using ProgressFn = std::function<void(const Progress&)>;
+
+// work_dir: VTK frames go to work_dir/vtk (particles_NNNN.vtp, geometry_NNNN.vtp,
+// particles.pvd) at each stage change; empty path: no files.
+SimulationResult run_oedometer(const Scenario& s, const std::filesystem::path& work_dir,
+                               const ProgressFn& on_progress = {});
+
+// Starts from a given packing (e.g. read_liggghts_dump): settles it with s.fill_material
+// (up to fill.settle_time_s), then compresses as run_oedometer does.
+SimulationResult run_oedometer_from_packing(const Scenario& s, const std::vector<Sphere>& packing,
+                                            const std::filesystem::path& work_dir,
+                                            const ProgressFn& on_progress = {});
+
+// The random non-overlapping packing run_oedometer starts from (before settling).
+std::vector<Sphere> insert_random_packing(const Scenario& s);
+
+// Reads the last snapshot of a LIGGGHTS `dump custom ... id type x y z radius` file (any
+// column order; the ITEM: ATOMS header names the columns). Throws ConfigError.
+std::vector<Sphere> read_liggghts_dump(const std::filesystem::path& file);
+
+}  // namespace graincal::native

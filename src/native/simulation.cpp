@@ -1,0 +1,264 @@
+#include "native/simulation.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "native/contact.hpp"
+
+namespace graincal::native {
+
+namespace {
+
+Vec3 load3(const std::vector<double>& v, std::size_t i) { return {v[3 * i], v[3 * i + 1], v[3 * i + 2]}; }
+void store3(std::vector<double>& v, std::size_t i, Vec3 a) {
+  v[3 * i] = a.x;
+  v[3 * i + 1] = a.y;
+  v[3 * i + 2] = a.z;
+}
+
+// v += f/m h, omega += torque/I h (the order within a step does not matter: no coupling).
+void half_kick(Particles& p, double h) {
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const double a = h * p.inv_mass[i];
+    p.vx[i] += a * p.fx[i];
+    p.vy[i] += a * p.fy[i];
+    p.vz[i] += a * p.fz[i];
+    const double b = h * p.inv_inertia[i];
+    p.wx[i] += b * p.tx[i];
+    p.wy[i] += b * p.ty[i];
+    p.wz[i] += b * p.tz[i];
+  }
+}
+
+}  // namespace
+
+void Simulation::resize_wall_history() {
+  const std::size_t n3 = 3 * particles.size();
+  for (auto* h : {&base_shear_, &side_shear_, &piston_shear_})
+    if (h->size() != n3) h->resize(n3, 0.0);
+}
+
+void Simulation::step() {
+  Particles& p = particles;
+  const std::size_t n = p.size();
+  const double half = 0.5 * dt_s;
+  // fix nve/sphere initial_integrate: half kick of v and omega, drift
+  half_kick(p, half);
+  for (std::size_t i = 0; i < n; ++i) {
+    p.x[i] += dt_s * p.vx[i];
+    p.y[i] += dt_s * p.vy[i];
+    p.z[i] += dt_s * p.vz[i];
+  }
+  // fix move/mesh moves the walls in initial_integrate as well
+  base.z_m += dt_s * base.velocity_z_m_s;
+  piston.z_m += dt_s * piston.velocity_z_m_s;
+  time_s_ += dt_s;
+  compute_forces();
+  // final_integrate: second half kick with the new forces
+  half_kick(p, half);
+}
+
+void Simulation::compute_forces() {
+  Particles& p = particles;
+  const std::size_t n = p.size();
+  resize_wall_history();
+  if (neighbors.needs_rebuild(p)) neighbors.build(p);
+  for (std::size_t i = 0; i < n; ++i) {
+    p.fx[i] = 0;
+    p.fy[i] = 0;
+    p.fz[i] = p.mass[i] * gravity_z_m_s2;  // fix gravity
+    p.tx[i] = p.ty[i] = p.tz[i] = 0;
+  }
+  double max_ratio = 0;
+  NeighborList& nl = neighbors;
+  const PairCoefficients c = particle_particle;
+  for (std::size_t i = 0; i < n; ++i) {
+    const Vec3 xi = p.pos(i), vi = p.vel(i), wi = p.omega(i);
+    const double ri = p.radius[i], mi = p.mass[i];
+    Vec3 fi{}, ti{};
+    for (std::uint32_t k = nl.row_start[i]; k < nl.row_start[i + 1]; ++k) {
+      const std::uint32_t j = nl.partner[k];
+      const Vec3 d = xi - p.pos(j);
+      const double radsum = ri + p.radius[j];
+      const double rsq = dot(d, d);
+      if (rsq >= radsum * radsum) {
+        // surfacesClose: the history of an open contact is reset
+        nl.shear_x[k] = nl.shear_y[k] = nl.shear_z[k] = 0;
+        continue;
+      }
+      const double r = std::sqrt(rsq);
+      const double rj = p.radius[j], mj = p.mass[j];
+      ContactInput in;
+      in.en = (1.0 / r) * d;
+      in.overlap_m = radsum - r;
+      in.reff_m = ri * rj / radsum;
+      in.meff_kg = mi * mj / (mi + mj);
+      in.cri_m = ri - 0.5 * in.overlap_m;
+      in.crj_m = rj - 0.5 * in.overlap_m;
+      in.v_rel_m_s = vi - p.vel(j);
+      in.omega_i = wi;
+      in.omega_j = p.omega(j);
+      Vec3 shear{nl.shear_x[k], nl.shear_y[k], nl.shear_z[k]};
+      const ContactOutput out = resolve_contact(c, in, dt_s, shear);
+      nl.shear_x[k] = shear.x;
+      nl.shear_y[k] = shear.y;
+      nl.shear_z[k] = shear.z;
+      fi += out.force_i;
+      ti += out.torque_i;
+      p.fx[j] -= out.force_i.x;
+      p.fy[j] -= out.force_i.y;
+      p.fz[j] -= out.force_i.z;
+      p.tx[j] += out.torque_j.x;
+      p.ty[j] += out.torque_j.y;
+      p.tz[j] += out.torque_j.z;
+      max_ratio = std::max(max_ratio, in.overlap_m / std::min(ri, rj));
+    }
+    p.fx[i] += fi.x;
+    p.fy[i] += fi.y;
+    p.fz[i] += fi.z;
+    p.tx[i] += ti.x;
+    p.ty[i] += ti.y;
+    p.tz[i] += ti.z;
+  }
+  max_overlap_ratio_ = max_ratio;
+  wall_contacts();
+}
+
+void Simulation::wall_contacts() {
+  Particles& p = particles;
+  const std::size_t n = p.size();
+  loads_ = WallLoads{};
+  // One sphere-wall contact: as a pair with j = wall (omega_j = 0, crj = 0, R* = r, m* = m).
+  auto touch = [&](std::size_t i, Vec3 en, double overlap, Vec3 v_wall,
+                   const PairCoefficients& coeff, std::vector<double>& history) -> Vec3 {
+    const double ri = p.radius[i];
+    ContactInput in;
+    in.en = en;
+    in.overlap_m = overlap;
+    in.reff_m = ri;
+    in.meff_kg = p.mass[i];
+    in.cri_m = ri - 0.5 * overlap;
+    in.crj_m = 0;
+    in.v_rel_m_s = p.vel(i) - v_wall;
+    in.omega_i = p.omega(i);
+    in.omega_j = Vec3{};
+    Vec3 shear = load3(history, i);
+    const ContactOutput out = resolve_contact(coeff, in, dt_s, shear);
+    store3(history, i, shear);
+    p.fx[i] += out.force_i.x;
+    p.fy[i] += out.force_i.y;
+    p.fz[i] += out.force_i.z;
+    p.tx[i] += out.torque_i.x;
+    p.ty[i] += out.torque_i.y;
+    p.tz[i] += out.torque_i.z;
+    max_overlap_ratio_ = std::max(max_overlap_ratio_, overlap / ri);
+    return out.force_i;
+  };
+  auto plane = [&](const PlaneWall& w, std::vector<double>& history, Vec3& total) {
+    if (!w.active) return;
+    const Vec3 en{0, 0, w.facing};
+    const Vec3 v_wall{0, 0, w.velocity_z_m_s};
+    for (std::size_t i = 0; i < n; ++i) {
+      const double overlap = p.radius[i] - w.facing * (p.z[i] - w.z_m);
+      if (overlap > 0) {
+        total += touch(i, en, overlap, v_wall, w.coefficients, history);
+      } else {
+        store3(history, i, Vec3{});
+      }
+    }
+  };
+  plane(base, base_shear_, loads_.base_n);
+  plane(piston, piston_shear_, loads_.piston_n);
+  if (side.active) {
+    for (std::size_t i = 0; i < n; ++i) {
+      const double dist = std::sqrt(p.x[i] * p.x[i] + p.y[i] * p.y[i]);
+      const double overlap = dist + p.radius[i] - side.radius_m;
+      if (overlap > 0 && dist > 0) {
+        const Vec3 en{-p.x[i] / dist, -p.y[i] / dist, 0};  // inward: wall -> particle
+        const Vec3 f = touch(i, en, overlap, Vec3{}, side.coefficients, side_shear_);
+        loads_.side_n += f;
+        loads_.side_radial_n += std::fabs(dot(f, en));
+      } else {
+        store3(side_shear_, i, Vec3{});
+      }
+    }
+  }
+}
+
+void Simulation::remove(const std::vector<char>& keep) {
+  resize_wall_history();
+  auto compact3 = [&](std::vector<double>& h) {
+    std::size_t out = 0;
+    for (std::size_t i = 0; i < keep.size(); ++i)
+      if (keep[i]) store3(h, out++, load3(h, i));
+    h.resize(3 * out);
+  };
+  compact3(base_shear_);
+  compact3(side_shear_);
+  compact3(piston_shear_);
+  neighbors.compact(keep);
+  particles.compact(keep);
+}
+
+double Simulation::translational_kinetic_energy_j() const {
+  const Particles& p = particles;
+  double e = 0;
+  for (std::size_t i = 0; i < p.size(); ++i)
+    e += 0.5 * p.mass[i] * (p.vx[i] * p.vx[i] + p.vy[i] * p.vy[i] + p.vz[i] * p.vz[i]);
+  return e;
+}
+
+double Simulation::bed_top_m() const {
+  const Particles& p = particles;
+  double top = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) top = std::max(top, p.z[i] + p.radius[i]);
+  return top;
+}
+
+namespace {
+
+// Calls f(i, j_or_minus1, overlap_ratio) for every touching pair and wall contact.
+template <class F>
+void for_each_contact(const Simulation& s, F&& f) {
+  const Particles& p = s.particles;
+  const NeighborList& nl = s.neighbors;
+  for (std::size_t i = 0; i + 1 < nl.row_start.size() && i < p.size(); ++i)
+    for (std::uint32_t k = nl.row_start[i]; k < nl.row_start[i + 1]; ++k) {
+      const std::size_t j = nl.partner[k];
+      const double dx = p.x[i] - p.x[j], dy = p.y[i] - p.y[j], dz = p.z[i] - p.z[j];
+      const double overlap = p.radius[i] + p.radius[j] - std::sqrt(dx * dx + dy * dy + dz * dz);
+      if (overlap > 0) f(i, static_cast<long>(j), overlap / std::min(p.radius[i], p.radius[j]));
+    }
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const double r = p.radius[i];
+    for (const PlaneWall* w : {&s.base, &s.piston}) {
+      const double overlap = r - w->facing * (p.z[i] - w->z_m);
+      if (w->active && overlap > 0) f(i, -1L, overlap / r);
+    }
+    const double overlap = std::sqrt(p.x[i] * p.x[i] + p.y[i] * p.y[i]) + r - s.side.radius_m;
+    if (s.side.active && overlap > 0) f(i, -1L, overlap / r);
+  }
+}
+
+}  // namespace
+
+double Simulation::mean_overlap_ratio() const {
+  double sum = 0;
+  std::size_t count = 0;
+  for_each_contact(*this, [&](std::size_t, long, double ratio) {
+    sum += ratio;
+    ++count;
+  });
+  return count ? sum / static_cast<double>(count) : 0;
+}
+
+std::vector<int> Simulation::coordination() const {
+  std::vector<int> z(particles.size(), 0);
+  for_each_contact(*this, [&](std::size_t i, long j, double) {
+    ++z[i];
+    if (j >= 0) ++z[static_cast<std::size_t>(j)];
+  });
+  return z;
+}
+
+}  // namespace graincal::native

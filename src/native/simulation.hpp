@@ -1,0 +1,73 @@
+#pragma once
+// The native DEM system: particles, three walls (base plane, side cylinder, piston plane),
+// gravity, and the LAMMPS/LIGGGHTS velocity-Verlet step (fix nve/sphere).
+#include <vector>
+
+#include "native/neighbor_list.hpp"
+#include "native/pair_coefficients.hpp"
+#include "native/particles.hpp"
+
+namespace graincal::native {
+
+// A horizontal plane z = z_m whose face points along +z (facing = +1, the base) or -z
+// (facing = -1, the piston), moving vertically at velocity_z_m_s.
+struct PlaneWall {
+  bool active = false;
+  double z_m = 0;
+  double facing = 1;
+  double velocity_z_m_s = 0;
+  PairCoefficients coefficients;
+};
+
+// The inside of a vertical cylinder on the z axis (unbounded in z).
+struct CylinderWall {
+  bool active = false;
+  double radius_m = 0;
+  PairCoefficients coefficients;
+};
+
+// Totals of one force evaluation: forces exerted BY each wall ON the particles.
+struct WallLoads {
+  Vec3 base_n, side_n, piston_n;
+  double side_radial_n = 0;  // sum of the radial (normal) force magnitudes on the side wall
+};
+
+class Simulation {
+ public:
+  Simulation(double timestep_s, double skin_m) : dt_s(timestep_s), neighbors(skin_m) {}
+
+  double dt_s;
+  double gravity_z_m_s2 = -9.81;
+  Particles particles;
+  PairCoefficients particle_particle;
+  PlaneWall base, piston;
+  CylinderWall side;
+  NeighborList neighbors;
+
+  void step();                // one velocity-Verlet step (forces must be current: call init)
+  void compute_forces();      // also call once before the first step
+  void remove(const std::vector<char>& keep);  // delete particles with keep[i] == 0
+
+  const WallLoads& loads() const { return loads_; }
+  double time_s() const { return time_s_; }
+  double step_max_overlap_ratio() const { return max_overlap_ratio_; }
+  double translational_kinetic_energy_j() const;
+  // Mean overlap / min radius over the touching pairs and wall contacts now.
+  double mean_overlap_ratio() const;
+  // Contacts (touching pairs and walls) of each particle.
+  std::vector<int> coordination() const;
+  // Top of the highest particle (max z + r); 0 with no particles.
+  double bed_top_m() const;
+
+ private:
+  void wall_contacts();
+  void resize_wall_history();
+
+  double time_s_ = 0;
+  WallLoads loads_;
+  double max_overlap_ratio_ = 0;
+  // Shear history of each particle with each wall (reset when the contact opens).
+  std::vector<double> base_shear_, side_shear_, piston_shear_;  // 3 per particle
+};
+
+}  // namespace graincal::native
