@@ -147,6 +147,7 @@ class OedometerRun {
       if (stage == Stage::unloading && sim_.piston.z_m > s_.apparatus.height_m + 1.0)
         throw std::runtime_error("native oedometer: unloading never fell to the end force");
     }
+    output_row(stage);  // the state that ended the stage (the peak, for loading)
   }
 
   void advance(Stage stage) {

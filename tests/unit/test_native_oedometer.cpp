@@ -1,0 +1,114 @@
+// A short native oedometer run: a 40 mm cylinder with about 100 sunflower-like spheres, so
+// the whole protocol takes a few seconds.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+
+#include "native/oedometer.hpp"
+#include "native/reference_materials.hpp"
+
+using namespace graincal;
+
+namespace {
+
+Scenario small_oedometer() {
+  Scenario s;
+  s.material = native::sunflower_on_steel();
+  s.fill_material = s.material;
+  s.sizes = {{0.003, 0.0035}, {0.5, 0.5}};
+  s.apparatus = {0.04, 0.04, 0.025};
+  s.protocol.preload_force_n = 5;
+  s.protocol.target_force_n = 60;
+  s.protocol.end_force_n = 2;
+  s.numerics.fill.insertion_time_s = 0.2;
+  s.numerics.fill.settle_time_s = 0.15;
+  return s;
+}
+
+const SimulationResult& run_once() {
+  static const SimulationResult r = [] {
+    const auto dir = std::filesystem::temp_directory_path() / "graincal_native_oedometer";
+    std::filesystem::remove_all(dir);
+    return native::run_oedometer(small_oedometer(), dir);
+  }();
+  return r;
+}
+
+}  // namespace
+
+TEST(NativeOedometer, ReachesTargetAndUnloads) {
+  const SimulationResult& r = run_once();
+  const Scenario s = small_oedometer();
+  ASSERT_GT(r.series.size(), 10u);
+  double peak = 0;
+  int last_stage = 0;
+  for (std::size_t k = 0; k < r.series.size(); ++k) {
+    peak = std::max(peak, r.series.piston_force_n[k]);
+    EXPECT_GE(r.series.stage[k], last_stage) << "stages run in order";
+    last_stage = r.series.stage[k];
+  }
+  EXPECT_GE(peak, s.protocol.target_force_n);
+  EXPECT_LT(peak, 1.2 * s.protocol.target_force_n) << "the switch to unloading is prompt";
+  EXPECT_EQ(last_stage, static_cast<int>(Stage::unloading));
+  EXPECT_LE(r.series.piston_force_n.back(), s.protocol.end_force_n + 1.0);
+  EXPECT_GT(r.particle_count, 50u);
+  // Random packings of spheres in a narrow cylinder: porosity 0.4-0.55 (bed top as height).
+  EXPECT_GT(r.fill_porosity, 0.35);
+  EXPECT_LT(r.fill_porosity, 0.6);
+  EXPECT_DOUBLE_EQ(r.timestep_s, timestep_s(s));
+  EXPECT_TRUE(std::filesystem::exists(std::filesystem::temp_directory_path() /
+                                      "graincal_native_oedometer" / "vtk" / "particles.pvd"));
+}
+
+TEST(NativeOedometer, ForceBalanceAtQuasiStaticStates) {
+  // The bed at rest: piston + weight (down) = base + side-wall friction (up). With ~100
+  // grains single contacts ring: instantaneous rows scatter by about 5 % at 30 N. Averages
+  // over 25 rows (5 ms, several ringing periods) are quasi-static, their momentum change
+  // divided by the window is small, so they must balance within 2 %.
+  const SimulationResult& r = run_once();
+  const double weight = r.particle_mass_kg * 9.81;
+  constexpr int window = 25;
+  double down = 0, up = 0;
+  int rows = 0, windows = 0;
+  double worst = 0, wall_share = 0;
+  for (std::size_t k = 0; k < r.series.size(); ++k) {
+    if (r.series.stage[k] != static_cast<int>(Stage::loading) || r.series.piston_force_n[k] < 30)
+      continue;
+    down += r.series.piston_force_n[k] + weight;
+    up += r.series.base_force_n[k] + r.series.wall_vertical_force_n[k];
+    if (++rows % window == 0) {
+      EXPECT_NEAR(down / window, up / window, 0.02 * down / window) << "window ending at row " << k;
+      worst = std::max(worst, std::fabs(down - up) / down);
+      wall_share = std::max(wall_share, r.series.wall_vertical_force_n[k] / r.series.piston_force_n[k]);
+      down = up = 0;
+      ++windows;
+    }
+  }
+  EXPECT_GE(windows, 3);
+  std::printf("    %d windows, worst imbalance %.2e of piston + weight; side wall carries up to %.0f %%\n",
+              windows, worst, 100 * wall_share);
+}
+
+TEST(NativeOedometer, CompressesAGivenPackingFromADump) {
+  // Round trip through the LIGGGHTS dump format, then the same compression protocol.
+  const Scenario s = small_oedometer();
+  const auto packing = native::insert_random_packing(s);
+  const auto file = std::filesystem::temp_directory_path() / "graincal_native_packing.dump";
+  {
+    std::FILE* f = std::fopen(file.string().c_str(), "w");
+    std::fprintf(f, "ITEM: TIMESTEP\n0\nITEM: NUMBER OF ATOMS\n%zu\nITEM: ATOMS id type x y z radius\n",
+                 packing.size());
+    for (std::size_t i = 0; i < packing.size(); ++i)
+      std::fprintf(f, "%zu 1 %.17g %.17g %.17g %.17g\n", i + 1, packing[i].x_m, packing[i].y_m,
+                   packing[i].z_m, packing[i].radius_m);
+    std::fclose(f);
+  }
+  const auto read = native::read_liggghts_dump(file);
+  ASSERT_EQ(read.size(), packing.size());
+  const SimulationResult r = native::run_oedometer_from_packing(s, read, {});
+  EXPECT_EQ(r.particle_count, packing.size());
+  double peak = 0;
+  for (double f : r.series.piston_force_n) peak = std::max(peak, f);
+  EXPECT_GE(peak, s.protocol.target_force_n);
+}
