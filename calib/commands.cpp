@@ -7,5 +7,14 @@ int g_exit_code = 0;
 int exit_code() { return g_exit_code; }
 void set_exit_code(int code) { g_exit_code = code; }
 
-void register_all(CLI::App& /*app*/) {}
+// One line per subcommand file.
+void register_fit(CLI::App& app);
+void register_synth(CLI::App& app);
+void register_run(CLI::App& app);
+
+void register_all(CLI::App& app) {
+  register_fit(app);
+  register_synth(app);
+  register_run(app);
+}
 }  // namespace graincal::cli

@@ -1,0 +1,57 @@
+// calib fit job.toml: calibrate the free parameters against the job's measured curves.
+#include <iostream>
+
+#include <fmt/format.h>
+
+#include "commands.hpp"
+#include "core/error.hpp"
+#include "evaluate/engines.hpp"
+#include "fit/calibration.hpp"
+#include "io/config.hpp"
+
+namespace graincal::cli {
+
+void register_fit(CLI::App& app) {
+  struct Options {
+    std::string job_file, engine, out_dir;
+    int parallel = 0, max_evaluations = 0;
+  };
+  auto options = std::make_shared<Options>();
+  auto* cmd = app.add_subcommand("fit", "fit DEM parameters to measured oedometer curves (resumes from its run folder)");
+  cmd->add_option("job", options->job_file, "calibration job (TOML)")->required()->check(CLI::ExistingFile);
+  cmd->add_option("--engine", options->engine, "override the job's engine: liggghts or native");
+  cmd->add_option("--out", options->out_dir, "where result.json and the plots go (default: <run_dir>/result)");
+  cmd->add_option("--parallel", options->parallel, "simulations at once (default: the job's parallel_runs)");
+  cmd->add_option("--max-evaluations", options->max_evaluations, "override the optimizer's evaluation budget");
+  cmd->callback([options] {
+    try {
+      CalibrationJob job = load_job_file(options->job_file);
+      if (!options->engine.empty()) job.engine = options->engine;
+      if (options->parallel > 0) job.parallel_runs = options->parallel;
+      if (options->max_evaluations > 0) job.optimizer.max_evaluations = options->max_evaluations;
+      // The engine is part of the run folder: the two engines never share cache entries anyway.
+      const auto engine = make_engine(job.engine, job.mpi_ranks, job.run_dir);
+      ProgressBoard board(std::cerr);
+      Evaluator evaluator(*engine, job.run_dir, job.parallel_runs, &board);
+      const CalibrationResult result = calibrate(job, evaluator, board);
+      const std::filesystem::path out = options->out_dir.empty() ? job.run_dir / "result" : std::filesystem::path(options->out_dir);
+      write_calibration_outputs(job, result, out);
+      std::cout << fmt::format("best fit after {} evaluations ({} simulations run, {} from cache), nrmse {:.4g}\n",
+                               result.optimization.evaluations, result.simulations_run, result.cache_hits, result.best.nrmse);
+      for (const auto& p : result.parameters)
+        std::cout << fmt::format("  {:<22} {:.5g}   95% [{:.5g}, {:.5g}]{}\n", p.name, p.value, p.lower_95, p.upper_95,
+                                 p.identifiable ? "" : "   NOT PINNED: " + p.reason +
+                                                           (p.suggestion.empty() ? "" : "; try " + p.suggestion));
+      for (std::size_t t = 0; t < result.checks.size(); ++t)
+        for (const auto& c : result.checks[t])
+          for (const auto& w : c.warnings) std::cout << fmt::format("  warning ({}): {}\n", job.tests[t].name, w);
+      std::cout << fmt::format("results in {}\n", out.string());
+      set_exit_code(result.best.failed ? 1 : 0);
+    } catch (const ConfigError& e) {
+      std::cerr << "error: " << e.what() << "\n";
+      set_exit_code(2);
+    }
+  });
+}
+
+}  // namespace graincal::cli

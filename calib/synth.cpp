@@ -1,0 +1,110 @@
+// calib synth scenario.toml: make a synthetic Bluehill-style CSV at chosen parameters.
+#include <iostream>
+
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+
+#include "commands.hpp"
+#include "core/error.hpp"
+#include "core/job.hpp"
+#include "core/scenario_json.hpp"
+#include "evaluate/checks.hpp"
+#include "evaluate/engines.hpp"
+#include "evaluate/evaluator.hpp"
+#include "fit/synthetic.hpp"
+#include "io/config.hpp"
+#include "io/instron.hpp"
+
+namespace graincal::cli {
+
+void register_synth(CLI::App& app) {
+  struct Options {
+    std::string scenario_file, out, engine = "liggghts", work = "runs/synth";
+    std::vector<std::string> sets;
+    unsigned seed = 101, noise_seed = 1;
+    int mpi_ranks = 1;
+    bool no_noise = false;
+    std::vector<std::string> argv;
+  };
+  auto options = std::make_shared<Options>();
+  auto* cmd = app.add_subcommand("synth", "simulate a test at chosen parameters and write it as an Instron CSV, "
+                                          "labelled synthetic");
+  cmd->add_option("scenario", options->scenario_file, "scenario (TOML: material, apparatus, protocol, particles, numerics)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--out", options->out, "CSV to write")->required();
+  cmd->add_option("--set", options->sets, "TARGET=VALUE, e.g. particle.shear_modulus_pa=11e6 (repeatable)");
+  cmd->add_option("--seed", options->seed, "packing seed (use seeds a fit never uses, as real data are)");
+  cmd->add_option("--noise-seed", options->noise_seed, "seed of the Instron-like noise");
+  cmd->add_flag("--no-noise", options->no_noise, "write the clean curve");
+  cmd->add_option("--engine", options->engine, "liggghts or native");
+  cmd->add_option("--mpi", options->mpi_ranks, "MPI ranks for LIGGGHTS");
+  cmd->add_option("--work", options->work, "run folder (cached)");
+  cmd->callback([options] {
+    try {
+      Scenario s = load_scenario_file(options->scenario_file);
+      std::vector<std::string> set_text;
+      for (const auto& assignment : options->sets) {
+        const auto eq = assignment.find('=');
+        if (eq == std::string::npos) throw ConfigError(fmt::format("--set '{}': expected TARGET=VALUE", assignment));
+        const std::string target = assignment.substr(0, eq);
+        double value = 0;
+        try {
+          value = std::stod(assignment.substr(eq + 1));
+        } catch (const std::exception&) {
+          throw ConfigError(fmt::format("--set '{}': '{}' is not a number", assignment, assignment.substr(eq + 1)));
+        }
+        set_target(s, target, value);
+        set_text.push_back(fmt::format("{}={:.6g}", target, value));
+      }
+      s.packing_seed = options->seed;
+      const auto engine = make_engine(options->engine, options->mpi_ranks, options->work);
+      ProgressBoard board(std::cerr);
+      Evaluator evaluator(*engine, options->work, 1, &board);
+      auto outcome = evaluator.run_all({s}).front();
+      if (!outcome.result) {
+        std::cerr << "error: the simulation failed: " << outcome.result.error().message << "\n";
+        set_exit_code(1);
+        return;
+      }
+      const SimulationResult& r = *outcome.result;
+      Curve curve = laboratory_curve(r, s);
+      const InstronNoise noise;
+      if (!options->no_noise) curve = add_instron_noise(curve, noise, options->noise_seed);
+      const RunChecks checks = check_run(s, r);
+      HeaderLines header = {
+          {"Synthetic", "yes"},
+          {"Note", "SYNTHETIC DATA made by graincal, not measured in a laboratory"},
+          {"Command", fmt::format("calib synth {} --out {} --seed {} --noise-seed {} --engine {}{}{}", options->scenario_file,
+                                  options->out, options->seed, options->noise_seed, options->engine,
+                                  options->no_noise ? " --no-noise" : "",
+                                  set_text.empty() ? "" : " --set " + fmt::format("{}", fmt::join(set_text, " --set ")))},
+          {"Parameters", fmt::format("G={:.6g} Pa; nu={:.6g}; rho={:.6g} kg/m3; pp: c_r={:.6g} mu_s={:.6g} mu_r={:.6g}; "
+                                     "pw: c_r={:.6g} mu_s={:.6g} mu_r={:.6g}; compliance={:.6g} m/N",
+                                     s.material.particle.shear_modulus_pa, s.material.particle.poisson_ratio,
+                                     s.material.particle.density_kg_m3, s.material.particle_particle.restitution,
+                                     s.material.particle_particle.static_friction, s.material.particle_particle.rolling_friction,
+                                     s.material.particle_wall.restitution, s.material.particle_wall.static_friction,
+                                     s.material.particle_wall.rolling_friction, s.compliance_m_per_n)},
+          {"Packing seed", std::to_string(options->seed)},
+          {"Noise", options->no_noise ? "none"
+                                      : fmt::format("load {} of reading (Gaussian), position +-{} mm (uniform), {} Hz",
+                                                    noise.load_relative, noise.position_absolute_m * 1e3, noise.sampling_hz)},
+          {"Engine", r.engine + " " + r.engine_version},
+          {"Grains", std::to_string(r.particle_count)},
+          {"Sample mass (g)", fmt::format("{:.3f}", r.particle_mass_kg * 1e3)},
+          {"Fill porosity", fmt::format("{:.4f}", r.fill_porosity)},
+          {"graincal commit", GRAINCAL_GIT_COMMIT},
+      };
+      write_instron_csv(options->out, curve, header);
+      std::cout << fmt::format("wrote {} ({} samples, {} grains, porosity {:.3f}, max overlap {:.1f} % of radius)\n",
+                               options->out, curve.size(), r.particle_count, r.fill_porosity, 100 * r.max_overlap_ratio);
+      for (const auto& w : checks.warnings) std::cout << "  warning: " << w << "\n";
+    } catch (const ConfigError& e) {
+      std::cerr << "error: " << e.what() << "\n";
+      set_exit_code(2);
+    }
+  });
+}
+
+}  // namespace graincal::cli

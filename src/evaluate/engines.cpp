@@ -1,0 +1,14 @@
+#include "evaluate/engines.hpp"
+
+#include "core/error.hpp"
+#include "liggghts/engine.hpp"
+#include "native/engine.hpp"
+
+namespace graincal {
+std::unique_ptr<Engine> make_engine(const std::string& name, int mpi_ranks, const std::filesystem::path& cache_dir) {
+  if (name == "liggghts")
+    return std::make_unique<liggghts::LiggghtsEngine>(liggghts::LiggghtsOptions{"liggghts", mpi_ranks, cache_dir / "packings"});
+  if (name == "native") return std::make_unique<native::NativeEngine>();
+  throw ConfigError("unknown engine '" + name + "' (expected liggghts or native)");
+}
+}  // namespace graincal

@@ -1,0 +1,224 @@
+#include "fit/calibration.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <ctime>
+#include <fstream>
+
+#include <Eigen/Dense>
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+
+#include "analysis/identifiability.hpp"
+#include "core/scenario_json.hpp"
+
+namespace graincal {
+namespace fs = std::filesystem;
+
+FitProblem::FitProblem(const CalibrationJob& job, Evaluator& evaluator)
+    : job_(job), evaluator_(evaluator), space_(job.free) {}
+
+std::vector<Evaluation> FitProblem::evaluate(const std::vector<std::vector<double>>& unit_points) {
+  // One batch: every point x test x seed, so that the evaluator can run them all in parallel.
+  std::vector<Scenario> scenarios;
+  for (const auto& unit_x : unit_points) {
+    const auto physical = space_.to_physical(unit_x);
+    for (const auto& test : job_.tests)
+      for (std::uint32_t seed : job_.packing_seeds) {
+        Scenario s = space_.apply(test.scenario, physical);
+        s.packing_seed = seed;
+        scenarios.push_back(std::move(s));
+      }
+  }
+  const auto outcomes = evaluator_.run_all(scenarios);
+  std::vector<Evaluation> out;
+  std::size_t k = 0;
+  for (const auto& unit_x : unit_points) {
+    Evaluation e;
+    e.unit_x = unit_x;
+    e.physical = space_.to_physical(unit_x);
+    e.replicates.resize(job_.tests.size());
+    bool every_test_has_one = true;
+    for (std::size_t t = 0; t < job_.tests.size(); ++t) {
+      for (std::size_t s = 0; s < job_.packing_seeds.size(); ++s, ++k) {
+        e.simulation_keys.push_back(outcomes[k].key);
+        if (outcomes[k].result) e.replicates[t].push_back(*outcomes[k].result);
+        else e.failures.push_back(fmt::format("{} seed {}: {} ({})", job_.tests[t].name, job_.packing_seeds[s],
+                                              outcomes[k].result.error().message, to_string(outcomes[k].result.error().kind)));
+      }
+      every_test_has_one = every_test_has_one && !e.replicates[t].empty();
+    }
+    if (every_test_has_one) {
+      e.detail = evaluate_objective(job_.tests, e.replicates, job_.objective);
+      e.objective = e.detail.value;
+      e.nrmse = e.detail.nrmse;
+    } else {
+      // A failed parameter set is reported and scored as very bad; the fit goes on.
+      e.failed = true;
+      e.objective = kFailurePenalty;
+      e.nrmse = std::sqrt(kFailurePenalty);
+    }
+    out.push_back(std::move(e));
+  }
+  return out;
+}
+
+namespace {
+
+std::string describe(const ParameterSpace& space, const std::vector<double>& physical) {
+  std::vector<std::string> parts;
+  for (std::size_t k = 0; k < space.size(); ++k)
+    parts.push_back(fmt::format("{}={:.4g}", space.parameters()[k].name, physical[k]));
+  return fmt::format("{}", fmt::join(parts, " "));
+}
+
+nlohmann::json evaluation_json(const Evaluation& e, int index) {
+  return {{"index", index},     {"unit_x", e.unit_x},   {"parameters", e.physical}, {"objective", e.objective},
+          {"nrmse", e.nrmse},   {"failed", e.failed},   {"failures", e.failures},   {"simulations", e.simulation_keys},
+          {"seed_scatter_nrmse", e.failed ? 0.0 : e.detail.seed_scatter_nrmse}};
+}
+
+// Lag-1 autocorrelation of a residual vector, for the effective sample size
+// n_eff = n (1 - rho) / (1 + rho) of an AR(1) sequence (Bayley & Hammersley 1946).
+double lag1_autocorrelation(const std::vector<double>& r) {
+  if (r.size() < 3) return 0;
+  double mean = 0;
+  for (double v : r) mean += v;
+  mean /= static_cast<double>(r.size());
+  double num = 0, den = 0;
+  for (std::size_t k = 0; k < r.size(); ++k) {
+    den += (r[k] - mean) * (r[k] - mean);
+    if (k > 0) num += (r[k] - mean) * (r[k - 1] - mean);
+  }
+  return den > 0 ? std::clamp(num / den, -0.99, 0.99) : 0;
+}
+
+}  // namespace
+
+CalibrationResult calibrate(const CalibrationJob& job, Evaluator& evaluator, ProgressBoard& board) {
+  const auto start = std::chrono::steady_clock::now();
+  FitProblem problem(job, evaluator);
+  const ParameterSpace& space = problem.space();
+  CalibrationResult result;
+  fs::create_directories(job.run_dir);
+  std::ofstream journal(job.run_dir / "journal.jsonl", std::ios::app);
+  journal << nlohmann::json{{"event", "start"}, {"job", job.name}, {"time", static_cast<long>(std::time(nullptr))}}.dump()
+          << "\n";
+  board.set_plan(job.optimizer.max_evaluations);
+  board.message(fmt::format("fitting {} parameter(s) to {} test(s), {} packing seed(s) each, {} simulations at once",
+                            space.size(), job.tests.size(), job.packing_seeds.size(), job.parallel_runs));
+
+  int index = 0;
+  double best = 0;
+  const ScalarObjective objective = [&](const std::vector<double>& unit_x) {
+    Evaluation e = problem.evaluate({unit_x}).front();
+    ++index;
+    const bool is_best = index == 1 || e.objective < best;
+    if (is_best) {
+      best = e.objective;
+      result.best = e;
+    }
+    journal << evaluation_json(e, index).dump() << "\n" << std::flush;
+    for (const auto& f : e.failures) board.message("run failed, calibration goes on: " + f);
+    board.evaluation_done(index, e.nrmse, describe(space, e.physical), is_best);
+    const double value = e.objective;
+    result.history.push_back(std::move(e));
+    return value;
+  };
+  result.optimization = minimize(objective, space.start_unit(), job.optimizer);
+  board.message(fmt::format("optimizer stopped: {} after {} evaluations", result.optimization.stop_reason,
+                            result.optimization.evaluations));
+
+  // Jacobian of the residuals by central differences on the same packing seeds.
+  const std::size_t k = space.size();
+  constexpr double kStep = 0.03;  // unit box; large enough to rise above the contact-network noise
+  std::vector<std::vector<double>> points;
+  std::vector<double> steps(k);
+  for (std::size_t p = 0; p < k; ++p) {
+    auto plus = result.best.unit_x, minus = result.best.unit_x;
+    plus[p] = std::min(1.0, plus[p] + kStep);
+    minus[p] = std::max(0.0, minus[p] - kStep);
+    steps[p] = plus[p] - minus[p];
+    points.push_back(plus);
+    points.push_back(minus);
+  }
+  board.message(fmt::format("uncertainty: {} Jacobian evaluations around the optimum", points.size()));
+  auto jac_evals = problem.evaluate(points);
+  const auto& r0 = result.best.detail.residuals;
+  const auto n = static_cast<Eigen::Index>(r0.size());
+  Eigen::MatrixXd jacobian = Eigen::MatrixXd::Zero(n, static_cast<Eigen::Index>(k));
+  bool jacobian_ok = !result.best.failed;
+  for (std::size_t p = 0; p < k; ++p) {
+    const auto& plus = jac_evals[2 * p];
+    const auto& minus = jac_evals[2 * p + 1];
+    if (plus.failed || minus.failed || plus.detail.residuals.size() != r0.size() ||
+        minus.detail.residuals.size() != r0.size()) {
+      jacobian_ok = false;
+      continue;
+    }
+    for (Eigen::Index i = 0; i < n; ++i)
+      jacobian(i, static_cast<Eigen::Index>(p)) = (plus.detail.residuals[i] - minus.detail.residuals[i]) / steps[p];
+  }
+  for (auto& e : jac_evals) {
+    journal << evaluation_json(e, ++index).dump() << "\n";
+    result.history.push_back(std::move(e));
+  }
+
+  // Residual covariance: the measured curve is one packing among many, so its noise is the
+  // seed-to-seed scatter (covariance S over replicates, times 1 + 1/n for the mean curve
+  // fitted), plus a floor from the misfit left at the optimum, inflated for the
+  // autocorrelation of residuals along the curve.
+  const auto& reps = result.best.detail.replicate_residuals;
+  Eigen::MatrixXd sigma = Eigen::MatrixXd::Zero(n, n);
+  if (reps.size() > 1) {
+    Eigen::MatrixXd dev(n, static_cast<Eigen::Index>(reps.size()));
+    for (std::size_t s = 0; s < reps.size(); ++s)
+      for (Eigen::Index i = 0; i < n; ++i) dev(i, static_cast<Eigen::Index>(s)) = reps[s][i] - r0[i];
+    sigma = dev * dev.transpose() / static_cast<double>(reps.size() - 1) * (1.0 + 1.0 / static_cast<double>(reps.size()));
+  }
+  double mean_square = 0;
+  for (double v : r0) mean_square += v * v;
+  mean_square /= std::max<double>(1, static_cast<double>(n));
+  const double rho = lag1_autocorrelation(r0);
+  const double inflation = (1 + rho) / (1 - rho);
+  sigma.diagonal().array() += std::max(mean_square * inflation, 1e-12);
+
+  IdentifiabilitySettings id_settings;
+  const IdentifiabilityResult id = analyse_identifiability(jacobian, sigma, id_settings);
+  std::vector<std::string> names;
+  for (const auto& p : space.parameters()) names.push_back(p.name);
+  result.identifiability = as_json(id, names);
+  result.identifiability["jacobian_complete"] = jacobian_ok;
+  result.identifiability["residual_lag1_autocorrelation"] = rho;
+
+  for (std::size_t p = 0; p < k; ++p) {
+    ParameterEstimate est;
+    est.name = space.parameters()[p].name;
+    est.value = result.best.physical[p];
+    const double se = jacobian_ok ? id.standard_error(static_cast<Eigen::Index>(p)) : INFINITY;
+    est.standard_error_unit = se;
+    auto lo = result.best.unit_x, hi = result.best.unit_x;
+    lo[p] = std::isfinite(se) ? lo[p] - 1.96 * se : -1e9;
+    hi[p] = std::isfinite(se) ? hi[p] + 1.96 * se : 1e9;
+    // The interval is symmetric in the search coordinate (log G for a log-scaled G),
+    // then clipped to the bounds.
+    est.lower_95 = space.to_physical(lo)[p];
+    est.upper_95 = space.to_physical(hi)[p];
+    est.identifiable = jacobian_ok && id.parameters[p].identifiable;
+    est.reason = jacobian_ok ? id.parameters[p].reason : "the Jacobian could not be computed (a run failed)";
+    if (!est.identifiable) est.suggestion = suggest_extra_test(est.name).value_or("");
+    result.parameters.push_back(est);
+  }
+
+  for (std::size_t t = 0; t < job.tests.size(); ++t) {
+    result.checks.emplace_back();
+    for (const auto& r : result.best.replicates[t]) result.checks.back().push_back(check_run(job.tests[t].scenario, r));
+  }
+  result.simulations_run = evaluator.simulations_run();
+  result.cache_hits = evaluator.cache_hits();
+  result.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  journal << nlohmann::json{{"event", "finished"}, {"best_index", result.optimization.evaluations}}.dump() << "\n";
+  return result;
+}
+
+}  // namespace graincal

@@ -1,0 +1,14 @@
+#pragma once
+// Synthetic "measured" data: a simulated curve on the laboratory's clock, as an Instron
+// would have recorded it (the simulation runs the piston faster; see Numerics).
+#include "core/curve.hpp"
+#include "core/result.hpp"
+#include "core/scenario.hpp"
+
+namespace graincal {
+
+// Piston travel (plus compliance x force) against force from the preload stage on, with time
+// rebuilt from the laboratory speeds of each stage: dt_lab = |dz| / lab speed.
+Curve laboratory_curve(const SimulationResult& result, const Scenario& scenario);
+
+}  // namespace graincal

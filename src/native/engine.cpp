@@ -1,0 +1,44 @@
+#include "native/engine.hpp"
+
+#include <cmath>
+
+#include "core/scenario_json.hpp"
+#include "native/oedometer.hpp"
+
+namespace graincal::native {
+
+// Bump whenever the kernel's results change for the same scenario, to invalidate caches.
+std::string NativeEngine::version() const { return std::string("graincal-native-1 (") + GRAINCAL_GIT_COMMIT + ")"; }
+
+std::string NativeEngine::fingerprint(const Scenario& scenario) const {
+  return "graincal-native-1\n" + to_json(scenario).dump();
+}
+
+Expected<SimulationResult> NativeEngine::run(const Scenario& scenario, const std::filesystem::path& work_dir,
+                                             const graincal::ProgressFn& progress) const {
+  const auto adapt = [&](const native::Progress& p) {
+    if (!progress) return;
+    graincal::Progress q;
+    q.phase = p.stage == Stage::fill ? "fill" : "compress";
+    q.stage = static_cast<int>(p.stage);
+    q.simulated_time_s = p.time_s;
+    q.piston_force_n = p.piston_force_n;
+    q.wall_time_s = p.wall_time_s;
+    q.fraction_done = p.stage < Stage::loading ? 0.05
+                      : p.stage == Stage::loading ? 0.05 + 0.85 * std::min(1.0, p.piston_force_n / scenario.protocol.target_force_n)
+                                                  : 0.95;
+    progress(q);
+  };
+  try {
+    SimulationResult r = run_oedometer(scenario, work_dir, adapt);
+    for (double f : r.series.piston_force_n)
+      if (!std::isfinite(f)) return fail(Failure::Kind::nan, "NaN in the native kernel's piston force");
+    r.engine = name();
+    r.engine_version = version();
+    return r;
+  } catch (const std::exception& e) {
+    return fail(Failure::Kind::engine_error, std::string("native kernel: ") + e.what());
+  }
+}
+
+}  // namespace graincal::native

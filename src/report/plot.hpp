@@ -1,0 +1,32 @@
+#pragma once
+// Force-displacement plots through gnuplot, drawn from CSV files (never from memory only).
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "core/curve.hpp"
+
+namespace graincal {
+
+struct PlotSeries {
+  std::filesystem::path csv;  // columns: displacement_m,force_n (header line first)
+  std::string title;
+  std::string style;          // gnuplot "with" clause, e.g. "lines lw 2"
+};
+
+struct PlotSpec {
+  std::string title;
+  std::filesystem::path png_path;
+  std::vector<PlotSeries> series;
+};
+
+// Loading and unloading one after the other, in mm-free SI columns.
+void write_branches_csv(const std::filesystem::path& path, const Branches& branches);
+
+// Writes <png>.gp beside the PNG and runs gnuplot; returns false if gnuplot is missing or fails.
+bool plot_force_displacement(const PlotSpec& spec);
+
+// Escapes a title for a gnuplot string literal.
+std::string gnuplot_quote(const std::string& text);
+
+}  // namespace graincal
