@@ -29,11 +29,13 @@ double rayleigh_time_s(const ElasticMaterial& particle, double radius_m) {
 }
 
 double timestep_s(const Scenario& scenario) {
-  // The stiffer of the run's two materials (fill and compression) sets the step.
-  const double radius = scenario.sizes.min_radius_m();
-  const double t_material = rayleigh_time_s(scenario.material.particle, radius);
-  const double t_fill = rayleigh_time_s(scenario.fill_material.particle, radius);
-  return scenario.numerics.timestep_rayleigh_fraction * std::min(t_material, t_fill);
+  return scenario.numerics.timestep_rayleigh_fraction *
+         rayleigh_time_s(scenario.material.particle, scenario.sizes.min_radius_m());
+}
+
+double fill_timestep_s(const Scenario& scenario) {
+  return scenario.numerics.timestep_rayleigh_fraction *
+         rayleigh_time_s(scenario.fill_material.particle, scenario.sizes.min_radius_m());
 }
 
 }  // namespace graincal

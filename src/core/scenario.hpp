@@ -94,6 +94,9 @@ struct Scenario {
 // evaluated for the smallest particle (sunflower_oedometer_calibration.txt,
 // mixed_flow_dryer_particle_motion.txt).
 double rayleigh_time_s(const ElasticMaterial& particle, double radius_m);
+// The compression runs at the fraction of the material's Rayleigh time; the fill at that of
+// the fill material, so that a shared fill does not depend on the candidate parameters.
 double timestep_s(const Scenario& scenario);
+double fill_timestep_s(const Scenario& scenario);
 
 }  // namespace graincal

@@ -7,7 +7,7 @@
 namespace graincal {
 std::unique_ptr<Engine> make_engine(const std::string& name, int mpi_ranks, const std::filesystem::path& cache_dir) {
   if (name == "liggghts")
-    return std::make_unique<liggghts::LiggghtsEngine>(liggghts::LiggghtsOptions{"liggghts", mpi_ranks, cache_dir / "packings"});
+    return std::make_unique<liggghts::LiggghtsEngine>(liggghts::LiggghtsOptions{"liggghts", mpi_ranks, std::filesystem::absolute(cache_dir) / "packings"});
   if (name == "native") return std::make_unique<native::NativeEngine>();
   throw ConfigError("unknown engine '" + name + "' (expected liggghts or native)");
 }

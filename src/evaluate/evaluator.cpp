@@ -37,7 +37,7 @@ Failure::Kind kind_from_string(const std::string& s) {
 }  // namespace
 
 Evaluator::Evaluator(const Engine& engine, fs::path run_dir, int parallel_runs, ProgressBoard* board)
-    : engine_(engine), run_dir_(std::move(run_dir)), parallel_runs_(std::max(1, parallel_runs)), board_(board) {
+    : engine_(engine), run_dir_(fs::absolute(run_dir)), parallel_runs_(std::max(1, parallel_runs)), board_(board) {
   fs::create_directories(run_dir_ / "sims");
 }
 

@@ -183,11 +183,13 @@ CalibrationResult calibrate(const CalibrationJob& job, Evaluator& evaluator, Pro
   const double inflation = (1 + rho) / (1 - rho);
   sigma.diagonal().array() += std::max(mean_square * inflation, 1e-12);
 
-  IdentifiabilitySettings id_settings;
-  const IdentifiabilityResult id = analyse_identifiability(jacobian, sigma, id_settings);
   std::vector<std::string> names;
   for (const auto& p : space.parameters()) names.push_back(p.name);
-  result.identifiability = as_json(id, names);
+  IdentifiabilityResult id;
+  if (jacobian_ok) {
+    id = analyse_identifiability(jacobian, sigma, IdentifiabilitySettings{});
+    result.identifiability = as_json(id, names);
+  }
   result.identifiability["jacobian_complete"] = jacobian_ok;
   result.identifiability["residual_lag1_autocorrelation"] = rho;
 
@@ -206,11 +208,12 @@ CalibrationResult calibrate(const CalibrationJob& job, Evaluator& evaluator, Pro
     est.upper_95 = space.to_physical(hi)[p];
     est.identifiable = jacobian_ok && id.parameters[p].identifiable;
     est.reason = jacobian_ok ? id.parameters[p].reason : "the Jacobian could not be computed (a run failed)";
-    if (!est.identifiable) est.suggestion = suggest_extra_test(est.name).value_or("");
+    est.suggestion = suggest_extra_test(est.name).value_or("");
+    if (est.identifiable) est.suggestion.clear();
     result.parameters.push_back(est);
   }
 
-  for (std::size_t t = 0; t < job.tests.size(); ++t) {
+  for (std::size_t t = 0; t < job.tests.size() && !result.best.replicates.empty(); ++t) {
     result.checks.emplace_back();
     for (const auto& r : result.best.replicates[t]) result.checks.back().push_back(check_run(job.tests[t].scenario, r));
   }

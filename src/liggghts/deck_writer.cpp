@@ -175,7 +175,7 @@ DeckFiles write_fill_deck(const Scenario& s) {
                                         insertion_bottom + solid_volume / (kInsertionSolidFraction * kPi *
                                                                           insertion_radius * insertion_radius));
   const double box_top = insertion_top + 2 * r_max;
-  const double dt = timestep_s(s);
+  const double dt = fill_timestep_s(s);
 
   std::string d = preamble(s, box_top, true);
   d += material_block(s.fill_material, dt);

@@ -16,6 +16,9 @@ ProcessOutcome run_process(const ProcessSpec& spec, const std::function<void(dou
   const auto start = std::chrono::steady_clock::now();
   const auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
 
+  // Resolve paths before the child changes folder.
+  const std::filesystem::path output_path = std::filesystem::absolute(spec.output_path);
+  const std::filesystem::path work_dir = std::filesystem::absolute(spec.work_dir);
   std::vector<std::string> env_strings;
   for (const auto& [key, value] : spec.environment) env_strings.push_back(key + "=" + value);
 
@@ -27,8 +30,8 @@ ProcessOutcome run_process(const ProcessSpec& spec, const std::function<void(dou
   if (pid == 0) {
     // Child: own process group so that a time-out can kill mpirun and all its ranks.
     setpgid(0, 0);
-    if (chdir(spec.work_dir.c_str()) != 0) _exit(126);
-    const int fd = open(spec.output_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    if (chdir(work_dir.c_str()) != 0) _exit(126);
+    const int fd = open(output_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
     if (fd < 0) _exit(126);
     dup2(fd, STDOUT_FILENO);
     dup2(fd, STDERR_FILENO);
