@@ -1,0 +1,351 @@
+#include "analysis/diagnosis.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <map>
+
+#include <Eigen/Dense>
+#include <fmt/format.h>
+
+#include "analysis/diagnosis_stats.hpp"
+#include "analysis/effects/registry.hpp"
+
+namespace graincal::diagnosis {
+namespace {
+
+using Keep = std::function<bool(const ResidualEntry&)>;
+
+const Keep kAll = [](const ResidualEntry&) { return true; };
+
+std::vector<ParamSpec> free_parameters(const DiagnosisModel& model, const std::vector<std::string>& effects) {
+  std::vector<ParamSpec> specs = model.baseline_parameters();
+  for (const auto& name : effects)
+    for (const auto& p : find_effect(name).parameters) specs.push_back(p);
+  return specs;
+}
+
+ParamValues values_at(const std::vector<ParamSpec>& specs, const std::vector<double>& unit_x) {
+  ParamValues v;
+  for (std::size_t i = 0; i < specs.size(); ++i) v[specs[i].name] = from_unit(specs[i], unit_x[i]);
+  return v;
+}
+
+std::vector<ResidualEntry> residuals_at(const DiagnosisModel& model, const TestSet& measured,
+                                        const std::vector<std::string>& effects, const ParamValues& values,
+                                        const SegmentSettings& segments) {
+  return compute_residuals(predict_with_effects(model, values, effects), measured, segments);
+}
+
+std::size_t count(const std::vector<ResidualEntry>& r, const Keep& keep) {
+  return static_cast<std::size_t>(std::count_if(r.begin(), r.end(), keep));
+}
+
+double rms_gap(const std::vector<ResidualEntry>& r, const Keep& keep) {
+  const std::size_t n = count(r, keep);
+  return n ? std::sqrt(weighted_sum_of_squares(r, keep) / static_cast<double>(n)) : 0;
+}
+
+// The gap in excess of the packing-noise band: sqrt(max(0, objective - noise floor)).
+double excess_gap(const std::vector<ResidualEntry>& r) {
+  double floor = 0;
+  for (const auto& e : r) floor += e.weight * e.band * e.band;
+  return std::sqrt(std::max(0.0, weighted_sum_of_squares(r, kAll) - floor));
+}
+
+double reduction(double before, double after) { return before > 0 ? 1 - after / before : 0; }
+
+// Held-out folds: by test (fit all others, predict one) or by branch (fit loading, predict
+// unloading). Each fold: which residuals are fitted, which are predicted.
+struct Fold {
+  Keep fit;
+  Keep predict;
+};
+
+std::vector<Fold> holdout_folds(const TestSet& measured, HoldoutMode mode, std::string& description) {
+  std::vector<Fold> folds;
+  const bool by_test = mode == HoldoutMode::by_test || (mode == HoldoutMode::automatic && measured.size() >= 2);
+  if (by_test) {
+    description = fmt::format("leave one test out ({} folds): fit the other tests, predict the one held out",
+                              measured.size());
+    for (std::size_t t = 0; t < measured.size(); ++t)
+      folds.push_back({[t](const ResidualEntry& r) { return r.test != t; },
+                       [t](const ResidualEntry& r) { return r.test == t; }});
+  } else {
+    description = "fit the loading branch (and loading observables), predict the unloading branch";
+    folds.push_back({[](const ResidualEntry& r) { return !r.unloading; },
+                     [](const ResidualEntry& r) { return r.unloading; }});
+  }
+  return folds;
+}
+
+// Held-out RMS pooled over folds. Each fold refits from `fold_starts[i]` (the fold's baseline
+// optimum; effect parameters start absent), so nothing of the held-out data enters the fit
+// but the starting point of the baseline fold fits (the full-data baseline optimum).
+double heldout_gap(const DiagnosisModel& model, const TestSet& measured, const std::vector<std::string>& effects,
+                   const std::vector<Fold>& folds, const std::vector<ParamValues>& fold_starts,
+                   const DiagnosisSettings& settings, std::vector<ParamValues>* fold_optima = nullptr) {
+  double ss = 0;
+  std::size_t n = 0;
+  for (std::size_t i = 0; i < folds.size(); ++i) {
+    const FitResult fit = fit_model(model, measured, effects, fold_starts[i], folds[i].fit, settings);
+    if (fold_optima) fold_optima->push_back(fit.values);
+    ss += weighted_sum_of_squares(fit.residuals, folds[i].predict);
+    n += count(fit.residuals, folds[i].predict);
+  }
+  return n ? std::sqrt(ss / static_cast<double>(n)) : 0;
+}
+
+// Finite-difference Jacobian of the weighted fitting residuals in unit coordinates, and the
+// covariance s^2 (J^T J)^+ with s^2 = RSS / (n - k) inflated by n / n_eff for the residuals'
+// autocorrelation (the AR(1) variance-inflation factor, as for n_eff).
+std::vector<ParamEstimate> parameter_uncertainty(const DiagnosisModel& model, const TestSet& measured,
+                                                 const FitResult& fit, double n_eff,
+                                                 const DiagnosisSettings& settings) {
+  const auto residual_vector = [&](const std::vector<double>& u) {
+    const auto r = residuals_at(model, measured, fit.effects, values_at(fit.free_parameters, u), settings.segments);
+    std::vector<double> out;
+    for (const auto& e : r) out.push_back(std::sqrt(e.weight) * e.value);
+    return out;
+  };
+  const std::vector<double> r0 = residual_vector(fit.unit_x);
+  const auto n = static_cast<Eigen::Index>(r0.size());
+  const auto k = static_cast<Eigen::Index>(fit.unit_x.size());
+  Eigen::MatrixXd jac(n, k);
+  const double h = settings.jacobian_step;
+  for (Eigen::Index j = 0; j < k; ++j) {
+    std::vector<double> up = fit.unit_x, down = fit.unit_x;
+    const auto ju = static_cast<std::size_t>(j);
+    up[ju] = std::min(1.0, up[ju] + h);
+    down[ju] = std::max(0.0, down[ju] - h);
+    const auto ru = residual_vector(up), rd = residual_vector(down);
+    for (Eigen::Index i = 0; i < n; ++i) {
+      const auto iu = static_cast<std::size_t>(i);
+      jac(i, j) = (ru[iu] - rd[iu]) / (up[ju] - down[ju]);
+    }
+  }
+  double rss = 0;
+  for (double v : r0) rss += v * v;
+  const double nn = static_cast<double>(n), kk = static_cast<double>(k);
+  const double s2 = rss / std::max(1.0, nn - kk) * (n_eff > 0 ? nn / n_eff : 1.0);
+  const Eigen::MatrixXd cov = s2 * (jac.transpose() * jac).completeOrthogonalDecomposition().pseudoInverse();
+  std::vector<ParamEstimate> out;
+  for (std::size_t j = 0; j < fit.free_parameters.size(); ++j) {
+    const ParamSpec& spec = fit.free_parameters[j];
+    const double value = fit.values.at(spec.name);
+    const auto jj = static_cast<Eigen::Index>(j);
+    out.push_back({spec.name, spec.unit, value,
+                   unit_sigma_to_physical(spec, value, std::sqrt(std::max(0.0, cov(jj, jj))))});
+  }
+  return out;
+}
+
+// Where a feature lies in the test, for the plain-language verdict.
+const char* region_of(const std::string& feature) {
+  if (feature == segment::seating) return "the seating/preload segment";
+  if (feature == segment::early_loading || feature == segment::late_loading || feature == observable::peak_strain)
+    return "the virgin loading branch";
+  if (feature == segment::first_unloading || feature == segment::unloading_tail || observable_is_unloading(feature))
+    return "the unloading branch";
+  if (feature == observable::bulk_density) return "the fill (bulk density)";
+  return "the wall/base force balance";
+}
+
+// The region carrying most of the flagged misfit measured against the noise, sum (r/band)^2,
+// curve points and observables together, and the observables furthest outside the band.
+std::string describe_where(const WhereAnalysis& w) {
+  std::map<std::string, double> region_z2;
+  double total_z2 = 0;
+  std::vector<const FeatureStats*> observables;
+  for (const auto& f : w.pooled) {
+    const double z2 = static_cast<double>(f.n) * f.z_rms * f.z_rms;
+    total_z2 += z2;
+    if (!f.flagged()) continue;
+    region_z2[region_of(f.feature)] += z2;
+    if (!f.is_curve) observables.push_back(&f);
+  }
+  if (region_z2.empty()) return "";
+  std::sort(observables.begin(), observables.end(),
+            [](const FeatureStats* a, const FeatureStats* b) { return std::abs(a->z_mean) > std::abs(b->z_mean); });
+  const auto top = std::max_element(region_z2.begin(), region_z2.end(),
+                                    [](const auto& a, const auto& b) { return a.second < b.second; });
+  std::string text = fmt::format("the gap lies mainly in {} ({:.0f} % of the misfit measured against the packing noise)",
+                                 top->first, total_z2 > 0 ? 100 * top->second / total_z2 : 0.0);
+  for (std::size_t i = 0; i < std::min<std::size_t>(3, observables.size()); ++i)
+    text += fmt::format("{}{} {:+.1f} bands", i ? ", " : "; furthest off: ", observables[i]->feature,
+                        observables[i]->z_mean);
+  return text;
+}
+
+}  // namespace
+
+FitResult fit_model(const DiagnosisModel& model, const TestSet& measured, const std::vector<std::string>& effects,
+                    const ParamValues& start, const Keep& keep, const DiagnosisSettings& settings) {
+  FitResult result;
+  result.effects = effects;
+  result.free_parameters = free_parameters(model, effects);
+  std::vector<double> start_unit;
+  for (const auto& spec : result.free_parameters) {
+    const auto it = start.find(spec.name);
+    start_unit.push_back(to_unit(spec, it != start.end() ? it->second : spec.absent));
+  }
+  const auto objective = [&](const std::vector<double>& u) {
+    const auto r = residuals_at(model, measured, effects, values_at(result.free_parameters, u), settings.segments);
+    return weighted_sum_of_squares(r, keep);
+  };
+  const OptimizationResult opt = minimize(objective, start_unit, settings.optimizer);
+  result.unit_x = opt.best_unit_x;
+  result.values = values_at(result.free_parameters, result.unit_x);
+  result.objective = opt.best_objective;
+  result.evaluations = opt.evaluations;
+  result.residuals = residuals_at(model, measured, effects, result.values, settings.segments);
+  return result;
+}
+
+std::string signature_mismatch(const Effect& effect, const WhereAnalysis& where) {
+  std::vector<std::string> flagged, wrong_way;
+  for (const auto& f : where.pooled) {
+    if (!f.flagged()) continue;
+    flagged.push_back(f.feature);
+    // residual = sim - meas < 0: the model is too low there, the effect must raise it.
+    const Direction needed = f.mean < 0 ? Direction::raises : Direction::lowers;
+    if (effect.can_move(f.feature, needed)) return "";
+    if (effect.moves(f.feature)) wrong_way.push_back(f.feature);
+  }
+  auto join = [](const std::vector<std::string>& v) {
+    std::string s;
+    for (const auto& x : v) s += (s.empty() ? "" : ", ") + x;
+    return s;
+  };
+  if (!wrong_way.empty()) return "moves " + join(wrong_way) + " only in the direction opposite to the residual";
+  return "its signature touches none of the flagged features (" + join(flagged) + ")";
+}
+
+DiagnosisResult diagnose(const DiagnosisModel& model, const TestSet& measured, const ParamValues& baseline_start,
+                         const DiagnosisSettings& settings) {
+  DiagnosisResult d;
+  d.model_name = model.name();
+  d.segments = settings.segments;
+  if (settings.refit_baseline) {
+    d.baseline = fit_model(model, measured, {}, baseline_start, kAll, settings);
+  } else {
+    d.baseline.free_parameters = model.baseline_parameters();
+    d.baseline.values = baseline_start;
+    for (const auto& spec : d.baseline.free_parameters) d.baseline.unit_x.push_back(to_unit(spec, baseline_start.at(spec.name)));
+    d.baseline.residuals = residuals_at(model, measured, {}, baseline_start, settings.segments);
+    d.baseline.objective = weighted_sum_of_squares(d.baseline.residuals, kAll);
+  }
+  d.before = locate_gap(d.baseline.residuals, settings.segments);
+  d.gap_before = rms_gap(d.baseline.residuals, kAll);
+  d.where_text = describe_where(d.before);
+  if (d.null_verdict() && !settings.fit_candidates_without_gap) {
+    d.verdict = "no structured gap beyond packing noise: no segment or observable exceeds the seed-scatter band "
+                "and no runs test is significant";
+    return d;
+  }
+
+  // Which: every registered effect the model supports, unless its signature rules it out.
+  const double excess_before = excess_gap(d.baseline.residuals);
+  auto fit_candidate = [&](Candidate& c) {
+    c.fit = fit_model(model, measured, c.effects, d.baseline.values, kAll, settings);
+    c.fitted = true;
+    c.k = c.fit.free_parameters.size();
+    c.gap_after = rms_gap(c.fit.residuals, kAll);
+    c.reduction = reduction(d.gap_before, c.gap_after);
+    c.excess_reduction = reduction(excess_before, excess_gap(c.fit.residuals));
+    for (const auto& f : locate_gap(c.fit.residuals, settings.segments).pooled) c.feature_z_rms[f.feature] = f.z_rms;
+  };
+  std::vector<Candidate> fitted, skipped;
+  for (const Effect& effect : effect_registry()) {
+    Candidate c;
+    c.label = effect.name;
+    c.effects = {effect.name};
+    if (!supports(model, effect)) c.skip_reason = "the model does not implement it";
+    else if (settings.prune_by_signature) c.skip_reason = signature_mismatch(effect, d.before);
+    if (!c.skip_reason.empty()) {
+      skipped.push_back(std::move(c));
+      continue;
+    }
+    fit_candidate(c);
+    fitted.push_back(std::move(c));
+  }
+  const auto by_objective = [](const Candidate& a, const Candidate& b) { return a.fit.objective < b.fit.objective; };
+  std::sort(fitted.begin(), fitted.end(), by_objective);
+  if (!fitted.empty() && fitted.front().excess_reduction < settings.pair_threshold) {
+    const std::size_t pool = std::min(settings.pair_pool, fitted.size());
+    for (std::size_t i = 0; i < pool; ++i)
+      for (std::size_t j = i + 1; j < pool; ++j) {
+        Candidate c;
+        c.label = fitted[i].label + " + " + fitted[j].label;
+        c.effects = {fitted[i].label, fitted[j].label};
+        fit_candidate(c);
+        fitted.push_back(std::move(c));
+      }
+  }
+
+  // Information criteria on one effective sample size for all models: the lag-1
+  // autocorrelation of the best-fitting model's residuals, the closest to the noise
+  // (an under-fitted model's autocorrelation measures its misfit, not the noise).
+  const FitResult& closest = fitted.empty() ? d.baseline
+                                            : std::min_element(fitted.begin(), fitted.end(), by_objective)->fit;
+  std::vector<double> sequence;
+  std::vector<std::size_t> block_starts;
+  for (std::size_t i = 0; i < closest.residuals.size(); ++i) {
+    const auto& r = closest.residuals[i];
+    if (i > 0 && (r.test != closest.residuals[i - 1].test || r.unloading != closest.residuals[i - 1].unloading ||
+                  !r.is_curve))
+      block_starts.push_back(i);
+    sequence.push_back(std::sqrt(r.weight) * r.value);
+  }
+  d.n = static_cast<double>(sequence.size());
+  d.rho1 = std::clamp(lag1_autocorrelation(sequence, block_starts), 0.0, 0.99);  // negative: keep n
+  d.n_eff = effective_sample_size(d.n, d.rho1);
+  const std::size_t k0 = d.baseline.free_parameters.size();
+  d.baseline_aicc = aicc(d.baseline.objective, d.n_eff, k0);
+  d.baseline_bic = bic(d.baseline.objective, d.n_eff, k0);
+
+  // Held-out error: the baseline's fold optima are the starts of every candidate's folds.
+  const std::vector<Fold> folds = holdout_folds(measured, settings.holdout, d.holdout_description);
+  std::vector<ParamValues> fold_baselines;
+  d.heldout_before = heldout_gap(model, measured, {}, folds,
+                                 std::vector<ParamValues>(folds.size(), d.baseline.values), settings, &fold_baselines);
+  for (auto& c : fitted) {
+    c.aicc = aicc(c.fit.objective, d.n_eff, c.k);
+    c.bic = bic(c.fit.objective, d.n_eff, c.k);
+    c.delta_aicc = c.aicc - d.baseline_aicc;
+    c.delta_bic = c.bic - d.baseline_bic;
+    c.heldout_after = heldout_gap(model, measured, c.effects, folds, fold_baselines, settings);
+    c.heldout_reduction = reduction(d.heldout_before, c.heldout_after);
+    c.supported = c.delta_aicc < -settings.min_aicc_improvement && c.heldout_after <= d.heldout_before;
+    c.explains = c.supported && c.excess_reduction >= settings.explain_threshold;
+  }
+  std::stable_sort(fitted.begin(), fitted.end(), [](const Candidate& a, const Candidate& b) { return a.aicc < b.aicc; });
+  d.candidates = std::move(fitted);
+  for (std::size_t i = 0; i < d.candidates.size(); ++i)
+    if (!d.best && d.candidates[i].explains) d.best = i;
+  d.candidates.insert(d.candidates.end(), skipped.begin(), skipped.end());
+
+  if (!d.best) {
+    const Candidate* helper = nullptr;
+    for (const auto& c : d.candidates)
+      if (c.supported) { helper = &c; break; }
+    d.verdict = fmt::format("{}; no candidate effect explains it", d.where_text.empty() ? "there is a structured gap" : d.where_text);
+    d.verdict += helper ? fmt::format(" (the best, {}, closes only {:.0f} % of the gap beyond packing noise)",
+                                      helper->label, 100 * helper->excess_reduction)
+                        : " (none lowers AICc without raising the held-out error)";
+    return d;
+  }
+  Candidate& best = d.candidates[*d.best];
+  d.after = locate_gap(best.fit.residuals, settings.segments);
+  for (auto& p : parameter_uncertainty(model, measured, best.fit, d.n_eff, settings))
+    if (!d.baseline.values.count(p.name)) best.extra_parameters.push_back(p);
+  const bool single = best.effects.size() == 1;
+  const std::string which = single ? best.label + " explains it"
+                                                     : best.effects[0] + " together with " + best.effects[1] + " explain it";
+  d.verdict = fmt::format("{}; {}; adding {} shrinks the total gap by {:.0f} % and the held-out gap by {:.0f} %",
+                          d.where_text.empty() ? "there is a structured gap" : d.where_text, which, single ? "it" : "them",
+                          100 * best.reduction, 100 * best.heldout_reduction);
+  return d;
+}
+
+}  // namespace graincal::diagnosis

@@ -1,0 +1,113 @@
+#pragma once
+// The diagnosis of the sim-to-real gap, engine-independent:
+//   where  - residuals by segment / observable / test against the packing-noise band,
+//   which  - candidate effects (and pairs) refitted from the baseline optimum and ranked by
+//            AICc on an effective sample size, with held-out error,
+//   how far- gap before/after, fitted extra parameters with uncertainty.
+// diagnosis_report.hpp writes it out; diagnosis_selfcheck.hpp tests it on planted effects.
+#include <functional>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "analysis/diagnosis_model.hpp"
+#include "analysis/diagnosis_residuals.hpp"
+#include "fit/optimizer.hpp"
+
+namespace graincal::diagnosis {
+
+enum class HoldoutMode { automatic, by_test, by_branch };
+
+struct DiagnosisSettings {
+  SegmentSettings segments;
+  // Tight tolerances: the fit must reach the noise floor, or misfit left by the optimizer
+  // would read as an unexplained gap (the looser defaults of the DEM calibration stop early).
+  OptimizerSettings optimizer{.algorithm = "bobyqa", .max_evaluations = 1500, .relative_x_tolerance = 1e-7,
+                              .relative_f_tolerance = 1e-9};
+  bool refit_baseline = true;        // false: the start values already are the baseline optimum
+  bool prune_by_signature = true;
+  bool fit_candidates_without_gap = false;  // fit candidates even on a null verdict
+  double pair_threshold = 0.7;       // try pairs when no single closes this much of the excess gap
+  std::size_t pair_pool = 3;         // pairs among the best this many singles
+  // An effect is supported when it lowers AICc by more than this against the baseline
+  // (Burnham & Anderson 2002, Model Selection, sec. 2.6: Delta > 2 is substantial support)
+  // and does not raise the held-out error.
+  double min_aicc_improvement = 2.0;
+  // A supported candidate "explains" the gap when it also closes at least this fraction of
+  // the gap in excess of the packing noise; below it, it only helps.
+  double explain_threshold = 0.5;
+  HoldoutMode holdout = HoldoutMode::automatic;  // automatic: by test when >= 2 tests
+  double jacobian_step = 1e-4;       // finite-difference step on the unit box
+};
+
+struct FitResult {
+  std::vector<std::string> effects;
+  std::vector<ParamSpec> free_parameters;  // baseline then effect parameters
+  std::vector<double> unit_x;
+  ParamValues values;
+  double objective = 0;  // over the fitting residuals
+  int evaluations = 0;
+  std::vector<ResidualEntry> residuals;  // all residuals at the optimum (fitted and held out)
+};
+
+struct ParamEstimate {
+  std::string name;
+  std::string unit;
+  double value = 0;
+  double sigma = 0;  // one standard deviation, from the finite-difference Jacobian
+};
+
+struct Candidate {
+  std::string label;  // "contact_plasticity" or "a + b"
+  std::vector<std::string> effects;
+  bool fitted = false;
+  std::string skip_reason;  // why not fitted (pruned by signature, not implemented)
+  FitResult fit;
+  std::size_t k = 0;            // fitted parameters
+  double gap_after = 0;         // RMS of the weighted fitting residuals
+  double reduction = 0;         // 1 - gap_after / gap_before
+  double excess_reduction = 0;  // the same on the gap in excess of the noise band
+  double aicc = 0, bic = 0, delta_aicc = 0, delta_bic = 0;  // deltas against the baseline
+  double heldout_after = 0;     // RMS on held-out data
+  double heldout_reduction = 0;
+  bool supported = false;  // lowers AICc enough without raising the held-out error
+  bool explains = false;   // supported and closes explain_threshold of the excess gap
+  std::map<std::string, double> feature_z_rms;  // pooled rms(residual / band) per feature
+  std::vector<ParamEstimate> extra_parameters;  // the effects' parameters (best candidate)
+};
+
+struct DiagnosisResult {
+  std::string model_name;
+  SegmentSettings segments;
+  FitResult baseline;
+  WhereAnalysis before;
+  double gap_before = 0;
+  double heldout_before = 0;
+  double baseline_aicc = 0, baseline_bic = 0;
+  double n = 0, rho1 = 0, n_eff = 0;  // for the information criteria (shared by all models)
+  std::string holdout_description;
+  std::vector<Candidate> candidates;  // fitted ones ranked by AICc, then those skipped
+  std::optional<std::size_t> best;    // index of the best (lowest AICc) candidate that explains
+  WhereAnalysis after;                // residuals of the best candidate
+  std::string where_text;
+  std::string verdict;
+  bool null_verdict() const { return !before.structured_gap; }
+  const Candidate* best_candidate() const { return best ? &candidates[*best] : nullptr; }
+};
+
+// Fits the baseline parameters plus those of `effects` (starting from `start`, effect
+// parameters at their absent values unless given) on the residuals selected by `keep`.
+FitResult fit_model(const DiagnosisModel& model, const TestSet& measured, const std::vector<std::string>& effects,
+                    const ParamValues& start, const std::function<bool(const ResidualEntry&)>& keep,
+                    const DiagnosisSettings& settings);
+
+// Why an effect cannot explain the flagged features (empty: it can), from its signature.
+std::string signature_mismatch(const Effect& effect, const WhereAnalysis& where);
+
+// The whole diagnosis. `baseline_start` are physical baseline values (the calibration's
+// optimum, or a start point when settings.refit_baseline).
+DiagnosisResult diagnose(const DiagnosisModel& model, const TestSet& measured, const ParamValues& baseline_start,
+                         const DiagnosisSettings& settings = {});
+
+}  // namespace graincal::diagnosis

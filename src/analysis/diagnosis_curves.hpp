@@ -1,0 +1,71 @@
+#pragma once
+// TestCurves: one oedometer test as the diagnosis sees it, measured or predicted.
+// Each branch is displacement at force on a fixed force grid (the same grid for measurement
+// and prediction), re-zeroed at the preload force. Metres, newtons, pascals, joules.
+#include <map>
+#include <string>
+#include <vector>
+
+#include "core/curve.hpp"
+
+namespace graincal::diagnosis {
+
+// Observable names. The first four are derived from the curves (derive_curve_observables);
+// the others come from the lab or the model where known.
+namespace observable {
+inline constexpr const char* peak_strain = "peak_strain";              // d(F_max) / H0
+inline constexpr const char* unloading_modulus = "unloading_modulus";  // Pa, top unloading secant
+inline constexpr const char* residual_strain = "residual_strain";      // d(F_end) / H0
+inline constexpr const char* hysteresis_area = "hysteresis_area";      // J, int (d_unl - d_load) dF
+inline constexpr const char* lateral_stress_ratio = "lateral_stress_ratio_K";
+inline constexpr const char* base_piston_ratio = "base_piston_ratio";
+inline constexpr const char* bulk_density = "bulk_density";            // kg/m3, before loading
+}  // namespace observable
+
+// Which branch an observable belongs to, for the loading-to-unloading hold-out.
+bool observable_is_unloading(const std::string& name);
+
+struct BranchCurve {
+  std::vector<double> force_n;
+  std::vector<double> displacement_m;
+  // Seed-scatter standard deviation per point (packing noise band); empty or zeros: unknown.
+  std::vector<double> scatter_m;
+  std::size_t size() const { return force_n.size(); }
+};
+
+struct TestCurves {
+  std::string name;             // e.g. "d100_785N"
+  double bed_height_m = 0;      // H0, for strains
+  double piston_area_m2 = 0;    // for stresses and the unloading modulus
+  double zero_force_n = 0;      // the preload force at which displacement is zero
+  BranchCurve loading;          // force ascending
+  BranchCurve unloading;        // force descending from the peak
+  std::map<std::string, double> observables;
+  std::map<std::string, double> observable_scatter;  // same units as the observable
+};
+
+using TestSet = std::vector<TestCurves>;
+
+// Fraction of the unloading force drop that defines the near-linear first unloading
+// (used by the unloading modulus and by the segmentation).
+inline constexpr double kFirstUnloadingFraction = 0.3;
+
+// (Re)computes the curve-derived observables from the branches.
+void derive_curve_observables(TestCurves& test);
+
+// Linear interpolation of y(x) at x0 on a monotone (ascending or descending) x.
+double interpolate(const std::vector<double>& x, const std::vector<double>& y, double x0);
+
+// A measured or simulated curve resampled onto force grids: the displacement where the force
+// first reaches each loading grid force, and, after the peak, first falls to each unloading
+// grid force. Builds the TestCurves a real engine or an Instron export plugs in with.
+TestCurves resample_branches(const std::string& name, const Branches& branches,
+                             const std::vector<double>& loading_grid_n,
+                             const std::vector<double>& unloading_grid_n, double bed_height_m,
+                             double piston_area_m2, double preload_force_n);
+
+// Evenly spaced grid of `count` forces from just above `from_n` up to and including `to_n`
+// (the zero point itself carries no information: both curves are zero there).
+std::vector<double> force_grid(double from_n, double to_n, std::size_t count);
+
+}  // namespace graincal::diagnosis

@@ -1,0 +1,37 @@
+#pragma once
+// DiagnosisModel: what the diagnosis needs from a simulator. A LIGGGHTS-backed model and the
+// analytic fake (fake_oedometer.hpp) both implement it.
+#include <string>
+#include <vector>
+
+#include "analysis/diagnosis_curves.hpp"
+#include "analysis/diagnosis_parameters.hpp"
+#include "analysis/effects/effect.hpp"
+
+namespace graincal::diagnosis {
+
+class DiagnosisModel {
+ public:
+  virtual ~DiagnosisModel() = default;
+  virtual std::string name() const = 0;
+  // The baseline parameters (e.g. G, mu_s, c_r, mu_r), bounds and scales.
+  virtual std::vector<ParamSpec> baseline_parameters() const = 0;
+  // A starting point for the baseline fit (physical values of the baseline parameters).
+  virtual ParamValues nominal() const = 0;
+  // Whether predict() implements this (non-exact) effect.
+  virtual bool implements(const std::string& effect_name) const = 0;
+  // Predicted curves for every test, on the model's force grids, with the seed-scatter band.
+  // `values` holds the baseline parameters and the parameters of `active_effects` (only
+  // effects this model implements are passed).
+  virtual TestSet predict(const ParamValues& values, const std::vector<std::string>& active_effects) const = 0;
+};
+
+// Whether the diagnosis can try the effect with this model (exact, or implemented).
+bool supports(const DiagnosisModel& model, const Effect& effect);
+
+// Prediction with effects: model-implemented ones go to the model, exact ones
+// (Effect::exact_transform) are applied to its output.
+TestSet predict_with_effects(const DiagnosisModel& model, const ParamValues& values,
+                             const std::vector<std::string>& effect_names);
+
+}  // namespace graincal::diagnosis

@@ -1,0 +1,122 @@
+#include "analysis/diagnosis_selfcheck.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <random>
+
+#include <fmt/format.h>
+
+#include "analysis/effects/registry.hpp"
+
+namespace graincal::diagnosis {
+
+TestSet synthetic_measurement(const DiagnosisModel& model, const ParamValues& values,
+                              const std::vector<std::string>& effects, unsigned seed) {
+  TestSet tests = predict_with_effects(model, values, effects);
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> unit_normal(0.0, 1.0);
+  for (auto& t : tests) {
+    for (auto* branch : {&t.loading, &t.unloading}) {
+      for (std::size_t i = 0; i < branch->size(); ++i)
+        branch->displacement_m[i] += (i < branch->scatter_m.size() ? branch->scatter_m[i] : 0.0) * unit_normal(rng);
+      branch->scatter_m.clear();
+    }
+    for (auto& [name, value] : t.observables) {
+      const auto s = t.observable_scatter.find(name);
+      if (s != t.observable_scatter.end()) value += s->second * unit_normal(rng);
+    }
+    t.observable_scatter.clear();
+  }
+  return tests;
+}
+
+SelfCheckResult run_self_check(const DiagnosisModel& model, const SelfCheckSettings& settings) {
+  std::vector<std::string> planted;
+  if (settings.include_null) planted.push_back("none");
+  if (settings.effects.empty()) {
+    for (const auto& e : effect_registry())
+      if (supports(model, e)) planted.push_back(e.name);
+  } else {
+    planted.insert(planted.end(), settings.effects.begin(), settings.effects.end());
+  }
+
+  SelfCheckResult result;
+  for (std::size_t i = 0; i < planted.size(); ++i) {
+    SelfCheckCase c;
+    c.planted = planted[i];
+    ParamValues truth = settings.truth;
+    std::vector<std::string> effects;
+    const ParamSpec* spec = nullptr;
+    if (c.planted != "none") {
+      const Effect& effect = find_effect(c.planted);
+      spec = &effect.parameters.front();
+      for (const auto& p : effect.parameters) truth[p.name] = p.example;
+      effects = {c.planted};
+      c.parameter = spec->name;
+      c.true_value = spec->example;
+    }
+    const TestSet measured = synthetic_measurement(model, truth, effects, settings.noise_seed + static_cast<unsigned>(i));
+    const DiagnosisResult d = diagnose(model, measured, model.nominal(), settings.diagnosis);
+    const Candidate* best = d.best_candidate();
+    c.diagnosed = best ? best->label : "none";
+    c.correct = c.diagnosed == c.planted;
+    c.verdict = d.verdict;
+    if (best) {
+      c.gap_reduction = best->reduction;
+      c.heldout_reduction = best->heldout_reduction;
+      for (const auto& p : best->extra_parameters)
+        if (spec && p.name == spec->name) {
+          c.fitted_value = p.value;
+          c.sigma = p.sigma;
+          c.recovered = std::abs(p.value - c.true_value) <= std::max(2 * p.sigma, 0.05 * (spec->upper - spec->lower));
+        }
+    }
+    result.cases.push_back(std::move(c));
+  }
+  return result;
+}
+
+std::size_t SelfCheckResult::correct() const {
+  return static_cast<std::size_t>(std::count_if(cases.begin(), cases.end(), [](const auto& c) { return c.correct; }));
+}
+
+std::string SelfCheckResult::confusion_table() const {
+  std::vector<std::string> rows, columns;
+  std::map<std::pair<std::string, std::string>, int> counts;
+  for (const auto& c : cases) {
+    if (std::find(rows.begin(), rows.end(), c.planted) == rows.end()) rows.push_back(c.planted);
+    counts[{c.planted, c.diagnosed}]++;
+  }
+  columns = rows;
+  for (const auto& c : cases)
+    if (std::find(columns.begin(), columns.end(), c.diagnosed) == columns.end()) columns.push_back(c.diagnosed);
+  std::string out = "| planted \\ diagnosed |";
+  for (const auto& col : columns) out += fmt::format(" {} |", col);
+  out += "\n|---|";
+  for (std::size_t i = 0; i < columns.size(); ++i) out += "---|";
+  out += "\n";
+  for (const auto& row : rows) {
+    out += fmt::format("| {} |", row);
+    for (const auto& col : columns) {
+      const auto it = counts.find({row, col});
+      out += fmt::format(" {} |", it == counts.end() ? 0 : it->second);
+    }
+    out += "\n";
+  }
+  return out;
+}
+
+std::string SelfCheckResult::summary_table() const {
+  std::string out =
+      "| planted | diagnosed | correct | gap reduction | held-out reduction | parameter | true | fitted | sigma | recovered |\n"
+      "|---|---|---|---|---|---|---|---|---|---|\n";
+  for (const auto& c : cases)
+    out += fmt::format("| {} | {} | {} | {:.0f} % | {:.0f} % | {} | {:.4g} | {:.4g} | {:.2g} | {} |\n", c.planted,
+                       c.diagnosed, c.correct ? "yes" : "NO", 100 * c.gap_reduction, 100 * c.heldout_reduction,
+                       c.parameter.empty() ? "-" : c.parameter, c.true_value, c.fitted_value, c.sigma,
+                       c.parameter.empty() ? "-" : (c.recovered ? "yes" : "no"));
+  return out;
+}
+
+}  // namespace graincal::diagnosis

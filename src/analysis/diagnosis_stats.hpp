@@ -1,0 +1,54 @@
+#pragma once
+// Residual statistics for telling structured misfit from noise, and information criteria.
+#include <cstddef>
+#include <vector>
+
+namespace graincal::diagnosis {
+
+// Durbin-Watson statistic d = sum_{t>=2} (e_t - e_{t-1})^2 / sum_t e_t^2
+// (Durbin & Watson 1950, Biometrika 37:409). d ~ 2 for uncorrelated residuals, -> 0 for
+// positive lag-1 autocorrelation (d ~ 2 (1 - rho1)), -> 4 for negative. NaN if all zero.
+double durbin_watson(const std::vector<double>& residuals);
+
+struct RunsTest {
+  std::size_t runs = 0;
+  std::size_t positives = 0;
+  std::size_t negatives = 0;
+  // One-sided p = P(R <= runs) under random order of the given signs: few runs mean
+  // structure. Exact distribution (Wald & Wolfowitz 1940, Ann. Math. Stat. 11:147;
+  // the run-count formula of Swed & Eisenhart 1943). 1 when only one sign is present
+  // (the test conditions on the sign counts and then cannot see anything).
+  double p_value = 1;
+};
+
+// Runs of equal sign in the residual sequence; exact zeros are dropped.
+RunsTest runs_test(const std::vector<double>& residuals);
+
+// Lag-1 autocorrelation rho1 = sum e_t e_{t-1} / sum e_t^2, summed within blocks only
+// (block_starts: indices where a new independent sequence begins; 0 is implied).
+double lag1_autocorrelation(const std::vector<double>& residuals,
+                            const std::vector<std::size_t>& block_starts = {});
+
+// Effective sample size of an AR(1)-correlated sequence: n_eff = n (1 - rho1) / (1 + rho1)
+// (the variance-inflation factor of the mean of an AR(1) series; e.g. Bayley & Hammersley
+// 1946, J. R. Stat. Soc. Suppl. 8:184). rho1 is used as given.
+double effective_sample_size(double n, double rho1);
+
+// Gaussian-likelihood criteria on residual sum of squares `rss` over n points with k
+// fitted parameters, the error variance profiled out (rss / n):
+// AIC = n ln(rss/n) + 2k; AICc = AIC + 2k(k+1)/(n-k-1) (Hurvich & Tsai 1989, Biometrika
+// 76:297; +infinity when n <= k+1); BIC = n ln(rss/n) + k ln n (Schwarz 1978, Ann. Stat. 6:461).
+// n may be fractional (an effective sample size).
+double aicc(double rss, double n, std::size_t k);
+double bic(double rss, double n, std::size_t k);
+
+}  // namespace graincal::diagnosis
+
+namespace graincal::diagnosis {
+
+// Upper tail of the chi-square distribution with `dof` degrees of freedom at x:
+// Q(dof/2, x/2), the regularized upper incomplete gamma function (series and continued
+// fraction as in Press et al., Numerical Recipes, 3rd ed., 2007, section 6.2).
+double chi_square_upper_tail(double x, double dof);
+
+}  // namespace graincal::diagnosis

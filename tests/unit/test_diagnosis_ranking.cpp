@@ -1,0 +1,120 @@
+// The "which" step on the analytic fake: pairs, the branch hold-out, signature pruning.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <iostream>
+
+#include "analysis/diagnosis_selfcheck.hpp"
+#include "analysis/effects/registry.hpp"
+#include "analysis/fake_oedometer.hpp"
+
+using namespace graincal::diagnosis;
+
+namespace {
+ParamValues with_examples(ParamValues v, const std::vector<std::string>& effects) {
+  for (const auto& name : effects)
+    for (const auto& p : find_effect(name).parameters) v[p.name] = p.example;
+  return v;
+}
+}  // namespace
+
+TEST(DiagnosisRanking, TwoPlantedEffectsAreFoundAsAPairWhenNoSingleClosesTheGap) {
+  const FakeOedometer model(FakeOedometer::default_tests());
+  const std::vector<std::string> planted{"contact_plasticity", "wall_friction"};
+  const TestSet measured =
+      synthetic_measurement(model, with_examples(FakeOedometer::reference_truth(), planted), planted, 11);
+  const DiagnosisResult d = diagnose(model, measured, model.nominal());
+  ASSERT_FALSE(d.null_verdict());
+  const Candidate* best = d.best_candidate();
+  ASSERT_NE(best, nullptr) << d.verdict;
+  std::vector<std::string> found = best->effects;
+  std::sort(found.begin(), found.end());
+  EXPECT_EQ(found, (std::vector<std::string>{"contact_plasticity", "wall_friction"})) << d.verdict;
+  // Pairs were tried because the best single left more than 30 % of the excess gap.
+  double best_single = 0;
+  for (const auto& c : d.candidates)
+    if (c.fitted && c.effects.size() == 1) best_single = std::max(best_single, c.excess_reduction);
+  EXPECT_LT(best_single, DiagnosisSettings{}.pair_threshold);
+  EXPECT_NE(d.verdict.find("together with"), std::string::npos) << d.verdict;
+}
+
+TEST(DiagnosisRanking, SingleTestUsesTheLoadingToUnloadingHoldout) {
+  const FakeOedometer model({FakeOedometer::default_tests().front()});
+  const TestSet measured = synthetic_measurement(
+      model, with_examples(FakeOedometer::reference_truth(), {"machine_compliance"}), {"machine_compliance"}, 3);
+  const DiagnosisResult d = diagnose(model, measured, model.nominal());
+  ASSERT_NE(d.best_candidate(), nullptr) << d.verdict;
+  EXPECT_EQ(d.best_candidate()->label, "machine_compliance");
+  EXPECT_NE(d.holdout_description.find("fit the loading branch"), std::string::npos);
+  // Fitted on loading alone, compliance trades off against G (both soften the loading
+  // branch), so only part of the unloading gap is predicted (23 % on this seed). Asked:
+  // a clear improvement on the branch the fit never saw, not a particular size.
+  EXPECT_GT(d.best_candidate()->heldout_reduction, 0.1);
+}
+
+TEST(DiagnosisRanking, SignatureRulesOutEffectsThatCannotMoveTheFlaggedFeatures) {
+  WhereAnalysis w;
+  FeatureStats ratio;
+  ratio.feature = observable::base_piston_ratio;
+  ratio.is_curve = false;
+  ratio.mean = -0.05;  // the model carries too little load to the base
+  ratio.beyond_band = true;
+  w.pooled.push_back(ratio);
+  EXPECT_EQ(signature_mismatch(find_effect("wall_friction"), w), "");
+  const std::string reason = signature_mismatch(find_effect("contact_plasticity"), w);
+  EXPECT_NE(reason.find("touches none of the flagged features (base_piston_ratio)"), std::string::npos) << reason;
+
+  // Model residual strain too high: plasticity only raises it (one-sided: lambda_p >= 0), so
+  // it is ruled out; packing density is two-sided (a shift either way) and stays.
+  FeatureStats residual;
+  residual.feature = observable::residual_strain;
+  residual.is_curve = false;
+  residual.mean = +0.05;
+  residual.beyond_band = true;
+  WhereAnalysis w2;
+  w2.pooled.push_back(residual);
+  EXPECT_NE(signature_mismatch(find_effect("contact_plasticity"), w2).find("opposite"), std::string::npos);
+  EXPECT_EQ(signature_mismatch(find_effect("packing_density"), w2), "");
+}
+
+TEST(DiagnosisRanking, RankingHoldsOverSeveralNoiseSeeds) {
+  // Robustness beyond the one seed of the self-check: several noise realisations.
+  const FakeOedometer model(FakeOedometer::default_tests());
+  SelfCheckSettings settings;
+  settings.truth = FakeOedometer::reference_truth();
+  const int seeds = std::getenv("GRAINCAL_SELFCHECK_SEEDS") ? std::atoi(std::getenv("GRAINCAL_SELFCHECK_SEEDS")) : 2;
+  std::size_t correct = 0, total = 0;
+  for (int s = 0; s < seeds; ++s) {
+    settings.noise_seed = 100 + 17 * static_cast<unsigned>(s);
+    const SelfCheckResult r = run_self_check(model, settings);
+    if (s == 0) std::cout << r.confusion_table();
+    correct += r.correct();
+    total += r.cases.size();
+    for (const auto& c : r.cases) EXPECT_TRUE(c.correct) << "seed " << settings.noise_seed << ": " << c.planted << " -> " << c.diagnosed;
+  }
+  std::cout << correct << " / " << total << " correct\n";
+}
+
+TEST(DiagnosisRanking, AGapNoRegisteredEffectCanMakeIsFlaggedButNotExplained) {
+  // A bump in mid loading (+6 bands at 50 % of the force range, Gaussian over 15 %) and a
+  // base/piston offset: no registered effect makes this shape.
+  const FakeOedometer model(FakeOedometer::default_tests());
+  TestSet measured = synthetic_measurement(model, FakeOedometer::reference_truth(), {}, 5);
+  const TestSet clean = model.predict(FakeOedometer::reference_truth(), {});
+  for (std::size_t t = 0; t < measured.size(); ++t) {
+    auto& load = measured[t].loading;
+    const double f0 = measured[t].zero_force_n, fmax = load.force_n.back();
+    const double band = clean[t].loading.scatter_m.front();
+    for (std::size_t i = 0; i < load.size(); ++i) {
+      const double u = (load.force_n[i] - f0) / (fmax - f0);
+      load.displacement_m[i] += 6 * band * std::exp(-0.5 * std::pow((u - 0.5) / 0.15, 2));
+    }
+  }
+  const DiagnosisResult d = diagnose(model, measured, model.nominal());
+  EXPECT_FALSE(d.null_verdict());
+  EXPECT_EQ(d.best_candidate(), nullptr) << d.verdict;
+  EXPECT_NE(d.verdict.find("no candidate effect explains it"), std::string::npos) << d.verdict;
+  std::cout << d.verdict << "\n";
+}

@@ -1,0 +1,41 @@
+// The self-check on the analytic fake: each registered effect planted in turn, plus a null
+// case. This is the end-to-end test of where / which / how far.
+#include <gtest/gtest.h>
+
+#include <iostream>
+
+#include <fmt/format.h>
+
+#include "analysis/diagnosis_selfcheck.hpp"
+#include "analysis/fake_oedometer.hpp"
+
+using namespace graincal::diagnosis;
+
+TEST(DiagnosisSelfCheck, FakeRanksEveryPlantedEffectFirstAndFlagsNothingInTheNullCase) {
+  const FakeOedometer model(FakeOedometer::default_tests());
+  SelfCheckSettings settings;
+  settings.truth = FakeOedometer::reference_truth();
+  const SelfCheckResult r = run_self_check(model, settings);
+  std::cout << r.confusion_table() << "\n" << r.summary_table();
+  ASSERT_EQ(r.cases.size(), 7u);  // null + six registered effects, all supported by the fake
+  EXPECT_EQ(r.cases.front().planted, "none");
+  for (const auto& c : r.cases) {
+    EXPECT_TRUE(c.correct) << c.planted << " diagnosed as " << c.diagnosed << ": " << c.verdict;
+    if (c.planted == "none") {
+      EXPECT_NE(c.verdict.find("no structured gap beyond packing noise"), std::string::npos);
+      continue;
+    }
+    EXPECT_TRUE(c.recovered) << c.planted << ": " << c.fitted_value << " +/- " << c.sigma << " vs " << c.true_value;
+    // Planted gaps are 4 to 70 noise bands; once explained, what is left is the band itself,
+    // so at least 70 % of the RMS gap must go (the pair threshold of the diagnosis).
+    EXPECT_GE(c.gap_reduction, 0.7) << c.planted;
+    EXPECT_GT(c.heldout_reduction, 0.5) << c.planted;
+  }
+  // The confusion table is the identity: one planted case per row, on the diagonal.
+  const std::string table = r.confusion_table();
+  for (std::size_t i = 0; i < r.cases.size(); ++i) {
+    std::string row = fmt::format("| {} |", r.cases[i].planted);
+    for (std::size_t j = 0; j < r.cases.size(); ++j) row += i == j ? " 1 |" : " 0 |";
+    EXPECT_NE(table.find(row), std::string::npos) << row << "\n" << table;
+  }
+}

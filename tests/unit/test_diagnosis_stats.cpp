@@ -1,0 +1,70 @@
+// Statistics of the diagnosis on sequences whose answers are known by hand.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "analysis/diagnosis_stats.hpp"
+
+using namespace graincal::diagnosis;
+
+TEST(DiagnosisStats, DurbinWatsonOnKnownSequences) {
+  // Constant: no differences, d = 0 (perfect positive correlation).
+  EXPECT_DOUBLE_EQ(durbin_watson({1, 1, 1, 1}), 0.0);
+  // Alternating +-1: each difference is 2, d = 3 * 4 / 4 = 3.
+  EXPECT_DOUBLE_EQ(durbin_watson({1, -1, 1, -1}), 3.0);
+  // {1, 2, 3}: differences 1, 1 -> 2; sum of squares 14; d = 2/14.
+  EXPECT_DOUBLE_EQ(durbin_watson({1, 2, 3}), 2.0 / 14.0);
+  EXPECT_TRUE(std::isnan(durbin_watson({0, 0, 0})));
+}
+
+TEST(DiagnosisStats, RunsTestExactProbabilitiesByHand) {
+  // +++++----- : 2 runs, n1 = n2 = 5. P(R = 2) = 2 C(4,0) C(4,0) / C(10,5) = 2 / 252.
+  const RunsTest two = runs_test({1, 2, 3, 4, 5, -1, -2, -3, -4, -5});
+  EXPECT_EQ(two.runs, 2u);
+  EXPECT_EQ(two.positives, 5u);
+  EXPECT_EQ(two.negatives, 5u);
+  EXPECT_NEAR(two.p_value, 2.0 / 252.0, 1e-12);
+  // ++++---- -+ ... with 3 runs: P(R <= 3) = (2 + C(4,0)C(4,1) + C(4,1)C(4,0)) / 252 = 10 / 252.
+  const RunsTest three = runs_test({1, 1, 1, 1, -1, -1, -1, -1, -1, 1});
+  EXPECT_EQ(three.runs, 3u);
+  EXPECT_NEAR(three.p_value, 10.0 / 252.0, 1e-12);
+  // Alternating: the maximum number of runs, P(R <= 10) = 1.
+  const RunsTest alternating = runs_test({1, -1, 1, -1, 1, -1, 1, -1, 1, -1});
+  EXPECT_EQ(alternating.runs, 10u);
+  EXPECT_NEAR(alternating.p_value, 1.0, 1e-12);
+  // One sign only: the test conditions on the counts and cannot see anything.
+  EXPECT_DOUBLE_EQ(runs_test({1, 2, 3}).p_value, 1.0);
+  // Zeros are dropped: {+, 0, -} is 2 runs of one each, P(R <= 2) = 1 for n1 = n2 = 1.
+  EXPECT_EQ(runs_test({1, 0, -1}).runs, 2u);
+}
+
+TEST(DiagnosisStats, Lag1AutocorrelationRespectsBlocks) {
+  // {1, 1, -1, -1}: sum e_t e_{t-1} = 1 - 1 + 1 = 1, sum e^2 = 4 -> 0.25.
+  EXPECT_DOUBLE_EQ(lag1_autocorrelation({1, 1, -1, -1}), 0.25);
+  // A block boundary at 2 drops the pair (1, -1): (1 + 1) / 4 = 0.5.
+  EXPECT_DOUBLE_EQ(lag1_autocorrelation({1, 1, -1, -1}, {2}), 0.5);
+}
+
+TEST(DiagnosisStats, EffectiveSampleSizeAndInformationCriteriaByHand) {
+  // n_eff = 100 (1 - 0.5) / (1 + 0.5) = 33.33...
+  EXPECT_NEAR(effective_sample_size(100, 0.5), 100.0 / 3.0, 1e-12);
+  EXPECT_DOUBLE_EQ(effective_sample_size(50, 0.0), 50.0);
+  // rss = 2, n = 10, k = 2: AICc = 10 ln(0.2) + 4 + 2*2*3/7 = -16.0944 + 4 + 1.7143 = -10.3801.
+  EXPECT_NEAR(aicc(2, 10, 2), 10 * std::log(0.2) + 4 + 12.0 / 7.0, 1e-12);
+  EXPECT_NEAR(aicc(2, 10, 2), -10.3801, 1e-4);
+  // BIC = 10 ln(0.2) + 2 ln 10 = -16.0944 + 4.6052 = -11.4892.
+  EXPECT_NEAR(bic(2, 10, 2), -11.4892, 1e-4);
+  // Fractional n (an effective sample size) is allowed; n <= k + 1 has no AICc.
+  EXPECT_NEAR(aicc(1, 7.5, 1), 7.5 * std::log(1 / 7.5) + 2 + 4 / 5.5, 1e-12);
+  EXPECT_TRUE(std::isinf(aicc(1, 3, 2)));
+}
+
+TEST(DiagnosisStats, ChiSquareUpperTailMatchesClosedForms) {
+  // dof 2: Q = exp(-x/2). dof 1: Q = erfc(sqrt(x/2)). Both branches (series, fraction).
+  for (double x : {0.5, 2.0, 7.0, 30.0}) {
+    EXPECT_NEAR(chi_square_upper_tail(x, 2), std::exp(-x / 2), 1e-12) << x;
+    EXPECT_NEAR(chi_square_upper_tail(x, 1), std::erfc(std::sqrt(x / 2)), 1e-12) << x;
+  }
+  // Tabulated 5 % point of chi-square with 10 dof: 18.307.
+  EXPECT_NEAR(chi_square_upper_tail(18.307, 10), 0.05, 1e-4);
+}

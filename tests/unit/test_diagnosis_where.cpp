@@ -1,0 +1,119 @@
+// The "where" step and the exact machine-compliance transform, on hand-built curves.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "analysis/diagnosis.hpp"
+#include "analysis/effects/registry.hpp"
+#include "core/error.hpp"
+
+using namespace graincal::diagnosis;
+
+namespace {
+// A test with a linear loading branch d = 1e-5 m/N (F - 100) up to 1100 N (peak 10 mm)
+// and a linear unloading to 5 mm at 100 N; 50 and 40 points, band 0.05 mm.
+TestCurves linear_test() {
+  TestCurves t;
+  t.name = "linear";
+  t.bed_height_m = 0.06;
+  t.piston_area_m2 = 7.854e-3;
+  t.zero_force_n = 100;
+  for (double f : force_grid(100, 1100, 50)) {
+    t.loading.force_n.push_back(f);
+    t.loading.displacement_m.push_back(1e-5 * (f - 100));
+  }
+  for (double f : force_grid(1100, 100, 40)) {
+    t.unloading.force_n.push_back(f);
+    t.unloading.displacement_m.push_back(5e-3 + 5e-6 * (f - 100));
+  }
+  t.loading.scatter_m.assign(50, 5e-5);
+  t.unloading.scatter_m.assign(40, 5e-5);
+  derive_curve_observables(t);
+  return t;
+}
+}  // namespace
+
+TEST(DiagnosisWhere, SegmentsFollowTheForceFractions) {
+  const TestCurves t = linear_test();
+  const auto r = compute_residuals({t}, {t}, SegmentSettings{});
+  std::map<std::string, int> n;
+  for (const auto& e : r)
+    if (e.is_curve) n[e.feature]++;
+  // Loading grid 120, 140, ..., 1100 N: seating up to 200 N (10 % of 1000 N): 5 points;
+  // early up to 650 N: 22 more; late: 23. Unloading grid 1075 ... 100 N in 25 N steps: the
+  // top 30 % of the 1000 N drop (>= 800 N): 12 points; tail 28.
+  EXPECT_EQ(n[segment::seating], 5);
+  EXPECT_EQ(n[segment::early_loading], 22);
+  EXPECT_EQ(n[segment::late_loading], 23);
+  EXPECT_EQ(n[segment::first_unloading], 12);
+  EXPECT_EQ(n[segment::unloading_tail], 28);
+}
+
+TEST(DiagnosisWhere, CurveObservablesByHand) {
+  const TestCurves t = linear_test();
+  EXPECT_NEAR(t.observables.at(observable::peak_strain), 0.01 / 0.06, 1e-12);
+  EXPECT_NEAR(t.observables.at(observable::residual_strain), 5e-3 / 0.06, 1e-12);
+  // Unloading slope 5e-6 m/N: modulus = (1 / A) / (5e-6 / H0).
+  EXPECT_NEAR(t.observables.at(observable::unloading_modulus), 0.06 / (7.854e-3 * 5e-6), 1e-3);
+  // Between d_unl = 5e-3 + 5e-6 (F-100) and d_load = 1e-5 (F-100) from 1100 to 120 N
+  // (the loading grid starts at 120 N): int (5e-3 - 5e-6 (F - 100)) dF = 5e-3*980 - 2.5e-6*(1000^2 - 20^2).
+  EXPECT_NEAR(t.observables.at(observable::hysteresis_area), 5e-3 * 980 - 2.5e-6 * (1e6 - 400), 1e-9);
+}
+
+TEST(DiagnosisWhere, NoiseOnlyIsNotFlaggedAndAStepInTheUnloadingTailIs) {
+  const TestCurves meas = linear_test();
+  TestCurves pred = meas;
+  std::mt19937 rng(5);
+  std::normal_distribution<double> noise(0, 5e-5);
+  for (auto* b : {&pred.loading, &pred.unloading})
+    for (auto& d : b->displacement_m) d += noise(rng);
+  const WhereAnalysis quiet = locate_gap(compute_residuals({pred}, {meas}, SegmentSettings{}), SegmentSettings{});
+  EXPECT_FALSE(quiet.structured_gap);
+  for (const auto& f : quiet.per_test) EXPECT_FALSE(f.flagged()) << f.feature;
+
+  // Tail 0.2 mm too high in the model (4 bands): flagged there, by band and by runs.
+  for (std::size_t i = 0; i < pred.unloading.size(); ++i)
+    if (pred.unloading.force_n[i] < 800) pred.unloading.displacement_m[i] += 2e-4;
+  const WhereAnalysis loud = locate_gap(compute_residuals({pred}, {meas}, SegmentSettings{}), SegmentSettings{});
+  EXPECT_TRUE(loud.structured_gap);
+  const FeatureStats* tail = loud.pooled_feature(segment::unloading_tail);
+  ASSERT_NE(tail, nullptr);
+  EXPECT_TRUE(tail->beyond_band);
+  EXPECT_NEAR(tail->mean, 2e-4 / 0.01, 0.005);  // +2 % of the peak, within noise / sqrt(n)
+  EXPECT_FALSE(loud.pooled_feature(segment::late_loading)->beyond_band);
+}
+
+TEST(DiagnosisWhere, MachineComplianceIsTheExactSeriesSpring) {
+  TestCurves t = linear_test();
+  const double c = 4e-7;
+  const Effect& compliance = find_effect("machine_compliance");
+  ASSERT_TRUE(compliance.exact_transform);
+  const TestCurves before = t;
+  compliance.exact_transform(t, {{"compliance", c}});
+  for (std::size_t i = 0; i < t.loading.size(); ++i)
+    EXPECT_DOUBLE_EQ(t.loading.displacement_m[i], before.loading.displacement_m[i] + c * (t.loading.force_n[i] - 100));
+  // In series: 1/k' = 1/k + C for the unloading stiffness k = 1 / 5e-6 N/m.
+  const double k = 1 / 5e-6, k_series = 1 / (1 / k + c);
+  EXPECT_NEAR(t.observables.at(observable::unloading_modulus), k_series * 0.06 / 7.854e-3, 1e-3);
+  // Hysteresis is unchanged: both branches shift by the same C (F - F0).
+  EXPECT_NEAR(t.observables.at(observable::hysteresis_area), before.observables.at(observable::hysteresis_area), 1e-12);
+}
+
+TEST(DiagnosisWhere, ResidualsRefuseMismatchedGrids) {
+  TestCurves a = linear_test(), b = linear_test();
+  b.loading.force_n[3] += 1;
+  EXPECT_THROW(compute_residuals({a}, {b}, SegmentSettings{}), graincal::ConfigError);
+}
+
+TEST(DiagnosisParameters, UnitBoxRoundTripsOnBothScales) {
+  const ParamSpec log_spec{.name = "G", .unit = "Pa", .lower = 1e6, .upper = 1e8, .log_scale = true, .description = "modulus"};
+  EXPECT_NEAR(to_unit(log_spec, 1e7), 0.5, 1e-12);
+  EXPECT_NEAR(from_unit(log_spec, 0.5), 1e7, 1e-3);
+  const ParamSpec lin{.name = "mu", .unit = "1", .lower = 0.1, .upper = 0.9, .description = "friction"};
+  EXPECT_NEAR(from_unit(lin, to_unit(lin, 0.34)), 0.34, 1e-12);
+  EXPECT_DOUBLE_EQ(to_unit(lin, 2.0), 1.0);  // clamped
+  // sigma on the unit box 0.01 -> 0.008 linear; log: value ln(100) 0.01.
+  EXPECT_NEAR(unit_sigma_to_physical(lin, 0.5, 0.01), 0.008, 1e-12);
+  EXPECT_NEAR(unit_sigma_to_physical(log_spec, 1e7, 0.01), 1e7 * std::log(100.0) * 0.01, 1e-6);
+}
