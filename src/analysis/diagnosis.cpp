@@ -53,7 +53,11 @@ double excess_gap(const std::vector<ResidualEntry>& r) {
   return std::sqrt(std::max(0.0, weighted_sum_of_squares(r, kAll) - floor));
 }
 
-double reduction(double before, double after) { return before > 0 ? 1 - after / before : 0; }
+// 1 - after / before; NaN when either is unknown (no hold-out).
+double reduction(double before, double after) {
+  if (!std::isfinite(before) || !std::isfinite(after)) return std::numeric_limits<double>::quiet_NaN();
+  return before > 0 ? 1 - after / before : 0;
+}
 
 // Held-out folds: by test (fit all others, predict one) or by branch (fit loading, predict
 // unloading). Each fold: which residuals are fitted, which are predicted.
@@ -64,6 +68,10 @@ struct Fold {
 
 std::vector<Fold> holdout_folds(const TestSet& measured, HoldoutMode mode, std::string& description) {
   std::vector<Fold> folds;
+  if (mode == HoldoutMode::none) {
+    description = "none (held-out fits switched off)";
+    return folds;
+  }
   const bool by_test = mode == HoldoutMode::by_test || (mode == HoldoutMode::automatic && measured.size() >= 2);
   if (by_test) {
     description = fmt::format("leave one test out ({} folds): fit the other tests, predict the one held out",
@@ -93,7 +101,7 @@ double heldout_gap(const DiagnosisModel& model, const TestSet& measured, const s
     ss += weighted_sum_of_squares(fit.residuals, folds[i].predict);
     n += count(fit.residuals, folds[i].predict);
   }
-  return n ? std::sqrt(ss / static_cast<double>(n)) : 0;
+  return n ? std::sqrt(ss / static_cast<double>(n)) : std::numeric_limits<double>::quiet_NaN();
 }
 
 // Finite-difference Jacobian of the weighted fitting residuals in unit coordinates, and the
@@ -316,7 +324,7 @@ DiagnosisResult diagnose(const DiagnosisModel& model, const TestSet& measured, c
     c.delta_bic = c.bic - d.baseline_bic;
     c.heldout_after = heldout_gap(model, measured, c.effects, folds, fold_baselines, settings);
     c.heldout_reduction = reduction(d.heldout_before, c.heldout_after);
-    c.supported = c.delta_aicc < -settings.min_aicc_improvement && c.heldout_after <= d.heldout_before;
+    c.supported = c.delta_aicc < -settings.min_aicc_improvement && !(c.heldout_after > d.heldout_before);  // NaN: no hold-out
     c.explains = c.supported && c.excess_reduction >= settings.explain_threshold;
   }
   std::stable_sort(fitted.begin(), fitted.end(), [](const Candidate& a, const Candidate& b) { return a.aicc < b.aicc; });
@@ -342,9 +350,11 @@ DiagnosisResult diagnose(const DiagnosisModel& model, const TestSet& measured, c
   const bool single = best.effects.size() == 1;
   const std::string which = single ? best.label + " explains it"
                                                      : best.effects[0] + " together with " + best.effects[1] + " explain it";
-  d.verdict = fmt::format("{}; {}; adding {} shrinks the total gap by {:.0f} % and the held-out gap by {:.0f} %",
+  d.verdict = fmt::format("{}; {}; adding {} shrinks the total gap by {:.0f} %",
                           d.where_text.empty() ? "there is a structured gap" : d.where_text, which, single ? "it" : "them",
-                          100 * best.reduction, 100 * best.heldout_reduction);
+                          100 * best.reduction);
+  if (std::isfinite(best.heldout_reduction))
+    d.verdict += fmt::format(" and the held-out gap by {:.0f} %", 100 * best.heldout_reduction);
   return d;
 }
 

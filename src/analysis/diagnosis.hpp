@@ -17,7 +17,9 @@
 
 namespace graincal::diagnosis {
 
-enum class HoldoutMode { automatic, by_test, by_branch };
+// none: no held-out fits (for engines too slow for them); candidates are then judged by
+// AICc alone and the held-out figures are NaN.
+enum class HoldoutMode { automatic, by_test, by_branch, none };
 
 struct DiagnosisSettings {
   SegmentSettings segments;

@@ -1,6 +1,11 @@
 #pragma once
 // "Where": residuals (simulation - measurement) split by test, curve segment and observable,
 // each compared with the seed-scatter band, with Durbin-Watson and runs tests per segment.
+// Assumption: under "packing noise only" the residuals are independent from point to point
+// with the band as standard deviation (true of the fake's synthetic data). A real DEM band
+// from a few seeds is correlated along the curve (one packing shifts the whole branch); with
+// single-seed predictions the runs test would then flag that correlation as structure, so a
+// real model should compare the seed-mean prediction and pass the seed standard deviation.
 #include <string>
 #include <vector>
 

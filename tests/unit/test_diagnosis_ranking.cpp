@@ -118,3 +118,16 @@ TEST(DiagnosisRanking, AGapNoRegisteredEffectCanMakeIsFlaggedButNotExplained) {
   EXPECT_NE(d.verdict.find("no candidate effect explains it"), std::string::npos) << d.verdict;
   std::cout << d.verdict << "\n";
 }
+
+TEST(DiagnosisRanking, HoldoutCanBeSwitchedOffForSlowEngines) {
+  const FakeOedometer model(FakeOedometer::default_tests());
+  const TestSet measured = synthetic_measurement(
+      model, with_examples(FakeOedometer::reference_truth(), {"contact_plasticity"}), {"contact_plasticity"}, 9);
+  DiagnosisSettings settings;
+  settings.holdout = HoldoutMode::none;
+  const DiagnosisResult d = diagnose(model, measured, model.nominal(), settings);
+  ASSERT_NE(d.best_candidate(), nullptr) << d.verdict;
+  EXPECT_EQ(d.best_candidate()->label, "contact_plasticity");
+  EXPECT_TRUE(std::isnan(d.best_candidate()->heldout_reduction));
+  EXPECT_EQ(d.verdict.find("held-out"), std::string::npos) << d.verdict;
+}
