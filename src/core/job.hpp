@@ -37,11 +37,13 @@ struct ObjectiveSettings {
   double loading_weight = 1.0;
   double unloading_weight = 1.0;
   // The grid starts this far above the preload force so that seating noise stays out.
-  double loading_start_fraction = 0.05;  // of (target - preload)
+  double loading_start_fraction = 0.1;  // of (target - preload); curves are aligned there
 };
 
 struct OptimizerSettings {
-  std::string algorithm = "bobyqa";  // bobyqa | neldermead | sbplx | cobyla (local); crs2 | isres | direct (global)
+  // lm (graincal's noise-robust least squares, the default) | bobyqa | neldermead | sbplx |
+  // cobyla (NLopt local) | crs2 | isres | direct (NLopt global)
+  std::string algorithm = "lm";
   int max_evaluations = 40;
   double relative_x_tolerance = 1e-3;  // on the unit box
   double relative_f_tolerance = 1e-4;

@@ -11,6 +11,7 @@
 
 #include "analysis/identifiability.hpp"
 #include "core/scenario_json.hpp"
+#include "fit/least_squares.hpp"
 
 namespace graincal {
 namespace fs = std::filesystem;
@@ -110,8 +111,8 @@ CalibrationResult calibrate(const CalibrationJob& job, Evaluator& evaluator, Pro
 
   int index = 0;
   double best = 0;
-  const ScalarObjective objective = [&](const std::vector<double>& unit_x) {
-    Evaluation e = problem.evaluate({unit_x}).front();
+  // Every evaluation, whichever optimizer asked for it, is journalled and shown.
+  const auto record = [&](Evaluation e) {
     ++index;
     const bool is_best = index == 1 || e.objective < best;
     if (is_best) {
@@ -121,11 +122,29 @@ CalibrationResult calibrate(const CalibrationJob& job, Evaluator& evaluator, Pro
     journal << evaluation_json(e, index).dump() << "\n" << std::flush;
     for (const auto& f : e.failures) board.message("run failed, calibration goes on: " + f);
     board.evaluation_done(index, e.nrmse, describe(space, e.physical), is_best);
-    const double value = e.objective;
     result.history.push_back(std::move(e));
-    return value;
   };
-  result.optimization = minimize(objective, space.start_unit(), job.optimizer);
+  if (job.optimizer.algorithm == "lm") {
+    LeastSquaresSettings ls;
+    ls.max_evaluations = job.optimizer.max_evaluations;
+    const BatchResiduals residuals = [&](const std::vector<std::vector<double>>& points) {
+      std::vector<std::vector<double>> out;
+      for (auto& e : problem.evaluate(points)) {
+        out.push_back(e.failed ? std::vector<double>{} : e.detail.residuals);
+        record(std::move(e));
+      }
+      return out;
+    };
+    result.optimization = minimize_least_squares(residuals, space.start_unit(), ls);
+  } else {
+    const ScalarObjective objective = [&](const std::vector<double>& unit_x) {
+      Evaluation e = problem.evaluate({unit_x}).front();
+      const double value = e.objective;
+      record(std::move(e));
+      return value;
+    };
+    result.optimization = minimize(objective, space.start_unit(), job.optimizer);
+  }
   board.message(fmt::format("optimizer stopped: {} after {} evaluations", result.optimization.stop_reason,
                             result.optimization.evaluations));
 

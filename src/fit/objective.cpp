@@ -128,16 +128,23 @@ ObjectiveValue evaluate_objective(const std::vector<TestCase>& tests,
     cmp.replicates = replicates[t].size();
     cmp.loading.force_n = grid.loading_force_n;
     cmp.unloading.force_n = grid.unloading_force_n;
+    // Curves are aligned at the first loading grid force, averaged over many samples: the
+    // single preload crossing moves with seating details and with position noise.
+    const auto align = [&](std::vector<double>& load, std::vector<double>& unload) {
+      fill_gaps(load);
+      fill_gaps(unload);
+      const double ref = load.front();
+      for (double& v : load) v -= ref;
+      for (double& v : unload) v -= ref;
+    };
     cmp.loading.measured_m = displacement_at_forces(measured.loading, grid.loading_force_n);
     cmp.unloading.measured_m = displacement_at_forces(measured.unloading, grid.unloading_force_n);
-    fill_gaps(cmp.loading.measured_m);
-    fill_gaps(cmp.unloading.measured_m);
+    align(cmp.loading.measured_m, cmp.unloading.measured_m);
     for (const auto& result : replicates[t]) {
       const Branches sim = split_branches(simulated_curve(result, test.scenario.compliance_m_per_n), protocol.preload_force_n);
       auto load = displacement_at_forces(sim.loading, grid.loading_force_n);
       auto unload = displacement_at_forces(sim.unloading, grid.unloading_force_n);
-      fill_gaps(load);
-      fill_gaps(unload);
+      align(load, unload);
       cmp.loading.replicate_m.push_back(load);
       cmp.unloading.replicate_m.push_back(unload);
     }

@@ -389,15 +389,15 @@ CalibrationJob load_job_file(const fs::path& path) {
     job.objective.grid_points = static_cast<int>(o->in_range("grid_points", 5, 1000, 40));
     job.objective.loading_weight = o->in_range("loading_weight", 0, 1e6, 1);
     job.objective.unloading_weight = o->in_range("unloading_weight", 0, 1e6, 1);
-    job.objective.loading_start_fraction = o->in_range("loading_start_fraction", 0, 0.9, 0.05);
+    job.objective.loading_start_fraction = o->in_range("loading_start_fraction", 0, 0.9, 0.1);
   }
   if (auto o = root.sub("optimizer")) {
     o->only({"algorithm", "max_evaluations", "relative_x_tolerance", "relative_f_tolerance", "initial_step",
              "random_seed"});
-    job.optimizer.algorithm = o->text("algorithm", "bobyqa");
-    const std::set<std::string> algorithms{"bobyqa", "neldermead", "sbplx", "cobyla", "crs2", "isres", "direct"};
+    job.optimizer.algorithm = o->text("algorithm", "lm");
+    const std::set<std::string> algorithms{"lm", "bobyqa", "neldermead", "sbplx", "cobyla", "crs2", "isres", "direct"};
     if (!algorithms.count(job.optimizer.algorithm))
-      o->error_at(nullptr, "algorithm", fmt::format("'{}' is not one of bobyqa, neldermead, sbplx, cobyla, crs2, isres, direct",
+      o->error_at(nullptr, "algorithm", fmt::format("'{}' is not one of lm, bobyqa, neldermead, sbplx, cobyla, crs2, isres, direct",
                                                     job.optimizer.algorithm));
     job.optimizer.max_evaluations = static_cast<int>(o->in_range("max_evaluations", 1, 100000, 40));
     job.optimizer.relative_x_tolerance = o->positive("relative_x_tolerance", 1e-3);
