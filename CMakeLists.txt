@@ -36,13 +36,11 @@ endif()
 
 # All logic lives in the library; new files under src/ join it without editing this file.
 file(GLOB_RECURSE GRAINCAL_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/*.cpp)
-add_library(graincal STATIC ${GRAINCAL_SOURCES})
+configure_file(${CMAKE_SOURCE_DIR}/src/core/version.cpp.in ${CMAKE_BINARY_DIR}/generated/version.cpp @ONLY)
+add_library(graincal STATIC ${GRAINCAL_SOURCES} ${CMAKE_BINARY_DIR}/generated/version.cpp)
 target_include_directories(graincal PUBLIC ${CMAKE_SOURCE_DIR}/src)
 target_compile_options(graincal PRIVATE ${GRAINCAL_WARNINGS})
-target_compile_definitions(graincal PUBLIC
-  GRAINCAL_VERSION="${PROJECT_VERSION}"
-  GRAINCAL_GIT_COMMIT="${GRAINCAL_GIT_COMMIT}"
-  GRAINCAL_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+target_compile_definitions(graincal PUBLIC GRAINCAL_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 target_link_libraries(graincal PUBLIC fmt::fmt NLopt::nlopt nlohmann_json::nlohmann_json
   tomlplusplus::tomlplusplus Eigen3::Eigen tl::expected Threads::Threads
   VTK::CommonCore VTK::CommonDataModel VTK::IOXML)

@@ -8,6 +8,7 @@
 #include "core/error.hpp"
 #include "core/job.hpp"
 #include "core/scenario_json.hpp"
+#include "core/version.hpp"
 #include "evaluate/checks.hpp"
 #include "evaluate/engines.hpp"
 #include "evaluate/evaluator.hpp"
@@ -22,7 +23,7 @@ void register_synth(CLI::App& app) {
     std::string scenario_file, out, engine = "liggghts", work = "runs/synth";
     std::vector<std::string> sets;
     unsigned seed = 101, noise_seed = 1;
-    int mpi_ranks = 1;
+    int mpi_ranks = 1, replicates = 1;
     bool no_noise = false;
     std::vector<std::string> argv;
   };
@@ -39,6 +40,8 @@ void register_synth(CLI::App& app) {
   cmd->add_flag("--no-noise", options->no_noise, "write the clean curve");
   cmd->add_option("--engine", options->engine, "liggghts or native");
   cmd->add_option("--mpi", options->mpi_ranks, "MPI ranks for LIGGGHTS");
+  cmd->add_option("--replicates", options->replicates,
+                  "average this many perturbation replicates of the packing (the expected curve, not one chaotic run)");
   cmd->add_option("--work", options->work, "run folder (cached)");
   cmd->callback([options] {
     try {
@@ -60,23 +63,33 @@ void register_synth(CLI::App& app) {
       s.packing_seed = options->seed;
       const auto engine = make_engine(options->engine, options->mpi_ranks, options->work);
       ProgressBoard board(std::cerr);
-      Evaluator evaluator(*engine, options->work, 1, &board);
-      auto outcome = evaluator.run_all({s}).front();
-      if (!outcome.result) {
-        std::cerr << "error: the simulation failed: " << outcome.result.error().message << "\n";
-        set_exit_code(1);
-        return;
+      Evaluator evaluator(*engine, options->work, 2, &board);
+      std::vector<Scenario> runs;
+      for (int k = 0; k < std::max(1, options->replicates); ++k) {
+        runs.push_back(s);
+        runs.back().perturbation = static_cast<std::uint32_t>(k);
       }
-      const SimulationResult& r = *outcome.result;
-      Curve curve = laboratory_curve(r, s);
+      std::vector<Curve> curves;
+      SimulationResult r;
+      for (auto& outcome : evaluator.run_all(runs)) {
+        if (!outcome.result) {
+          std::cerr << "error: the simulation failed: " << outcome.result.error().message << "\n";
+          set_exit_code(1);
+          return;
+        }
+        r = *outcome.result;
+        curves.push_back(laboratory_curve(r, s));
+      }
+      Curve curve = average_laboratory_curves(curves, s);
       const InstronNoise noise;
       if (!options->no_noise) curve = add_instron_noise(curve, noise, options->noise_seed);
       const RunChecks checks = check_run(s, r);
       HeaderLines header = {
           {"Synthetic", "yes"},
           {"Note", "SYNTHETIC DATA made by graincal, not measured in a laboratory"},
-          {"Command", fmt::format("calib synth {} --out {} --seed {} --noise-seed {} --engine {}{}{}", options->scenario_file,
-                                  options->out, options->seed, options->noise_seed, options->engine,
+          {"Command", fmt::format("calib synth {} --out {} --seed {} --replicates {} --noise-seed {} --engine {}{}{}",
+                                  options->scenario_file, options->out, options->seed, options->replicates,
+                                  options->noise_seed, options->engine,
                                   options->no_noise ? " --no-noise" : "",
                                   set_text.empty() ? "" : " --set " + fmt::format("{}", fmt::join(set_text, " --set ")))},
           {"Parameters", fmt::format("G={:.6g} Pa; nu={:.6g}; rho={:.6g} kg/m3; pp: c_r={:.6g} mu_s={:.6g} mu_r={:.6g}; "
@@ -87,6 +100,7 @@ void register_synth(CLI::App& app) {
                                      s.material.particle_wall.restitution, s.material.particle_wall.static_friction,
                                      s.material.particle_wall.rolling_friction, s.compliance_m_per_n)},
           {"Packing seed", std::to_string(options->seed)},
+          {"Perturbation replicates averaged", std::to_string(std::max(1, options->replicates))},
           {"Noise", options->no_noise ? "none"
                                       : fmt::format("load {} of reading (Gaussian), position +-{} mm (uniform), {} Hz",
                                                     noise.load_relative, noise.position_absolute_m * 1e3, noise.sampling_hz)},
@@ -94,7 +108,7 @@ void register_synth(CLI::App& app) {
           {"Grains", std::to_string(r.particle_count)},
           {"Sample mass (g)", fmt::format("{:.3f}", r.particle_mass_kg * 1e3)},
           {"Fill porosity", fmt::format("{:.4f}", r.fill_porosity)},
-          {"graincal commit", GRAINCAL_GIT_COMMIT},
+          {"graincal commit", graincal_git_commit()},
       };
       write_instron_csv(options->out, curve, header);
       std::cout << fmt::format("wrote {} ({} samples, {} grains, porosity {:.3f}, max overlap {:.1f} % of radius)\n",

@@ -75,6 +75,7 @@ struct Numerics {
   double preload_speedup = 20;   // simulated approach and preload speed = lab speed * this
   double output_interval_s = 2e-4;  // one output row per this much simulated time
   double wall_time_limit_s = 1800;  // a run taking longer is stopped and reported as hung
+  int perturbation_replicates = 1;  // compressions per packing seed (see Scenario::perturbation)
   FillSettings fill;
 };
 
@@ -86,6 +87,10 @@ struct Scenario {
   Protocol protocol;
   Numerics numerics;
   std::uint32_t packing_seed = 1;
+  // Perturbation replicate of the same packing: the piston starts this many 0.1 um higher.
+  // The compression of a grain bed is chaotic (runs differing in the 15th digit of G differ
+  // by ~1.5 % in displacement); averaging a few perturbed runs averages that noise out.
+  std::uint32_t perturbation = 0;
   double sample_mass_kg = 0;  // fill mass where known (0: fill to fill_height)
   double compliance_m_per_n = 0;  // machine compliance added to displacement (an Effect)
 };

@@ -25,11 +25,13 @@ std::vector<Evaluation> FitProblem::evaluate(const std::vector<std::vector<doubl
   for (const auto& unit_x : unit_points) {
     const auto physical = space_.to_physical(unit_x);
     for (const auto& test : job_.tests)
-      for (std::uint32_t seed : job_.packing_seeds) {
-        Scenario s = space_.apply(test.scenario, physical);
-        s.packing_seed = seed;
-        scenarios.push_back(std::move(s));
-      }
+      for (std::uint32_t seed : job_.packing_seeds)
+        for (int r = 0; r < test.scenario.numerics.perturbation_replicates; ++r) {
+          Scenario s = space_.apply(test.scenario, physical);
+          s.packing_seed = seed;
+          s.perturbation = static_cast<std::uint32_t>(r);
+          scenarios.push_back(std::move(s));
+        }
   }
   const auto outcomes = evaluator_.run_all(scenarios);
   std::vector<Evaluation> out;
@@ -41,10 +43,12 @@ std::vector<Evaluation> FitProblem::evaluate(const std::vector<std::vector<doubl
     e.replicates.resize(job_.tests.size());
     bool every_test_has_one = true;
     for (std::size_t t = 0; t < job_.tests.size(); ++t) {
-      for (std::size_t s = 0; s < job_.packing_seeds.size(); ++s, ++k) {
+      const auto replicates = static_cast<std::size_t>(job_.tests[t].scenario.numerics.perturbation_replicates);
+      for (std::size_t s = 0; s < job_.packing_seeds.size() * replicates; ++s, ++k) {
         e.simulation_keys.push_back(outcomes[k].key);
         if (outcomes[k].result) e.replicates[t].push_back(*outcomes[k].result);
-        else e.failures.push_back(fmt::format("{} seed {}: {} ({})", job_.tests[t].name, job_.packing_seeds[s],
+        else e.failures.push_back(fmt::format("{} seed {} replicate {}: {} ({})", job_.tests[t].name,
+                                              job_.packing_seeds[s / replicates], s % replicates,
                                               outcomes[k].result.error().message, to_string(outcomes[k].result.error().kind)));
       }
       every_test_has_one = every_test_has_one && !e.replicates[t].empty();
@@ -136,6 +140,8 @@ CalibrationResult calibrate(const CalibrationJob& job, Evaluator& evaluator, Pro
       return out;
     };
     result.optimization = minimize_least_squares(residuals, space.start_unit(), ls);
+    // The polished point (the last evaluation) is the estimate; see least_squares.hpp.
+    if (result.optimization.polished && !result.history.back().failed) result.best = result.history.back();
   } else {
     const ScalarObjective objective = [&](const std::vector<double>& unit_x) {
       Evaluation e = problem.evaluate({unit_x}).front();

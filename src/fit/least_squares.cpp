@@ -14,15 +14,76 @@ double sum_of_squares(const std::vector<double>& r) {
   return s;
 }
 
+// The final estimate: a Gauss-Newton step on a linear model r(x) = r0 + J (x - xb) fitted by
+// least squares to every evaluation near the best point. Any single run carries the
+// contact-network noise; the regression averages it over all nearby runs.
+template <class Run>
+void polish(OptimizationResult& result, const std::vector<std::pair<std::vector<double>, std::vector<double>>>& seen,
+            const Run& run, const LeastSquaresSettings& settings) {
+  if (!settings.polish || result.best_unit_x.empty()) return;
+  const std::vector<double> xb = result.best_unit_x;
+  const std::size_t k = xb.size();
+  const double radius = 1.5 * settings.initial_difference_step;
+  const auto near = [&] {
+    std::vector<const std::pair<std::vector<double>, std::vector<double>>*> out;
+    for (const auto& e : seen) {
+      double d = 0;
+      for (std::size_t p = 0; p < k; ++p) d = std::max(d, std::abs(e.first[p] - xb[p]));
+      if (d <= radius && e.second.size() == seen.front().second.size()) out.push_back(&e);
+    }
+    return out;
+  };
+  auto points = near();
+  // Too few neighbours for a regression: add a star of points around the best.
+  const int budget = settings.max_evaluations - static_cast<int>(result.history.size());
+  if (points.size() < 2 * k + 2 && budget >= static_cast<int>(2 * k) + 1) {
+    std::vector<std::vector<double>> star;
+    for (std::size_t p = 0; p < k; ++p)
+      for (double sign : {1.0, -1.0}) {
+        auto y = xb;
+        y[p] = std::clamp(y[p] + sign * 2 * settings.min_difference_step, 0.0, 1.0);
+        star.push_back(y);
+      }
+    run(star);
+    points = near();
+  }
+  if (points.size() < k + 2 || settings.max_evaluations - static_cast<int>(result.history.size()) < 1) return;
+  const auto m = static_cast<Eigen::Index>(points.size());
+  Eigen::MatrixXd design(m, static_cast<Eigen::Index>(k) + 1);
+  for (Eigen::Index i = 0; i < m; ++i) {
+    design(i, 0) = 1;
+    for (std::size_t p = 0; p < k; ++p) design(i, static_cast<Eigen::Index>(p) + 1) = points[i]->first[p] - xb[p];
+  }
+  const auto n = static_cast<Eigen::Index>(points.front()->second.size());
+  Eigen::MatrixXd targets(m, n);
+  for (Eigen::Index i = 0; i < m; ++i)
+    for (Eigen::Index j = 0; j < n; ++j) targets(i, j) = points[i]->second[j];
+  const Eigen::MatrixXd coef = design.colPivHouseholderQr().solve(targets);  // (k+1) x n
+  const Eigen::VectorXd r0 = coef.row(0).transpose();
+  const Eigen::MatrixXd J = coef.bottomRows(static_cast<Eigen::Index>(k)).transpose();  // n x k
+  const Eigen::VectorXd delta = (J.transpose() * J).ldlt().solve(-J.transpose() * r0);
+  auto x = xb;
+  for (std::size_t p = 0; p < k; ++p)
+    x[p] = std::clamp(x[p] + std::clamp(delta(static_cast<Eigen::Index>(p)), -radius, radius), 0.0, 1.0);
+  const auto out = run({x});
+  if (out.front().empty()) return;
+  // The regression's minimiser is the estimate, even where one noisy run elsewhere scored lower.
+  result.best_unit_x = x;
+  result.best_objective = sum_of_squares(out.front());
+  result.polished = true;
+}
+
 }  // namespace
 
 OptimizationResult minimize_least_squares(const BatchResiduals& residuals, const std::vector<double>& start_unit_x,
                                           const LeastSquaresSettings& settings) {
   OptimizationResult result;
   const std::size_t k = start_unit_x.size();
+  std::vector<std::pair<std::vector<double>, std::vector<double>>> seen;  // (x, residuals) of good points
   const auto run = [&](const std::vector<std::vector<double>>& points) {
     auto out = residuals(points);
     for (std::size_t p = 0; p < points.size(); ++p) {
+      if (!out[p].empty()) seen.emplace_back(points[p], out[p]);
       const double f = out[p].empty() ? INFINITY : sum_of_squares(out[p]);
       result.history.push_back({points[p], f});
       if (f < result.best_objective || result.history.size() == 1) {
@@ -116,6 +177,7 @@ OptimizationResult minimize_least_squares(const BatchResiduals& residuals, const
       h = std::max(settings.min_difference_step, h / 2);
     }
   }
+  polish(result, seen, run, settings);
   result.evaluations = static_cast<int>(result.history.size());
   return result;
 }

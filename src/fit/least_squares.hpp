@@ -23,6 +23,7 @@ struct LeastSquaresSettings {
   double min_difference_step = 0.02;
   double step_tolerance = 0.005;          // stop when accepted steps are shorter (unit box, max norm)
   double initial_damping = 1e-3;
+  bool polish = true;  // finish with a regression Gauss-Newton step over nearby runs
 };
 
 OptimizationResult minimize_least_squares(const BatchResiduals& residuals, const std::vector<double>& start_unit_x,

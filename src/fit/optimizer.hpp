@@ -20,6 +20,7 @@ struct OptimizationResult {
   double best_objective = 0;
   int evaluations = 0;
   std::string stop_reason;
+  bool polished = false;  // the estimate comes from a regression over nearby runs
   std::vector<EvaluationRecord> history;
 };
 

@@ -11,4 +11,9 @@ namespace graincal {
 // rebuilt from the laboratory speeds of each stage: dt_lab = |dz| / lab speed.
 Curve laboratory_curve(const SimulationResult& result, const Scenario& scenario);
 
+// The mean of several laboratory curves of the same test (perturbation replicates): each is
+// zeroed at the preload, its branches are sampled at `points` common forces, and the mean
+// displacements are laid out again on the laboratory clock. Starts at the preload.
+Curve average_laboratory_curves(const std::vector<Curve>& curves, const Scenario& scenario, int points = 400);
+
 }  // namespace graincal

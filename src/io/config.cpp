@@ -23,6 +23,8 @@ class Section {
   std::string field(const std::string& key) const { return path_.empty() ? key : path_ + "." + key; }
 
   [[noreturn]] void error_at(const toml::node* node, const std::string& key, const std::string& problem) const {
+    // The field's own line where it exists, else the line of its table.
+    if (!node) node = table_->get(key);
     const auto line = node ? node->source().begin.line : table_->source().begin.line;
     throw ConfigError(fmt::format("{}:{}: field '{}': {}", file_, line, field(key), problem));
   }
@@ -246,14 +248,15 @@ SizeDistribution read_particles(const Section& s) {
 }
 
 Numerics read_numerics(const Section& s, std::vector<std::uint32_t>* seeds) {
-  s.only({"timestep_rayleigh_fraction", "packing_seeds", "piston_speedup", "preload_speedup", "output_interval_s",
-          "wall_time_limit_s", "fill"});
+  s.only({"timestep_rayleigh_fraction", "packing_seeds", "perturbation_replicates", "piston_speedup", "preload_speedup",
+          "output_interval_s", "wall_time_limit_s", "fill"});
   Numerics n;
   n.timestep_rayleigh_fraction = s.in_range("timestep_rayleigh_fraction", 0.01, 0.5, 0.25);
   n.piston_speedup = s.positive("piston_speedup", n.piston_speedup);
   n.preload_speedup = s.positive("preload_speedup", n.preload_speedup);
   n.output_interval_s = s.positive("output_interval_s", n.output_interval_s);
   n.wall_time_limit_s = s.positive("wall_time_limit_s", n.wall_time_limit_s);
+  n.perturbation_replicates = static_cast<int>(s.in_range("perturbation_replicates", 1, 32, 1));
   if (seeds && s.has("packing_seeds")) {
     seeds->clear();
     for (double v : s.numbers("packing_seeds")) {

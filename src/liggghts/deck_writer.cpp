@@ -228,7 +228,8 @@ DeckFiles write_compression_deck(const Scenario& s, const Packing& packing) {
   const double radius = s.apparatus.diameter_m / 2;
   const double dt = timestep_s(s);
   const double bed_top = packing.top_m();
-  const double piston_start = bed_top + 0.5 * s.sizes.min_radius_m();
+  constexpr double kPerturbationStep_m = 1e-7;
+  const double piston_start = bed_top + 0.5 * s.sizes.min_radius_m() + kPerturbationStep_m * s.perturbation;
   const double box_top = std::max(piston_start, s.apparatus.height_m) + 4 * s.sizes.max_radius_m();
   const double half = radius + 2 * s.sizes.max_radius_m();
 

@@ -3,12 +3,13 @@
 #include <cmath>
 
 #include "core/scenario_json.hpp"
+#include "core/version.hpp"
 #include "native/oedometer.hpp"
 
 namespace graincal::native {
 
 // Bump whenever the kernel's results change for the same scenario, to invalidate caches.
-std::string NativeEngine::version() const { return std::string("graincal-native-1 (") + GRAINCAL_GIT_COMMIT + ")"; }
+std::string NativeEngine::version() const { return std::string("graincal-native-1 (") + graincal_git_commit() + ")"; }
 
 std::string NativeEngine::fingerprint(const Scenario& scenario) const {
   return "graincal-native-1\n" + to_json(scenario).dump();

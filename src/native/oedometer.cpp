@@ -1,3 +1,4 @@
+#include "core/version.hpp"
 #include "native/oedometer.hpp"
 
 #include <chrono>
@@ -54,7 +55,7 @@ class OedometerRun {
     set_materials(sim_, s.fill_material);
     next_output_s_ = 0;
     result_.engine = "native";
-    result_.engine_version = GRAINCAL_VERSION;
+    result_.engine_version = graincal_version();
     result_.timestep_s = sim_.dt_s;
     result_.rayleigh_time_s = sim_.dt_s / s.numerics.timestep_rayleigh_fraction;
   }

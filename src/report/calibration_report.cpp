@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 
 #include "core/hash.hpp"
+#include "core/version.hpp"
 #include "core/scenario_json.hpp"
 #include "fit/calibration.hpp"
 #include "report/plot.hpp"
@@ -90,8 +91,8 @@ nlohmann::json to_json(const CalibrationJob& job, const CalibrationResult& r) {
           {"cache_hits", r.cache_hits},
           {"wall_time_s", r.wall_time_s},
           {"provenance",
-           {{"graincal_version", GRAINCAL_VERSION},
-            {"graincal_git_commit", GRAINCAL_GIT_COMMIT},
+           {{"graincal_version", graincal_version()},
+            {"graincal_git_commit", graincal_git_commit()},
             {"engine", job.engine},
             {"engine_version", engine_version},
             {"job_file", job.source_path.string()},
@@ -128,9 +129,9 @@ void write_calibration_outputs(const CalibrationJob& job, const CalibrationResul
     for (std::size_t s = 0; s < r.best.replicates[t].size(); ++s) {
       const Branches sim = split_branches(simulated_curve(r.best.replicates[t][s], test.scenario.compliance_m_per_n),
                                           test.scenario.protocol.preload_force_n);
-      const fs::path sim_csv = out_dir / fmt::format("simulated_{}_seed{}.csv", base, job.packing_seeds[s]);
+      const fs::path sim_csv = out_dir / fmt::format("simulated_{}_replicate{}.csv", base, s);
       write_branches_csv(sim_csv, sim);
-      plot.series.push_back({sim_csv, fmt::format("simulated, seed {}", job.packing_seeds[s]), "lines lw 2"});
+      plot.series.push_back({sim_csv, fmt::format("simulated, replicate {}", s), "lines lw 2"});
     }
     plot_force_displacement(plot);
   }

@@ -1,0 +1,7 @@
+#!/usr/bin/env bash
+# The default test suite (set-up included when it has not been done). Long LIGGGHTS runs
+# carry the ctest label `long` and run with: ctest --test-dir build -L long
+set -euo pipefail
+cd "$(dirname "$0")/.."
+./scripts/setup.sh
+exec ctest --test-dir build -LE long --output-on-failure -j 2 "$@"
