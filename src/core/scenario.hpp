@@ -75,8 +75,18 @@ struct Numerics {
   double preload_speedup = 20;   // simulated approach and preload speed = lab speed * this
   double output_interval_s = 2e-4;  // one output row per this much simulated time
   double wall_time_limit_s = 1800;  // a run taking longer is stopped and reported as hung
+  // true: the LIGGGHTS compression deck also writes `dump custom/vtk` frames (vtk/particles_*.vtp:
+  // position, radius, velocity, omega, force, coordination from compute contact/atom) every
+  // vtk_interval_s. Off by default: the frames cost time and disk, calibrations need none.
+  bool vtk_output = false;
+  double vtk_interval_s = 5e-3;
   FillSettings fill;
 };
+
+// The compression deck re-settles a read packing this long with the scenario's material
+// before the piston moves (the grains now carry the candidate stiffness);
+// native::PackingSettle::like_liggghts_deck does the same.
+inline constexpr double kCompressionSettleTime_s = 0.02;
 
 struct Scenario {
   MaterialSet material;

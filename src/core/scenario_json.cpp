@@ -39,6 +39,8 @@ nlohmann::json to_json(const Scenario& s) {
         {"piston_speedup", s.numerics.piston_speedup},
         {"preload_speedup", s.numerics.preload_speedup},
         {"output_interval_s", s.numerics.output_interval_s},
+        {"vtk_output", s.numerics.vtk_output},
+        {"vtk_interval_s", s.numerics.vtk_interval_s},
         {"fill",
          {{"insertion_height_m", f.insertion_height_m}, {"insertion_time_s", f.insertion_time_s},
           {"settle_time_s", f.settle_time_s},

@@ -247,13 +247,15 @@ SizeDistribution read_particles(const Section& s) {
 
 Numerics read_numerics(const Section& s, std::vector<std::uint32_t>* seeds) {
   s.only({"timestep_rayleigh_fraction", "packing_seeds", "piston_speedup", "preload_speedup", "output_interval_s",
-          "wall_time_limit_s", "fill"});
+          "wall_time_limit_s", "vtk_output", "vtk_interval_s", "fill"});
   Numerics n;
   n.timestep_rayleigh_fraction = s.in_range("timestep_rayleigh_fraction", 0.01, 0.5, 0.25);
   n.piston_speedup = s.positive("piston_speedup", n.piston_speedup);
   n.preload_speedup = s.positive("preload_speedup", n.preload_speedup);
   n.output_interval_s = s.positive("output_interval_s", n.output_interval_s);
   n.wall_time_limit_s = s.positive("wall_time_limit_s", n.wall_time_limit_s);
+  n.vtk_output = s.boolean("vtk_output", n.vtk_output);
+  n.vtk_interval_s = s.positive("vtk_interval_s", n.vtk_interval_s);
   if (seeds && s.has("packing_seeds")) {
     seeds->clear();
     for (double v : s.numbers("packing_seeds")) {

@@ -159,6 +159,18 @@ std::string number(double value, const std::string& field) {
   return fmt::format("{:.17g}", value);
 }
 
+std::string vtk_dump_commands(long every_steps) {
+  // Coordination: touching neighbours (compute contact/atom counts pairs closer than r_i + r_j;
+  // coord/gran is not compiled into the Debian build). Wall contacts are not counted, unlike
+  // in the native frames' "coordination".
+  std::string d = fmt::format("shell mkdir {}\n", kVtkDir);
+  d += "compute coord all contact/atom\n";
+  d += fmt::format("dump vtk all custom/vtk {} {}/particles_*.vtp id type x y z radius vx vy vz omegax omegay omegaz "
+                   "fx fy fz c_coord\n",
+                   every_steps, kVtkDir);
+  return d;
+}
+
 DeckFiles write_fill_deck(const Scenario& s) {
   const double radius = s.apparatus.diameter_m / 2;
   const double r_max = s.sizes.max_radius_m();
@@ -273,9 +285,12 @@ DeckFiles write_compression_deck(const Scenario& s, const Packing& packing) {
       "file {} screen no title \"# time_s stage piston_z_m piston_force_n base_force_n wall_vertical_force_n "
       "wall_radial_force_n kinetic_energy_j bed_height_m\"\n",
       every, kSeriesFile);
+  if (s.numerics.vtk_output) {
+    d += vtk_dump_commands(steps_for(s.numerics.vtk_interval_s, dt));
+  }
   // Re-settle briefly: the grains now carry the scenario's stiffness.
   d += "run 0\n";
-  d += fmt::format("run {}\n", steps_for(0.02, dt));
+  d += fmt::format("run {}\n", steps_for(kCompressionSettleTime_s, dt));
   const auto stage = [&](int stage_id, double velocity_z, const std::string& label, const std::string& condition,
                          double speed) {
     std::string out;

@@ -19,6 +19,7 @@ inline constexpr const char* kPackingDump = "packing.dump";
 inline constexpr const char* kSeriesFile = "series.txt";
 inline constexpr const char* kPeakDump = "peak.dump";
 inline constexpr const char* kLogFile = "log.liggghts";
+inline constexpr const char* kVtkDir = "vtk";
 
 // Stage 1: fill by insertion, settle, level at the fill height (or insert the known fill
 // mass), settle again, then dump the packing with full precision.
@@ -26,8 +27,13 @@ DeckFiles write_fill_deck(const Scenario& scenario);
 
 // Stage 2: read the packing, switch to the scenario's material, move the piston to contact,
 // preload, load until the piston force reaches the target, unload to the end force.
-// Writes one row of series.txt every output interval and a dump at peak load.
+// Writes one row of series.txt every output interval and a dump at peak load; with
+// numerics.vtk_output also kVtkDir/particles_<step>.vtp frames (XML PolyData) (dump custom/vtk).
 DeckFiles write_compression_deck(const Scenario& scenario, const Packing& packing);
+
+// ParaView frames every `every_steps`: kVtkDir/particles_<step>.vtp (XML PolyData) with id,
+// type, radius, v, omega, f and c_coord (compute contact/atom: particle neighbours only).
+std::string vtk_dump_commands(long every_steps);
 
 // The whitelist every piece of user text passes before it may reach a deck.
 // Throws ConfigError naming `field` when `text` is not a plain identifier.

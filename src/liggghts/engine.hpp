@@ -21,9 +21,11 @@ class LiggghtsEngine final : public Engine {
   std::string fingerprint(const Scenario& scenario) const override;
   Expected<SimulationResult> run(const Scenario& scenario, const std::filesystem::path& work_dir,
                                  const ProgressFn& progress) const override;
+  // The cached fill folder of `scenario` (runs the fill deck when it is not cached); it holds
+  // kPackingDump.
+  Expected<std::filesystem::path> fill(const Scenario& scenario, const ProgressFn& progress) const;
 
  private:
-  Expected<std::filesystem::path> fill(const Scenario& scenario, const ProgressFn& progress) const;
   LiggghtsOptions options_;
   mutable std::string version_;
 };

@@ -78,6 +78,14 @@ class OedometerRun {
     }
   }
 
+  // Switches to the scenario's material and runs exactly `time_s` (no early stop).
+  void settle_with_material(double time_s) {
+    set_materials(sim_, s_.material);
+    sim_.compute_forces();
+    const double t_end = sim_.time_s() + time_s;
+    while (sim_.time_s() < t_end - 0.5 * sim_.dt_s) advance(Stage::fill);
+  }
+
   // Deletes the particles whose centre is above the fill height.
   void level() {
     std::vector<char> keep(sim_.particles.size());
@@ -282,10 +290,13 @@ SimulationResult run_oedometer(const Scenario& s, const std::filesystem::path& w
 
 SimulationResult run_oedometer_from_packing(const Scenario& s, const std::vector<Sphere>& packing,
                                             const std::filesystem::path& work_dir,
-                                            const ProgressFn& on_progress) {
+                                            const ProgressFn& on_progress, PackingSettle settle) {
   OedometerRun run(s, work_dir, on_progress);
   run.load(packing);
-  run.settle(0.1 * s.numerics.fill.settle_time_s, s.numerics.fill.settle_time_s);
+  if (settle == PackingSettle::like_liggghts_deck)
+    run.settle_with_material(kCompressionSettleTime_s);
+  else
+    run.settle(0.1 * s.numerics.fill.settle_time_s, s.numerics.fill.settle_time_s);
   run.record_fill();
   run.compress();
   return run.finish();

@@ -33,11 +33,23 @@ using ProgressFn = std::function<void(const Progress&)>;
 SimulationResult run_oedometer(const Scenario& s, const std::filesystem::path& work_dir,
                                const ProgressFn& on_progress = {});
 
-// Starts from a given packing (e.g. read_liggghts_dump): settles it with s.fill_material
-// (up to fill.settle_time_s), then compresses as run_oedometer does.
+// How run_oedometer_from_packing prepares a given packing before the piston comes in.
+enum class PackingSettle {
+  // Settle with s.fill_material for 0.1 to 1 x fill.settle_time_s (stops early below the
+  // kinetic-energy threshold), then switch to s.material.
+  fill_material,
+  // What the LIGGGHTS compression deck does with packing.data: switch to s.material at once and
+  // settle exactly kCompressionSettleTime_s (no early stop), so that both engines compress
+  // the same packing the same way.
+  like_liggghts_deck,
+};
+
+// Starts from a given packing (e.g. read_liggghts_dump), settles it as `settle` says, then
+// compresses as run_oedometer does.
 SimulationResult run_oedometer_from_packing(const Scenario& s, const std::vector<Sphere>& packing,
                                             const std::filesystem::path& work_dir,
-                                            const ProgressFn& on_progress = {});
+                                            const ProgressFn& on_progress = {},
+                                            PackingSettle settle = PackingSettle::fill_material);
 
 // The random non-overlapping packing run_oedometer starts from (before settling).
 std::vector<Sphere> insert_random_packing(const Scenario& s);

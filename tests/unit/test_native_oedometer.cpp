@@ -112,3 +112,22 @@ TEST(NativeOedometer, CompressesAGivenPackingFromADump) {
   for (double f : r.series.piston_force_n) peak = std::max(peak, f);
   EXPECT_GE(peak, s.protocol.target_force_n);
 }
+
+TEST(NativeOedometer, SettlesLikeTheLiggghtsDeckWhenAsked) {
+  // PackingSettle::like_liggghts_deck: exactly kCompressionSettleTime_s with the material,
+  // then the piston; the first approach row comes within one output interval after it.
+  const Scenario s = small_oedometer();
+  std::vector<native::Sphere> packing;
+  for (const auto& p : native::insert_random_packing(s))
+    if (p.z_m < 0.02) packing.push_back(p);
+  const SimulationResult r =
+      native::run_oedometer_from_packing(s, packing, {}, {}, native::PackingSettle::like_liggghts_deck);
+  double first_approach = -1;
+  for (std::size_t k = 0; k < r.series.size(); ++k)
+    if (r.series.stage[k] >= static_cast<int>(Stage::approach)) {
+      first_approach = r.series.time_s[k];
+      break;
+    }
+  EXPECT_GE(first_approach, kCompressionSettleTime_s - 1e-12);
+  EXPECT_LE(first_approach, kCompressionSettleTime_s + s.numerics.output_interval_s + 1e-12);
+}

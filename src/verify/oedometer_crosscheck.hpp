@@ -1,0 +1,58 @@
+#pragma once
+// LIGGGHTS against the native kernel on the oedometer test, compared with the objective's
+// machinery (fit/objective.hpp: simulated_curve, split_branches, displacement_at_forces on
+// the objective's force grid, aligned at its first loading force), as the normalised RMSE of
+// displacement at equal force (normalised by the reference curve's peak displacement).
+//
+// Same packing: one LIGGGHTS fill (packing.dump of the fill cache) compressed by the
+// LIGGGHTS compression deck and by native::run_oedometer_from_packing with
+// PackingSettle::like_liggghts_deck (both switch to the material and settle 0.02 s).
+// Independent fills: each engine fills and compresses its own packings for several seeds;
+// the mean curves are compared against the seed-scatter band.
+#include <cstdint>
+#include <filesystem>
+#include <vector>
+
+#include "core/error.hpp"
+#include "core/result.hpp"
+#include "core/scenario.hpp"
+#include "liggghts/engine.hpp"
+
+namespace graincal::verify {
+
+// 2 %: the bound for the same packing. Both engines integrate the same contact law
+// on the same grains, but a dense packing is chaotic: rounding differences between the
+// engines' force summation orders grow into different contact networks within a few
+// thousand steps, so the curves agree to the sensitivity of one packing, not to rounding.
+inline constexpr double kSamePackingNrmse = 0.02;
+
+// Normalised RMSE of curve `b` against the reference curve `a` (both branches, equal weight).
+double curve_nrmse(const Scenario& s, const SimulationResult& a, const SimulationResult& b);
+
+struct SamePackingComparison {
+  SimulationResult liggghts, native;
+  std::filesystem::path packing_dump;
+  double nrmse = 0;  // native against LIGGGHTS
+};
+
+Expected<SamePackingComparison> compare_same_packing(const Scenario& s, const liggghts::LiggghtsOptions& options,
+                                                     const std::filesystem::path& work_dir);
+
+struct IndependentFillComparison {
+  std::vector<std::uint32_t> seeds;
+  std::vector<SimulationResult> liggghts, native;
+  double mean_difference_nrmse = 0;  // native mean curve against the LIGGGHTS mean curve
+  double liggghts_scatter_nrmse = 0;  // seed-to-seed standard deviation, same normalisation
+  double native_scatter_nrmse = 0;
+  // The band the difference of the two means must stay in: twice the standard error of a
+  // difference of two means of n seeds, 2 sqrt((s_L^2 + s_N^2) / n) (independent seeds).
+  double band_nrmse = 0;
+  bool within_band() const { return mean_difference_nrmse <= band_nrmse; }
+};
+
+Expected<IndependentFillComparison> compare_independent_fills(const Scenario& s,
+                                                              const liggghts::LiggghtsOptions& options,
+                                                              const std::vector<std::uint32_t>& seeds,
+                                                              const std::filesystem::path& work_dir);
+
+}  // namespace graincal::verify
