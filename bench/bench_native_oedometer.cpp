@@ -11,12 +11,7 @@
 using namespace graincal;
 
 int main(int argc, char** argv) {
-  Scenario s;
-  s.material = native::sunflower_on_steel();
-  s.fill_material = s.material;
-  s.sizes = {{0.0035, 0.004, 0.0045}, {1.0 / 3, 1.0 / 3, 1.0 / 3}};
-  s.apparatus = {0.1, 0.08, 0.06};  // fill height 60 mm: about 1000 spheres after levelling
-  s.protocol.target_force_n = argc > 1 ? std::atof(argv[1]) : 500;
+  const Scenario s = native::sunflower_benchmark_scenario(argc > 1 ? std::atof(argv[1]) : 500);
   native::Progress last;
   const SimulationResult r = native::run_oedometer(s, {}, [&](const native::Progress& p) { last = p; });
   std::printf("particles %zu, steps %.0f, dt %.3g s, simulated %.3f s, wall %.2f s\n",

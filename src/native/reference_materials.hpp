@@ -17,4 +17,16 @@ inline MaterialSet sunflower_on_steel() {
   return m;
 }
 
+// The benchmark oedometer of the notes (liggghts-3.8-debian.md): 100 mm cylinder, fill height
+// 60 mm (about 1000 spheres after levelling), r = 3.5, 4.0, 4.5 mm in equal mass fractions.
+inline Scenario sunflower_benchmark_scenario(double target_force_n) {
+  Scenario s;
+  s.material = sunflower_on_steel();
+  s.fill_material = s.material;
+  s.sizes = {{0.0035, 0.004, 0.0045}, {1.0 / 3, 1.0 / 3, 1.0 / 3}};
+  s.apparatus = {0.1, 0.08, 0.06};
+  s.protocol.target_force_n = target_force_n;
+  return s;
+}
+
 }  // namespace graincal::native
