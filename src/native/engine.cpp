@@ -11,7 +11,7 @@ namespace graincal::native {
 std::string NativeEngine::version() const { return std::string("graincal-native-1 (") + GRAINCAL_GIT_COMMIT + ")"; }
 
 std::string NativeEngine::fingerprint(const Scenario& scenario) const {
-  return "graincal-native-1\n" + to_json(scenario).dump();
+  return "graincal-native-2\n" + to_json(scenario).dump();
 }
 
 Expected<SimulationResult> NativeEngine::run(const Scenario& scenario, const std::filesystem::path& work_dir,

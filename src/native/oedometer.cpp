@@ -245,8 +245,13 @@ std::vector<Sphere> insert_random_packing(const Scenario& s) {
     radii.push_back(sd.radius_m[pick(rng)]);
     solid += sphere_volume(radii.back());
   }
+  // The column is sized by the region the centres can reach (radius rc - r_max, from r_max
+  // up): in a narrow cylinder (the CI-scale 40 mm one with r = 4.5 mm) the full cross-section
+  // overstates it by (rc / (rc - r_max))^2 = 1.7 and insertion jammed.
+  const double r_max = sd.max_radius_m();
+  const double reach_area = pi * (rc - r_max) * (rc - r_max);
   const double top = std::max({s.numerics.fill.insertion_height_m, s.apparatus.height_m,
-                               solid / (insertion_volume_fraction * area)});
+                               solid / (insertion_volume_fraction * reach_area) + 2 * r_max});
   std::uniform_real_distribution<double> unit(0.0, 1.0);
   std::vector<Sphere> out;
   out.reserve(radii.size());
