@@ -79,6 +79,14 @@ class OedometerRun {
     }
   }
 
+  // Switches to the scenario's material and runs exactly `time_s` (no early stop).
+  void settle_with_material(double time_s) {
+    set_materials(sim_, s_.material);
+    sim_.compute_forces();
+    const double t_end = sim_.time_s() + time_s;
+    while (sim_.time_s() < t_end - 0.5 * sim_.dt_s) advance(Stage::fill);
+  }
+
   // Deletes the particles whose centre is above the fill height.
   void level() {
     std::vector<char> keep(sim_.particles.size());
@@ -238,8 +246,13 @@ std::vector<Sphere> insert_random_packing(const Scenario& s) {
     radii.push_back(sd.radius_m[pick(rng)]);
     solid += sphere_volume(radii.back());
   }
+  // The column is sized by the region the centres can reach (radius rc - r_max, from r_max
+  // up): in a narrow cylinder (the CI-scale 40 mm one with r = 4.5 mm) the full cross-section
+  // overstates it by (rc / (rc - r_max))^2 = 1.7 and insertion jammed.
+  const double r_max = sd.max_radius_m();
+  const double reach_area = pi * (rc - r_max) * (rc - r_max);
   const double top = std::max({s.numerics.fill.insertion_height_m, s.apparatus.height_m,
-                               solid / (insertion_volume_fraction * area)});
+                               solid / (insertion_volume_fraction * reach_area) + 2 * r_max});
   std::uniform_real_distribution<double> unit(0.0, 1.0);
   std::vector<Sphere> out;
   out.reserve(radii.size());
@@ -283,10 +296,13 @@ SimulationResult run_oedometer(const Scenario& s, const std::filesystem::path& w
 
 SimulationResult run_oedometer_from_packing(const Scenario& s, const std::vector<Sphere>& packing,
                                             const std::filesystem::path& work_dir,
-                                            const ProgressFn& on_progress) {
+                                            const ProgressFn& on_progress, PackingSettle settle) {
   OedometerRun run(s, work_dir, on_progress);
   run.load(packing);
-  run.settle(0.1 * s.numerics.fill.settle_time_s, s.numerics.fill.settle_time_s);
+  if (settle == PackingSettle::like_liggghts_deck)
+    run.settle_with_material(kCompressionSettleTime_s);
+  else
+    run.settle(0.1 * s.numerics.fill.settle_time_s, s.numerics.fill.settle_time_s);
   run.record_fill();
   run.compress();
   return run.finish();
