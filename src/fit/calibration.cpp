@@ -96,6 +96,73 @@ double lag1_autocorrelation(const std::vector<double>& r) {
 
 }  // namespace
 
+Eigen::MatrixXd residual_covariance(const Evaluation& best) {
+  const auto& r0 = best.detail.residuals;
+  const auto n = static_cast<Eigen::Index>(r0.size());
+  // The measured curve is one packing among many, so its noise is the seed-to-seed scatter
+  // (covariance S over replicates, times 1 + 1/n for the mean curve fitted), plus a floor
+  // from the misfit left at the optimum, inflated for the autocorrelation of residuals
+  // along the curve.
+  const auto& reps = best.detail.replicate_residuals;
+  Eigen::MatrixXd sigma = Eigen::MatrixXd::Zero(n, n);
+  if (reps.size() > 1) {
+    Eigen::MatrixXd dev(n, static_cast<Eigen::Index>(reps.size()));
+    for (std::size_t s = 0; s < reps.size(); ++s)
+      for (Eigen::Index i = 0; i < n; ++i) dev(i, static_cast<Eigen::Index>(s)) = reps[s][i] - r0[i];
+    sigma = dev * dev.transpose() / static_cast<double>(reps.size() - 1) * (1.0 + 1.0 / static_cast<double>(reps.size()));
+  }
+  double mean_square = 0;
+  for (double v : r0) mean_square += v * v;
+  mean_square /= std::max<double>(1, static_cast<double>(n));
+  const double rho = lag1_autocorrelation(r0);
+  const double inflation = (1 + rho) / (1 - rho);
+  sigma.diagonal().array() += std::max(mean_square * inflation, 1e-12);
+  return sigma;
+}
+
+LocalIdentifiability local_identifiability(FitProblem& problem, const Evaluation& best) {
+  // Jacobian of the residuals by central differences on the same packing seeds.
+  const ParameterSpace& space = problem.space();
+  const std::size_t k = space.size();
+  std::vector<std::vector<double>> points;
+  std::vector<double> steps(k);
+  for (std::size_t p = 0; p < k; ++p) {
+    auto plus = best.unit_x, minus = best.unit_x;
+    plus[p] = std::min(1.0, plus[p] + kJacobianStep);
+    minus[p] = std::max(0.0, minus[p] - kJacobianStep);
+    steps[p] = plus[p] - minus[p];
+    points.push_back(plus);
+    points.push_back(minus);
+  }
+  LocalIdentifiability out;
+  out.evaluations = problem.evaluate(points);
+  const auto& r0 = best.detail.residuals;
+  const auto n = static_cast<Eigen::Index>(r0.size());
+  out.jacobian = Eigen::MatrixXd::Zero(n, static_cast<Eigen::Index>(k));
+  out.jacobian_ok = !best.failed;
+  for (std::size_t p = 0; p < k; ++p) {
+    const auto& plus = out.evaluations[2 * p];
+    const auto& minus = out.evaluations[2 * p + 1];
+    if (plus.failed || minus.failed || plus.detail.residuals.size() != r0.size() ||
+        minus.detail.residuals.size() != r0.size()) {
+      out.jacobian_ok = false;
+      continue;
+    }
+    for (Eigen::Index i = 0; i < n; ++i)
+      out.jacobian(i, static_cast<Eigen::Index>(p)) = (plus.detail.residuals[i] - minus.detail.residuals[i]) / steps[p];
+  }
+  std::vector<std::string> names;
+  for (const auto& p : space.parameters()) names.push_back(p.name);
+  if (out.jacobian_ok) {
+    out.residual_covariance = residual_covariance(best);
+    out.result = analyse_identifiability(out.jacobian, out.residual_covariance, IdentifiabilitySettings{});
+    out.json = as_json(out.result, names);
+  }
+  out.json["jacobian_complete"] = out.jacobian_ok;
+  out.json["residual_lag1_autocorrelation"] = best.failed ? 0.0 : lag1_autocorrelation(r0);
+  return out;
+}
+
 CalibrationResult calibrate(const CalibrationJob& job, Evaluator& evaluator, ProgressBoard& board) {
   const auto start = std::chrono::steady_clock::now();
   FitProblem problem(job, evaluator);
@@ -148,69 +215,16 @@ CalibrationResult calibrate(const CalibrationJob& job, Evaluator& evaluator, Pro
   board.message(fmt::format("optimizer stopped: {} after {} evaluations", result.optimization.stop_reason,
                             result.optimization.evaluations));
 
-  // Jacobian of the residuals by central differences on the same packing seeds.
-  const std::size_t k = space.size();
-  constexpr double kStep = 0.03;  // unit box; large enough to rise above the contact-network noise
-  std::vector<std::vector<double>> points;
-  std::vector<double> steps(k);
-  for (std::size_t p = 0; p < k; ++p) {
-    auto plus = result.best.unit_x, minus = result.best.unit_x;
-    plus[p] = std::min(1.0, plus[p] + kStep);
-    minus[p] = std::max(0.0, minus[p] - kStep);
-    steps[p] = plus[p] - minus[p];
-    points.push_back(plus);
-    points.push_back(minus);
-  }
-  board.message(fmt::format("uncertainty: {} Jacobian evaluations around the optimum", points.size()));
-  auto jac_evals = problem.evaluate(points);
-  const auto& r0 = result.best.detail.residuals;
-  const auto n = static_cast<Eigen::Index>(r0.size());
-  Eigen::MatrixXd jacobian = Eigen::MatrixXd::Zero(n, static_cast<Eigen::Index>(k));
-  bool jacobian_ok = !result.best.failed;
-  for (std::size_t p = 0; p < k; ++p) {
-    const auto& plus = jac_evals[2 * p];
-    const auto& minus = jac_evals[2 * p + 1];
-    if (plus.failed || minus.failed || plus.detail.residuals.size() != r0.size() ||
-        minus.detail.residuals.size() != r0.size()) {
-      jacobian_ok = false;
-      continue;
-    }
-    for (Eigen::Index i = 0; i < n; ++i)
-      jacobian(i, static_cast<Eigen::Index>(p)) = (plus.detail.residuals[i] - minus.detail.residuals[i]) / steps[p];
-  }
-  for (auto& e : jac_evals) {
+  board.message(fmt::format("uncertainty: {} Jacobian evaluations around the optimum", 2 * space.size()));
+  LocalIdentifiability local = local_identifiability(problem, result.best);
+  for (auto& e : local.evaluations) {
     journal << evaluation_json(e, ++index).dump() << "\n";
     result.history.push_back(std::move(e));
   }
-
-  // Residual covariance: the measured curve is one packing among many, so its noise is the
-  // seed-to-seed scatter (covariance S over replicates, times 1 + 1/n for the mean curve
-  // fitted), plus a floor from the misfit left at the optimum, inflated for the
-  // autocorrelation of residuals along the curve.
-  const auto& reps = result.best.detail.replicate_residuals;
-  Eigen::MatrixXd sigma = Eigen::MatrixXd::Zero(n, n);
-  if (reps.size() > 1) {
-    Eigen::MatrixXd dev(n, static_cast<Eigen::Index>(reps.size()));
-    for (std::size_t s = 0; s < reps.size(); ++s)
-      for (Eigen::Index i = 0; i < n; ++i) dev(i, static_cast<Eigen::Index>(s)) = reps[s][i] - r0[i];
-    sigma = dev * dev.transpose() / static_cast<double>(reps.size() - 1) * (1.0 + 1.0 / static_cast<double>(reps.size()));
-  }
-  double mean_square = 0;
-  for (double v : r0) mean_square += v * v;
-  mean_square /= std::max<double>(1, static_cast<double>(n));
-  const double rho = lag1_autocorrelation(r0);
-  const double inflation = (1 + rho) / (1 - rho);
-  sigma.diagonal().array() += std::max(mean_square * inflation, 1e-12);
-
-  std::vector<std::string> names;
-  for (const auto& p : space.parameters()) names.push_back(p.name);
-  IdentifiabilityResult id;
-  if (jacobian_ok) {
-    id = analyse_identifiability(jacobian, sigma, IdentifiabilitySettings{});
-    result.identifiability = as_json(id, names);
-  }
-  result.identifiability["jacobian_complete"] = jacobian_ok;
-  result.identifiability["residual_lag1_autocorrelation"] = rho;
+  result.identifiability = local.json;
+  const bool jacobian_ok = local.jacobian_ok;
+  const IdentifiabilityResult& id = local.result;
+  const std::size_t k = space.size();
 
   for (std::size_t p = 0; p < k; ++p) {
     ParameterEstimate est;

@@ -7,6 +7,9 @@
 
 #include <nlohmann/json.hpp>
 
+#include <Eigen/Dense>
+
+#include "analysis/identifiability.hpp"
 #include "core/job.hpp"
 #include "evaluate/checks.hpp"
 #include "evaluate/evaluator.hpp"
@@ -65,6 +68,24 @@ struct CalibrationResult {
   int simulations_run = 0, cache_hits = 0;
   double wall_time_s = 0;
 };
+
+// Local identifiability at an evaluated point: a central-difference Jacobian of the residuals
+// (step kJacobianStep on the unit box, the same packing seeds) and the residual covariance
+// from the seed scatter, through analyse_identifiability.
+inline constexpr double kJacobianStep = 0.03;  // unit box; large enough to rise above the contact-network noise
+
+struct LocalIdentifiability {
+  bool jacobian_ok = false;
+  Eigen::MatrixXd jacobian;             // residuals x parameters, per unit-box range
+  Eigen::MatrixXd residual_covariance;  // Sigma (empty when the Jacobian failed)
+  IdentifiabilityResult result;         // valid when jacobian_ok
+  nlohmann::json json;
+  std::vector<Evaluation> evaluations;  // the Jacobian's, plus then minus per parameter
+};
+
+// The residual covariance Sigma at an evaluated point (seed scatter plus a misfit floor).
+Eigen::MatrixXd residual_covariance(const Evaluation& best);
+LocalIdentifiability local_identifiability(FitProblem& problem, const Evaluation& best);
 
 CalibrationResult calibrate(const CalibrationJob& job, Evaluator& evaluator, ProgressBoard& board);
 

@@ -42,9 +42,13 @@ bool plot_force_displacement(const PlotSpec& spec) {
     }
     gp << "\n";
   }
-  ProcessSpec process{{"gnuplot", script.string()}, fs::current_path(), spec.png_path.string() + ".log", 60, {}};
+  return run_gnuplot(script, spec.png_path);
+}
+
+bool run_gnuplot(const fs::path& script, const fs::path& png) {
+  ProcessSpec process{{"gnuplot", script.string()}, fs::current_path(), png.string() + ".log", 60, {}};
   const ProcessOutcome outcome = run_process(process);
-  return outcome.exit_code == 0 && fs::exists(spec.png_path);
+  return outcome.exit_code == 0 && fs::exists(png);
 }
 
 }  // namespace graincal

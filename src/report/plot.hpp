@@ -26,6 +26,10 @@ void write_branches_csv(const std::filesystem::path& path, const Branches& branc
 // Writes <png>.gp beside the PNG and runs gnuplot; returns false if gnuplot is missing or fails.
 bool plot_force_displacement(const PlotSpec& spec);
 
+// Runs gnuplot on a script that writes `png`; its output goes to <png>.log. False if gnuplot
+// is missing or fails or no PNG appeared.
+bool run_gnuplot(const std::filesystem::path& script, const std::filesystem::path& png);
+
 // Escapes a title for a gnuplot string literal.
 std::string gnuplot_quote(const std::string& text);
 
