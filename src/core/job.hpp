@@ -1,7 +1,9 @@
 #pragma once
 // A calibration job as plain data: tests (measurement + scenario), free parameters,
 // objective and optimizer settings. Loaded from TOML by io/config.
+#include <cstdint>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -50,6 +52,25 @@ struct OptimizerSettings {
   double initial_step = 0.15;          // on the unit box
   unsigned random_seed = 1;
 };
+// The [sensitivity] section of a job: a study over the job's [[free]] parameters, in their
+// unit box (bounds and log/linear scale as for the fit). Only the fields of `method` are used.
+struct SensitivitySettings {
+  std::string method = "morris";         // oat | morris | sobol | grid | profile
+  std::vector<std::string> observables;  // names from known_observables(); empty: all
+  std::uint64_t seed = 1;                // of the Morris trajectories and the Sobol shift
+  std::vector<double> center;            // oat / profile: physical values; empty: the [[free]] starts
+  double step_unit = 0.1;                // oat: central-difference half-width on the unit box
+  std::size_t trajectories = 4;          // morris
+  std::size_t levels = 4;                // morris: p, even
+  std::size_t base_samples = 16;         // sobol: n, a power of two
+  std::size_t bootstrap = 200;           // sobol
+  std::vector<std::size_t> axes;         // grid: levels per parameter (full factorial), or
+  std::vector<std::vector<double>> points;  // grid: listed points, physical values
+  std::size_t profile_points = 7;        // profile: grid values per parameter
+  bool reoptimize = false;               // profile: re-fit the others at each grid value
+  int reoptimize_evaluations = 20;       // profile: budget of each inner fit
+};
+
 struct CalibrationJob {
   std::string name;
   std::filesystem::path source_path;
@@ -62,6 +83,7 @@ struct CalibrationJob {
   std::vector<FreeParameter> free;
   ObjectiveSettings objective;
   OptimizerSettings optimizer;
+  std::optional<SensitivitySettings> sensitivity;  // present when the job has [sensitivity]
 };
 
 // Sets the scenario field a target names ("particle.shear_modulus_pa",

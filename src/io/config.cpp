@@ -1,12 +1,15 @@
 #include "io/config.hpp"
 
 #include <cmath>
+#include <map>
 #include <optional>
 #include <set>
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <toml++/toml.h>
 
+#include "analysis/observable_set.hpp"
 #include "core/error.hpp"
 #include "io/instron.hpp"
 
@@ -52,6 +55,19 @@ class Section {
     if (v < lo || v > hi) error_at(table_->get(key), key, fmt::format("must be in [{}, {}], got {}", lo, hi, v));
     return v;
   }
+
+  // A whole number in [lo, hi].
+  long integer(const std::string& key, long lo, long hi, std::optional<long> fallback = std::nullopt) const {
+    const toml::node* node = table_->get(key);
+    if (!node && fallback) return *fallback;
+    if (node && !node->is_integer()) error_at(node, key, "expected an integer");
+    const double v = number(key);
+    if (v < static_cast<double>(lo) || v > static_cast<double>(hi))
+      error_at(node, key, fmt::format("must be in [{}, {}], got {}", lo, hi, v));
+    return static_cast<long>(v);
+  }
+
+  const toml::node* node_of(const std::string& key) const { return table_->get(key); }
 
   std::string text(const std::string& key, std::optional<std::string> fallback = std::nullopt) const {
     const toml::node* node = table_->get(key);
@@ -310,6 +326,92 @@ std::vector<std::string> default_targets(const std::string& name) {
   return {name};
 }
 
+// A list of physical parameter vectors, one value per [[free]] parameter within its bounds.
+std::vector<double> read_point(const Section& s, const std::string& key, const toml::node& node,
+                               const std::vector<FreeParameter>& free) {
+  const toml::array* row = node.as_array();
+  if (!row || row->size() != free.size())
+    s.error_at(&node, key, fmt::format("expected one number per [[free]] parameter ({})", free.size()));
+  std::vector<double> point;
+  for (std::size_t i = 0; i < free.size(); ++i) {
+    const auto v = (*row)[i].value<double>();
+    if (!v || !std::isfinite(*v)) s.error_at(&(*row)[i], key, "expected a number in the array");
+    if (*v < free[i].lower || *v > free[i].upper)
+      s.error_at(&(*row)[i], key, fmt::format("{} = {} lies outside [{}, {}]", free[i].name, *v, free[i].lower, free[i].upper));
+    point.push_back(*v);
+  }
+  return point;
+}
+
+SensitivitySettings read_sensitivity(const Section& s, const std::vector<FreeParameter>& free) {
+  static const std::map<std::string, std::set<std::string>> fields_of_method = {
+      {"oat", {"center", "step"}},
+      {"morris", {"trajectories", "levels", "seed"}},
+      {"sobol", {"base_samples", "bootstrap", "seed"}},
+      {"grid", {"axes", "points"}},
+      {"profile", {"center", "profile_points", "reoptimize", "reoptimize_evaluations"}},
+  };
+  std::set<std::string> all{"method", "observables"};
+  for (const auto& [method, fields] : fields_of_method) all.insert(fields.begin(), fields.end());
+  s.only(all);
+  SensitivitySettings o;
+  o.method = s.text("method");
+  const auto method = fields_of_method.find(o.method);
+  if (method == fields_of_method.end())
+    s.error_at(s.node_of("method"), "method", fmt::format("'{}' is not one of oat, morris, sobol, grid, profile", o.method));
+  // A field of another method is a mistake (it would be ignored), not a default.
+  for (const auto& key : all)
+    if (s.has(key) && key != "method" && key != "observables" && !method->second.count(key))
+      s.error_at(s.node_of(key), key, fmt::format("does not apply to method '{}'", o.method));
+
+  if (s.has("observables")) {
+    o.observables = s.texts("observables");
+    if (o.observables.empty()) s.error_at(s.node_of("observables"), "observables", "must not be empty");
+    std::vector<std::string> known;
+    for (const auto& info : known_observables()) known.push_back(info.name);
+    for (const auto& name : o.observables)
+      if (!find_observable(name))
+        s.error_at(s.node_of("observables"), "observables",
+                   fmt::format("unknown observable '{}' (known: {})", name, fmt::join(known, ", ")));
+  }
+  o.seed = static_cast<std::uint64_t>(s.integer("seed", 0, 1000000000, 1));
+  if (s.has("center")) {
+    o.center = read_point(s, "center", *s.node_of("center"), free);
+  }
+  o.step_unit = s.in_range("step", 1e-4, 0.5, 0.1);
+  o.trajectories = static_cast<std::size_t>(s.integer("trajectories", 2, 10000, 4));
+  o.levels = static_cast<std::size_t>(s.integer("levels", 2, 100, 4));
+  if (o.levels % 2 != 0)
+    s.error_at(s.node_of("levels"), "levels", fmt::format("must be even (Morris 1991), got {}", o.levels));
+  o.base_samples = static_cast<std::size_t>(s.integer("base_samples", 2, 1 << 20, 16));
+  if ((o.base_samples & (o.base_samples - 1)) != 0)
+    s.error_at(s.node_of("base_samples"), "base_samples",
+               fmt::format("must be a power of two (keeps the Sobol sequence balanced), got {}", o.base_samples));
+  o.bootstrap = static_cast<std::size_t>(s.integer("bootstrap", 0, 100000, 200));
+  if (o.method == "grid") {
+    if (s.has("axes") == s.has("points")) s.error_at(nullptr, "axes", "give either axes or points");
+    if (s.has("axes")) {
+      const toml::array* axes = s.node_of("axes")->as_array();
+      if (!axes || axes->size() != free.size())
+        s.error_at(s.node_of("axes"), "axes", fmt::format("expected one level count per [[free]] parameter ({})", free.size()));
+      for (const auto& item : *axes) {
+        const auto v = item.value<std::int64_t>();
+        if (!item.is_integer() || !v || *v < 1 || *v > 1000)
+          s.error_at(&item, "axes", "level counts are integers 1..1000");
+        o.axes.push_back(static_cast<std::size_t>(*v));
+      }
+    } else {
+      const toml::array* points = s.node_of("points")->as_array();
+      if (!points || points->empty()) s.error_at(s.node_of("points"), "points", "expected an array of points");
+      for (const auto& row : *points) o.points.push_back(read_point(s, "points", row, free));
+    }
+  }
+  o.profile_points = static_cast<std::size_t>(s.integer("profile_points", 3, 201, 7));
+  o.reoptimize = s.boolean("reoptimize", false);
+  o.reoptimize_evaluations = static_cast<int>(s.integer("reoptimize_evaluations", 1, 10000, 20));
+  return o;
+}
+
 }  // namespace
 
 MaterialSet load_material_file(const fs::path& path) {
@@ -331,7 +433,7 @@ CalibrationJob load_job_file(const fs::path& path) {
   const toml::table table = parse_file(path);
   Section root(table, path.string(), "");
   root.only({"name", "engine", "mpi_ranks", "parallel_runs", "run_dir", "material", "apparatus", "protocol",
-             "particles", "numerics", "test", "free", "objective", "optimizer"});
+             "particles", "numerics", "test", "free", "objective", "optimizer", "sensitivity"});
   CalibrationJob job;
   job.source_path = path;
   job.name = root.text("name");
@@ -405,6 +507,7 @@ CalibrationJob load_job_file(const fs::path& path) {
     job.optimizer.initial_step = o->in_range("initial_step", 1e-4, 0.5, 0.15);
     job.optimizer.random_seed = static_cast<unsigned>(o->in_range("random_seed", 0, 1e9, 1));
   }
+  if (auto o = root.sub("sensitivity")) job.sensitivity = read_sensitivity(*o, job.free);
   return job;
 }
 
