@@ -12,11 +12,13 @@ void register_fit(CLI::App& app);
 void register_synth(CLI::App& app);
 void register_run(CLI::App& app);
 void register_crosscheck(CLI::App& app);
+void register_sensitivity(CLI::App& app);
 
 void register_all(CLI::App& app) {
   register_fit(app);
   register_synth(app);
   register_run(app);
   register_crosscheck(app);
+  register_sensitivity(app);
 }
 }  // namespace graincal::cli
