@@ -25,6 +25,7 @@ const std::map<std::string, Accessor>& accessors() {
       {"particle_wall.rolling_friction",
        [](Scenario& s) -> double& { return s.material.particle_wall.rolling_friction; }},
       {"compliance_m_per_n", [](Scenario& s) -> double& { return s.compliance_m_per_n; }},
+      {"contact_plasticity_ratio", [](Scenario& s) -> double& { return s.contact_plasticity_ratio; }},
   };
   return table;
 }

@@ -88,6 +88,10 @@ struct Scenario {
   std::uint32_t packing_seed = 1;
   double sample_mass_kg = 0;  // fill mass where known (0: fill to fill_height)
   double compliance_m_per_n = 0;  // machine compliance added to displacement (an Effect)
+  // Contact plasticity (an Effect): the EEPA plasticity ratio lambda_p = 1 - k1/k2 of the
+  // compression's normal contacts (LIGGGHTS `edinburgh`). 0: the elastic Hertz baseline, and
+  // then neither the decks nor the scenario's JSON (the cache key) mention it.
+  double contact_plasticity_ratio = 0;
 };
 
 // Rayleigh time of the seeds' formula: T_R = pi R sqrt(rho/G) / (0.1631 nu + 0.8766),

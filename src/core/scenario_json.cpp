@@ -23,7 +23,7 @@ nlohmann::json to_json(const MaterialSet& m) {
 
 nlohmann::json to_json(const Scenario& s) {
   const auto& f = s.numerics.fill;
-  return {
+  nlohmann::json j = {
       {"material", to_json(s.material)},
       {"fill_material", to_json(s.fill_material)},
       {"sizes", {{"radius_m", s.sizes.radius_m}, {"mass_fraction", s.sizes.mass_fraction}}},
@@ -48,6 +48,9 @@ nlohmann::json to_json(const Scenario& s) {
       {"sample_mass_kg", s.sample_mass_kg},
       {"compliance_m_per_n", s.compliance_m_per_n},
   };
+  // Written only when present, so that the cache keys of every elastic scenario stay as they were.
+  if (s.contact_plasticity_ratio != 0) j["contact_plasticity_ratio"] = s.contact_plasticity_ratio;
+  return j;
 }
 
 nlohmann::json to_json(const SimulationResult& r) {

@@ -59,8 +59,17 @@ std::string preamble(const Scenario& s, double box_top_m, bool create_box) {
   return out;
 }
 
+// The normal contact model of a stage: Hertz, or EEPA (`edinburgh`) with plasticity.
+std::string contact_model(double plasticity_ratio) {
+  return fmt::format("model {} tangential history rolling_friction cdt", plasticity_ratio > 0 ? "edinburgh" : "hertz");
+}
+
 // Type 1: grain, type 2: wall steel. Pair matrices are (11 12 21 22).
-std::string material_block(const MaterialSet& m, double timestep) {
+// plasticity_ratio > 0 switches the normal model to edinburgh (EEPA) with the unloading
+// stiffness k2 = k1 / (1 - lambda_p) on every pair, no adhesion, exponents 1.5 (Hertz loading),
+// and the restitution that gives Hertz's damping at the reference overlap (edinburgh_restitution).
+std::string material_block(const MaterialSet& m, double timestep, double plasticity_ratio = 0,
+                           double reference_overlap_m = 0) {
   const auto pair = [](double pp, double pw) { return fmt::format("2 {} {} {} {}", n(pp), n(pw), n(pw), n(pw)); };
   std::string out;
   out += fmt::format("fix m1 all property/global youngsModulus peratomtype {} {}\n", n(m.particle.youngs_modulus_pa()),
@@ -68,21 +77,34 @@ std::string material_block(const MaterialSet& m, double timestep) {
   out += fmt::format("fix m2 all property/global poissonsRatio peratomtype {} {}\n", n(m.particle.poisson_ratio),
                      n(m.wall.poisson_ratio));
   // The wall-wall entry (22) never acts; it repeats the particle-wall value.
+  const bool eepa = plasticity_ratio > 0;
+  const auto restitution = [&](double e) { return eepa ? edinburgh_restitution(e, reference_overlap_m) : e; };
   out += fmt::format("fix m3 all property/global coefficientRestitution peratomtypepair {}\n",
-                     pair(m.particle_particle.restitution, m.particle_wall.restitution));
+                     pair(restitution(m.particle_particle.restitution), restitution(m.particle_wall.restitution)));
   out += fmt::format("fix m4 all property/global coefficientFriction peratomtypepair {}\n",
                      pair(m.particle_particle.static_friction, m.particle_wall.static_friction));
   out += fmt::format("fix m5 all property/global coefficientRollingFriction peratomtypepair {}\n",
                      pair(m.particle_particle.rolling_friction, m.particle_wall.rolling_friction));
-  out += "pair_style gran model hertz tangential history rolling_friction cdt\n";
+  if (eepa) {
+    if (plasticity_ratio >= 1) throw ConfigError(fmt::format("contact_plasticity_ratio {} must be below 1", plasticity_ratio));
+    const double k2_over_k1 = 1 / (1 - plasticity_ratio);
+    out += fmt::format("fix m6 all property/global UnloadingStiffness peratomtypepair {}\n", pair(k2_over_k1, k2_over_k1));
+    out += "fix m7 all property/global coefficientAdhesionStiffness peratomtypepair 2 0 0 0 0\n";
+    out += "fix m8 all property/global pullOffForce peratomtypepair 2 0 0 0 0\n";
+    out += "fix m9 all property/global surfaceEnergy peratomtypepair 2 0 0 0 0\n";
+    out += "fix m10 all property/global coefficientPlasticityDepth peratomtypepair 2 0 0 0 0\n";
+    out += "fix m11 all property/global adhesionExponent scalar 1.5\n";
+    out += "fix m12 all property/global overlapExponent scalar 1.5\n";
+  }
+  out += fmt::format("pair_style gran {}\n", contact_model(plasticity_ratio));
   out += "pair_coeff * *\n";
   out += fmt::format("timestep {}\n", n(timestep));
   out += "fix gravi all gravity 9.81 vector 0.0 0.0 -1.0\n";
   return out;
 }
 
-std::string walls_block(const Scenario& s) {
-  const std::string model = "model hertz tangential history rolling_friction cdt";
+std::string walls_block(const Scenario& s, double plasticity_ratio = 0) {
+  const std::string model = contact_model(plasticity_ratio);
   std::string out;
   out += fmt::format("fix base all wall/gran {} primitive type 2 zplane 0.0 store_force yes\n", model);
   out += fmt::format("fix side all wall/gran {} primitive type 2 zcylinder {} 0.0 0.0 store_force yes\n", model,
@@ -144,6 +166,16 @@ std::string piston_stl(double radius_m) {
 }
 
 }  // namespace
+
+double edinburgh_restitution(double restitution, double reference_overlap_m) {
+  if (restitution >= 1 || restitution <= 0) return restitution;
+  const double beta = std::log(restitution) / std::sqrt(std::log(restitution) * std::log(restitution) + kPi * kPi);
+  // Hertz: gamma = 2 sqrt(5/6) |beta| sqrt(m Sn), Sn = 2 Y sqrt(R delta); edinburgh:
+  // gamma = 2 |beta'| sqrt(m kn), kn = 4/3 Y sqrt(R): equal at delta when
+  // |beta'| = sqrt(5/6) |beta| sqrt(1.5 sqrt(delta)) (delta in metres: the SI number LIGGGHTS uses).
+  const double b = std::min(0.999, std::sqrt(5.0 / 6.0) * std::abs(beta) * std::sqrt(1.5 * std::sqrt(reference_overlap_m)));
+  return std::exp(-b * kPi / std::sqrt(1 - b * b));
+}
 
 std::string checked_identifier(const std::string& text, const std::string& field) {
   static const std::regex allowed("^[A-Za-z0-9_.-]{1,64}$");
@@ -257,10 +289,11 @@ DeckFiles write_compression_deck(const Scenario& s, const Packing& packing) {
   };
 
   std::string d = preamble(s, box_top, false);
-  d += material_block(s.material, dt);
-  d += walls_block(s);
+  const double lambda_p = s.contact_plasticity_ratio;
+  d += material_block(s.material, dt, lambda_p, kEepaReferenceOverlapRatio * s.sizes.mean_radius_m());
+  d += walls_block(s, lambda_p);
   d += fmt::format("fix pmesh all mesh/surface/stress file piston.stl type 2 move 0.0 0.0 {}\n", n(piston_start));
-  d += "fix piston all wall/gran model hertz tangential history rolling_friction cdt mesh n_meshes 1 meshes pmesh\n";
+  d += fmt::format("fix piston all wall/gran {} mesh n_meshes 1 meshes pmesh\n", contact_model(lambda_p));
   d += "fix integr all nve/sphere\n";
   d += computes_block();
   d += "variable stage equal 1\n";

@@ -16,6 +16,10 @@ std::string NativeEngine::fingerprint(const Scenario& scenario) const {
 
 Expected<SimulationResult> NativeEngine::run(const Scenario& scenario, const std::filesystem::path& work_dir,
                                              const graincal::ProgressFn& progress) const {
+  // The native kernel has no plastic contact law: refuse rather than run the elastic one.
+  if (scenario.contact_plasticity_ratio != 0)
+    return tl::unexpected(Failure{Failure::Kind::engine_error,
+                                  "the native engine does not implement contact plasticity (use liggghts)"});
   const auto adapt = [&](const native::Progress& p) {
     if (!progress) return;
     graincal::Progress q;
