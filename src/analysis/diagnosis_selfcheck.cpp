@@ -31,15 +31,37 @@ TestSet synthetic_measurement(const DiagnosisModel& model, const ParamValues& va
   return tests;
 }
 
-SelfCheckResult run_self_check(const DiagnosisModel& model, const SelfCheckSettings& settings) {
+std::vector<std::string> planted_cases(const DiagnosisModel& model, const std::vector<std::string>& effects,
+                                       bool include_null) {
   std::vector<std::string> planted;
-  if (settings.include_null) planted.push_back("none");
-  if (settings.effects.empty()) {
+  if (include_null) planted.push_back("none");
+  if (effects.empty()) {
     for (const auto& e : effect_registry())
       if (supports(model, e)) planted.push_back(e.name);
   } else {
-    planted.insert(planted.end(), settings.effects.begin(), settings.effects.end());
+    planted.insert(planted.end(), effects.begin(), effects.end());
   }
+  return planted;
+}
+
+void score_case(SelfCheckCase& c, const DiagnosisResult& d, const ParamSpec* spec) {
+  const Candidate* best = d.best_candidate();
+  c.diagnosed = best ? best->label : "none";
+  c.correct = c.diagnosed == c.planted;
+  c.verdict = d.verdict;
+  if (!best) return;
+  c.gap_reduction = best->reduction;
+  c.heldout_reduction = best->heldout_reduction;
+  for (const auto& p : best->extra_parameters)
+    if (spec && p.name == spec->name) {
+      c.fitted_value = p.value;
+      c.sigma = p.sigma;
+      c.recovered = std::abs(p.value - c.true_value) <= std::max(2 * p.sigma, 0.05 * (spec->upper - spec->lower));
+    }
+}
+
+SelfCheckResult run_self_check(const DiagnosisModel& model, const SelfCheckSettings& settings) {
+  const std::vector<std::string> planted = planted_cases(model, settings.effects, settings.include_null);
 
   SelfCheckResult result;
   for (std::size_t i = 0; i < planted.size(); ++i) {
@@ -58,20 +80,7 @@ SelfCheckResult run_self_check(const DiagnosisModel& model, const SelfCheckSetti
     }
     const TestSet measured = synthetic_measurement(model, truth, effects, settings.noise_seed + static_cast<unsigned>(i));
     const DiagnosisResult d = diagnose(model, measured, model.nominal(), settings.diagnosis);
-    const Candidate* best = d.best_candidate();
-    c.diagnosed = best ? best->label : "none";
-    c.correct = c.diagnosed == c.planted;
-    c.verdict = d.verdict;
-    if (best) {
-      c.gap_reduction = best->reduction;
-      c.heldout_reduction = best->heldout_reduction;
-      for (const auto& p : best->extra_parameters)
-        if (spec && p.name == spec->name) {
-          c.fitted_value = p.value;
-          c.sigma = p.sigma;
-          c.recovered = std::abs(p.value - c.true_value) <= std::max(2 * p.sigma, 0.05 * (spec->upper - spec->lower));
-        }
-    }
+    score_case(c, d, spec);
     result.cases.push_back(std::move(c));
   }
   return result;

@@ -43,6 +43,15 @@ struct SelfCheckResult {
 TestSet synthetic_measurement(const DiagnosisModel& model, const ParamValues& values,
                               const std::vector<std::string>& effects, unsigned seed);
 
+// The cases of a self-check: "none" (when include_null), then `effects`, or every registered
+// effect the model supports when `effects` is empty.
+std::vector<std::string> planted_cases(const DiagnosisModel& model, const std::vector<std::string>& effects,
+                                       bool include_null);
+
+// Fills the diagnosed label, correctness, gap reductions and parameter recovery of a case
+// from its diagnosis (spec: the planted effect's first parameter, null for the null case).
+void score_case(SelfCheckCase& c, const DiagnosisResult& d, const ParamSpec* spec);
+
 SelfCheckResult run_self_check(const DiagnosisModel& model, const SelfCheckSettings& settings);
 
 }  // namespace graincal::diagnosis

@@ -16,8 +16,8 @@
 namespace graincal {
 namespace fs = std::filesystem;
 
-FitProblem::FitProblem(const CalibrationJob& job, Evaluator& evaluator)
-    : job_(job), evaluator_(evaluator), space_(job.free) {}
+FitProblem::FitProblem(const CalibrationJob& job, Evaluator& evaluator, ScenarioAdjust adjust)
+    : job_(job), evaluator_(evaluator), space_(job.free), adjust_(std::move(adjust)) {}
 
 std::vector<Evaluation> FitProblem::evaluate(const std::vector<std::vector<double>>& unit_points) {
   // One batch: every point x test x seed, so that the evaluator can run them all in parallel.
@@ -27,6 +27,7 @@ std::vector<Evaluation> FitProblem::evaluate(const std::vector<std::vector<doubl
     for (const auto& test : job_.tests)
       for (std::uint32_t seed : job_.packing_seeds) {
         Scenario s = space_.apply(test.scenario, physical);
+        if (adjust_) adjust_(s);
         s.packing_seed = seed;
         scenarios.push_back(std::move(s));
       }

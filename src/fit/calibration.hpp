@@ -2,6 +2,7 @@
 // The fit loop: parameter vector -> replicate scenarios -> evaluator (cache, parallel) ->
 // objective -> NLopt. Then uncertainty and identifiability at the optimum from a
 // finite-difference Jacobian on common packing seeds, with seed scatter as the noise.
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -29,10 +30,14 @@ struct Evaluation {
   std::vector<std::vector<SimulationResult>> replicates;  // [test][seed]
 };
 
+// Changes a replicate's scenario after the free parameters are applied and before its packing
+// seed is set (the diagnosis adds its effects this way); empty: nothing changes.
+using ScenarioAdjust = std::function<void(Scenario&)>;
+
 // Evaluates parameter vectors through the evaluator; one batch runs in parallel.
 class FitProblem {
  public:
-  FitProblem(const CalibrationJob& job, Evaluator& evaluator);
+  FitProblem(const CalibrationJob& job, Evaluator& evaluator, ScenarioAdjust adjust = {});
   std::vector<Evaluation> evaluate(const std::vector<std::vector<double>>& unit_points);
   const ParameterSpace& space() const { return space_; }
   const CalibrationJob& job() const { return job_; }
@@ -43,6 +48,7 @@ class FitProblem {
   const CalibrationJob& job_;
   Evaluator& evaluator_;
   ParameterSpace space_;
+  ScenarioAdjust adjust_;
 };
 
 struct ParameterEstimate {

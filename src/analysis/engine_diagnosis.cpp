@@ -1,0 +1,107 @@
+#include "analysis/engine_diagnosis.hpp"
+
+#include <fstream>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include "analysis/diagnosis_report.hpp"
+#include "analysis/effects/registry.hpp"
+#include "core/error.hpp"
+#include "fit/synthetic.hpp"
+#include "io/instron.hpp"
+
+namespace graincal::diagnosis {
+namespace fs = std::filesystem;
+
+DiagnosisSettings dem_diagnosis_settings(int evaluations) {
+  DiagnosisSettings s;
+  s.optimizer.algorithm = "bobyqa";
+  s.optimizer.max_evaluations = evaluations;
+  s.optimizer.relative_x_tolerance = 1e-3;
+  s.optimizer.relative_f_tolerance = 1e-4;
+  s.optimizer.initial_step = 0.15;
+  s.holdout = HoldoutMode::none;
+  s.jacobian_step = 0.05;
+  s.pair_pool = 2;  // at most one pair: each fit costs `evaluations` DEM predictions
+  return s;
+}
+
+ParamValues read_baseline(const fs::path& result_json) {
+  ParamValues out;
+  if (!fs::exists(result_json)) return out;
+  std::ifstream in(result_json);
+  const auto j = nlohmann::json::parse(in);
+  for (const auto& p : j.at("parameters")) out[p.at("name").get<std::string>()] = p.at("value").get<double>();
+  return out;
+}
+
+SelfCheckResult run_engine_self_check(const CalibrationJob& job, Evaluator& evaluator, const ParamValues& truth,
+                                      const EngineSelfCheckSettings& settings, const fs::path& out_dir) {
+  const EngineDiagnosisModel probe(job, evaluator);
+  const std::vector<std::string> planted = planted_cases(probe, settings.effects, settings.include_null);
+
+  SelfCheckResult result;
+  for (std::size_t i = 0; i < planted.size(); ++i) {
+    SelfCheckCase c;
+    c.planted = planted[i];
+    ParamValues values = truth;
+    std::vector<std::string> engine_effects;
+    double compliance = 0;
+    const ParamSpec* spec = nullptr;
+    if (c.planted != "none") {
+      const Effect& effect = find_effect(c.planted);
+      spec = &effect.parameters.front();
+      for (const auto& p : effect.parameters) values[p.name] = p.example;
+      c.parameter = spec->name;
+      c.true_value = spec->example;
+      if (effect.exact_transform) compliance = values.at("compliance");  // the lab's series spring
+      else engine_effects.push_back(c.planted);
+    }
+    // The synthetic lab: one fill per test on a seed the fit never uses, recorded as an
+    // Instron would (laboratory clock, compliance in the travel, load and position noise).
+    const fs::path case_dir = out_dir / c.planted;
+    fs::create_directories(case_dir);
+    CalibrationJob lab = job;
+    const auto scen = probe.scenarios(values, engine_effects);
+    for (std::size_t t = 0; t < job.tests.size(); ++t) {
+      Scenario s = scen[t].front();
+      s.packing_seed = settings.synthetic_seed + static_cast<std::uint32_t>(t);
+      auto outcome = evaluator.run_all({s}).front();
+      if (!outcome.result)
+        throw ConfigError(fmt::format("self-check case {}: the synthetic lab run of test {} failed: {}", c.planted,
+                                      job.tests[t].name, outcome.result.error().message));
+      Scenario recorded = s;
+      recorded.compliance_m_per_n += compliance;
+      const std::uint32_t noise_seed = settings.noise_seed + static_cast<std::uint32_t>(i);
+      const Curve curve = add_instron_noise(laboratory_curve(*outcome.result, recorded), InstronNoise{}, noise_seed);
+      const fs::path csv = case_dir / (job.tests[t].name + ".csv");
+      write_instron_csv(csv, curve,
+                        {{"Synthetic", "yes"},
+                         {"Note", "SYNTHETIC DATA made by graincal's diagnosis self-check, not measured in a laboratory"},
+                         {"Command", settings.command.empty() ? "run_engine_self_check" : settings.command},
+                         {"Planted effect", c.planted == "none" ? "none"
+                                                                : fmt::format("{} {}={:.6g}", c.planted, c.parameter, c.true_value)},
+                         {"Packing seed", std::to_string(s.packing_seed)},
+                         {"Noise seed", std::to_string(noise_seed)},
+                         {"Engine", outcome.result->engine + " " + outcome.result->engine_version}});
+      const InstronData data = read_instron_csv(csv);
+      lab.tests[t].measurement_path = csv;
+      lab.tests[t].measured = data.curve;
+      lab.tests[t].measured_is_synthetic = data.synthetic;
+    }
+    const EngineDiagnosisModel model(lab, evaluator);
+    const TestSet measured = measured_test_set(lab);
+    DiagnosisSettings ds = settings.diagnosis;
+    ds.refit_baseline = true;
+    ParamValues start;
+    for (const auto& p : model.baseline_parameters()) start[p.name] = truth.count(p.name) ? truth.at(p.name) : p.absent;
+    const DiagnosisResult d = diagnose(model, measured, start, ds);
+    write_report(d, case_dir / "report");
+    score_case(c, d, spec);
+    result.cases.push_back(std::move(c));
+  }
+  return result;
+}
+
+}  // namespace graincal::diagnosis

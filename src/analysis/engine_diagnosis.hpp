@@ -1,0 +1,41 @@
+#pragma once
+// `calib diagnose` as a library: the diagnosis of a calibration job on its engine, and the
+// self-check on synthetic measurements made by the synth machinery (laboratory_curve +
+// add_instron_noise, written as labelled Instron CSVs and read back).
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "analysis/diagnosis_selfcheck.hpp"
+#include "analysis/engine_diagnosis_model.hpp"
+
+namespace graincal::diagnosis {
+
+// Settings for DEM runs: every fit (baseline and candidate) gets `evaluations` predictions
+// (each one runs tests x seeds simulations) with BOBYQA from the baseline optimum; no
+// hold-out fits; finite-difference steps of 5 % of the unit box, well above the ~1-2 %
+// chaotic noise of DEM curves (least_squares.hpp), where the analytic default 1e-4 would
+// difference the noise.
+DiagnosisSettings dem_diagnosis_settings(int evaluations);
+
+// The baseline: the fit's result.json ("parameters": [{name, value}]) when `result_json`
+// exists, else empty.
+ParamValues read_baseline(const std::filesystem::path& result_json);
+
+struct EngineSelfCheckSettings {
+  DiagnosisSettings diagnosis = dem_diagnosis_settings(8);
+  std::vector<std::string> effects;  // empty: every effect the model supports
+  bool include_null = true;
+  std::uint32_t synthetic_seed = 9001;  // packing seed of the synthetic lab (+ test index); not a fit seed
+  std::uint32_t noise_seed = 7;         // + case index
+  std::string command;                  // the command line, written into every synthetic CSV
+};
+
+// For each planted effect (at its example value, on top of `truth`), makes a synthetic
+// measured set into out_dir/<case>/<test>.csv, diagnoses it with the effect withheld
+// (baseline refitted from `truth`) and collects the confusion table. Writes each case's
+// report into out_dir/<case>/report.
+SelfCheckResult run_engine_self_check(const CalibrationJob& job, Evaluator& evaluator, const ParamValues& truth,
+                                      const EngineSelfCheckSettings& settings, const std::filesystem::path& out_dir);
+
+}  // namespace graincal::diagnosis

@@ -1,0 +1,285 @@
+#include "analysis/engine_diagnosis_model.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include <fmt/format.h>
+
+#include "core/error.hpp"
+#include "fit/calibration.hpp"
+#include "fit/objective.hpp"
+
+namespace graincal::diagnosis {
+namespace {
+
+constexpr double kPackingShiftRange = 0.06;  // the packing_density parameter's bound
+
+double value_of(const ParamValues& values, const std::string& name, double fallback) {
+  const auto it = values.find(name);
+  return it == values.end() ? fallback : it->second;
+}
+
+// Mass-weighted relative standard deviation of the radius.
+double relative_spread(const SizeDistribution& d) {
+  const double mean = d.mean_radius_m();
+  double var = 0, total = 0;
+  for (std::size_t i = 0; i < d.radius_m.size(); ++i) {
+    var += d.mass_fraction[i] * (d.radius_m[i] - mean) * (d.radius_m[i] - mean);
+    total += d.mass_fraction[i];
+  }
+  return total > 0 && mean > 0 ? std::sqrt(var / total) / mean : 0;
+}
+
+// The force grids of a test: from the preload to just below the target (a measured peak may
+// fall short of the target by the load noise, 0.5 %), and back to just above the end force.
+std::vector<double> loading_grid(const Protocol& p, std::size_t n) {
+  return force_grid(p.preload_force_n, p.preload_force_n + 0.99 * (p.target_force_n - p.preload_force_n), n);
+}
+std::vector<double> unloading_grid(const Protocol& p, std::size_t n) {
+  const double top = p.preload_force_n + 0.99 * (p.target_force_n - p.preload_force_n);
+  return force_grid(top, p.end_force_n + 0.01 * (p.target_force_n - p.end_force_n), n);
+}
+
+TestCurves curves_of(const std::string& name, const Curve& curve, const Scenario& s, double bed_height_m,
+                     const EngineModelSettings& settings) {
+  const Branches b = split_branches(curve, s.protocol.preload_force_n);
+  TestCurves t;
+  t.name = name;
+  t.bed_height_m = bed_height_m;
+  t.piston_area_m2 = std::numbers::pi * s.apparatus.diameter_m * s.apparatus.diameter_m / 4;
+  t.zero_force_n = s.protocol.preload_force_n;
+  t.loading.force_n = loading_grid(s.protocol, settings.loading_points);
+  t.unloading.force_n = unloading_grid(s.protocol, settings.unloading_points);
+  // The fit's noise-robust resampling (averages samples near each grid force).
+  t.loading.displacement_m = displacement_at_forces(b.loading, t.loading.force_n);
+  t.unloading.displacement_m = displacement_at_forces(b.unloading, t.unloading.force_n);
+  derive_curve_observables(t);
+  return t;
+}
+
+// Force-balance observables at peak load and the bulk density of the fill.
+void add_simulation_observables(TestCurves& t, const SimulationResult& r, const Scenario& s) {
+  const auto& ts = r.series;
+  std::size_t peak = 0;
+  for (std::size_t k = 0; k < ts.size(); ++k)
+    if (ts.stage[k] == static_cast<int>(Stage::loading) && ts.piston_force_n[k] > ts.piston_force_n[peak]) peak = k;
+  if (ts.size() > 0 && ts.piston_force_n[peak] > 0) {
+    t.observables[observable::base_piston_ratio] = ts.base_force_n[peak] / ts.piston_force_n[peak];
+    // K = sigma_h / sigma_v: radial wall force over the wetted wall area, over the mean of
+    // the piston and base stresses.
+    const double h = ts.bed_height_m[peak] > 0 ? ts.bed_height_m[peak] : t.bed_height_m;
+    const double sigma_h = ts.wall_radial_force_n[peak] / (std::numbers::pi * s.apparatus.diameter_m * h);
+    const double sigma_v = 0.5 * (ts.piston_force_n[peak] + ts.base_force_n[peak]) / t.piston_area_m2;
+    if (sigma_v > 0) t.observables[observable::lateral_stress_ratio] = sigma_h / sigma_v;
+  }
+  if (t.bed_height_m > 0) t.observables[observable::bulk_density] = r.particle_mass_kg / (t.piston_area_m2 * t.bed_height_m);
+}
+
+// Mean over replicates point by point, scatter = sample standard deviation (floored).
+void average_branch(BranchCurve& out, const std::vector<const BranchCurve*>& reps, double single_band,
+                    double floor_fraction) {
+  const std::size_t n = out.force_n.size();
+  out.displacement_m.assign(n, 0);
+  out.scatter_m.assign(n, 0);
+  const double m = static_cast<double>(reps.size());
+  for (std::size_t i = 0; i < n; ++i) {
+    for (const auto* r : reps) out.displacement_m[i] += r->displacement_m[i] / m;
+    if (reps.size() >= 2) {
+      double ss = 0;
+      for (const auto* r : reps) ss += (r->displacement_m[i] - out.displacement_m[i]) * (r->displacement_m[i] - out.displacement_m[i]);
+      out.scatter_m[i] = std::sqrt(ss / (m - 1));
+    }
+  }
+  if (reps.size() < 2) {
+    out.scatter_m.assign(n, single_band);
+    return;
+  }
+  double pooled = 0;
+  for (double s : out.scatter_m) pooled += s * s;
+  pooled = n ? std::sqrt(pooled / static_cast<double>(n)) : 0;
+  for (double& s : out.scatter_m) s = std::max(s, floor_fraction * pooled);
+}
+
+}  // namespace
+
+void apply_effects(Scenario& s, const ParamValues& values, const std::vector<std::string>& effects) {
+  for (const auto& name : effects) {
+    if (name == "wall_friction") {
+      const double ratio = value_of(values, "wall_friction_ratio", 1.0);
+      s.material.particle_wall.static_friction *= ratio;
+      if (!s.numerics.fill.fill_with_reference_material) s.fill_material.particle_wall.static_friction = s.material.particle_wall.static_friction;
+    } else if (name == "polydispersity") {
+      const double w = value_of(values, "size_spread", 0.0);
+      if (w == 0) continue;
+      const double s0 = relative_spread(s.sizes);
+      if (s0 <= 0) throw ConfigError("polydispersity: the baseline size distribution has a single radius; it needs two or more classes to widen");
+      const double k = std::sqrt(1 + (w / s0) * (w / s0));
+      const double mean = s.sizes.mean_radius_m();
+      for (double& r : s.sizes.radius_m) {
+        r = mean + k * (r - mean);
+        if (r <= 0.1 * mean)
+          throw ConfigError(fmt::format("polydispersity: size_spread {} makes a radius {:.3g} m, below a tenth of the mean", w, r));
+      }
+    } else if (name == "packing_density") {
+      const double dphi = value_of(values, "packing_fraction_shift", 0.0);
+      const double factor = std::max(0.0, 1 - dphi / kPackingShiftRange);
+      s.fill_material.particle_particle.static_friction *= factor;
+      s.fill_material.particle_wall.static_friction *= factor;
+    } else if (name == "contact_plasticity") {
+      s.contact_plasticity_ratio = value_of(values, "plasticity_ratio", 0.0);
+    } else if (name == "machine_compliance") {
+      // Exact: applied to the curves by the diagnosis layer, never in the scenario (a
+      // scenario compliance would add it twice).
+    } else {
+      throw ConfigError("the engine model does not implement effect '" + name + "'");
+    }
+  }
+}
+
+TestSet measured_test_set(const CalibrationJob& job, const EngineModelSettings& settings) {
+  TestSet out;
+  for (const auto& test : job.tests)
+    out.push_back(curves_of(test.name, test.measured, test.scenario, test.scenario.apparatus.fill_height_m, settings));
+  return out;
+}
+
+EngineDiagnosisModel::EngineDiagnosisModel(const CalibrationJob& job, Evaluator& evaluator, EngineModelSettings settings)
+    : job_(job), evaluator_(evaluator), settings_(settings) {}
+
+std::string EngineDiagnosisModel::name() const {
+  return fmt::format("{} engine, job '{}' ({} test(s) x {} packing seed(s))", evaluator_.engine().name(), job_.name,
+                     job_.tests.size(), job_.packing_seeds.size());
+}
+
+std::vector<ParamSpec> EngineDiagnosisModel::baseline_parameters() const {
+  std::vector<ParamSpec> out;
+  for (const auto& p : job_.free) {
+    ParamSpec spec;
+    spec.name = p.name;
+    const std::string& target = p.targets.empty() ? p.name : p.targets.front();
+    spec.unit = target.ends_with("_pa") ? "Pa" : target.ends_with("_m_per_n") ? "m/N" : target.ends_with("_kg_m3") ? "kg/m3" : "1";
+    spec.lower = p.lower;
+    spec.upper = p.upper;
+    spec.log_scale = p.scale == Scale::log;
+    spec.absent = p.start;
+    spec.example = p.start;
+    spec.description = "baseline: " + target;
+    out.push_back(spec);
+  }
+  return out;
+}
+
+ParamValues EngineDiagnosisModel::nominal() const {
+  ParamValues v;
+  for (const auto& p : job_.free) v[p.name] = p.start;
+  return v;
+}
+
+bool EngineDiagnosisModel::implements(const std::string& effect) const {
+  if (effect == "wall_friction" || effect == "polydispersity" || effect == "packing_density") return true;
+  if (effect == "contact_plasticity") return evaluator_.engine().name() == "liggghts";
+  return false;  // particle_shape: no clumps yet
+}
+
+std::vector<std::vector<Scenario>> EngineDiagnosisModel::scenarios(const ParamValues& values,
+                                                                   const std::vector<std::string>& effects) const {
+  const ParameterSpace space(job_.free);
+  std::vector<double> physical;
+  for (const auto& p : job_.free) physical.push_back(value_of(values, p.name, p.start));
+  std::vector<std::vector<Scenario>> out;
+  for (const auto& test : job_.tests) {
+    std::vector<Scenario> row;
+    for (std::uint32_t seed : job_.packing_seeds) {
+      Scenario s = space.apply(test.scenario, physical);
+      apply_effects(s, values, effects);
+      s.packing_seed = seed;
+      row.push_back(std::move(s));
+    }
+    out.push_back(std::move(row));
+  }
+  return out;
+}
+
+TestSet EngineDiagnosisModel::predict(const ParamValues& values, const std::vector<std::string>& effects) const {
+  ++predictions_;
+  FitProblem problem(job_, evaluator_, [&](Scenario& s) { apply_effects(s, values, effects); });
+  std::vector<double> physical;
+  for (const auto& p : job_.free) physical.push_back(value_of(values, p.name, p.start));
+  const Evaluation e = problem.evaluate({problem.space().to_unit(physical)}).front();
+  const auto scen = scenarios(values, effects);
+
+  TestSet out;
+  for (std::size_t t = 0; t < job_.tests.size(); ++t) {
+    const Scenario& s = scen[t].front();
+    std::vector<TestCurves> reps;
+    for (const auto& r : e.replicates[t]) {
+      try {
+        const double h = r.bed_height_after_fill_m > 0 ? r.bed_height_after_fill_m : s.apparatus.fill_height_m;
+        TestCurves c = curves_of(job_.tests[t].name, simulated_curve(r, s.compliance_m_per_n), s, h, settings_);
+        add_simulation_observables(c, r, s);
+        reps.push_back(std::move(c));
+      } catch (const ConfigError&) {
+        // a replicate that never reached a grid force counts as failed
+      }
+    }
+    TestCurves mean;
+    mean.name = job_.tests[t].name;
+    mean.piston_area_m2 = std::numbers::pi * s.apparatus.diameter_m * s.apparatus.diameter_m / 4;
+    mean.zero_force_n = s.protocol.preload_force_n;
+    mean.loading.force_n = loading_grid(s.protocol, settings_.loading_points);
+    mean.unloading.force_n = unloading_grid(s.protocol, settings_.unloading_points);
+    if (reps.empty()) {
+      // Every replicate failed: predict a bed compressed to nothing (strain 1), a misfit far
+      // worse than any simulated curve's, as FitProblem's failure penalty does for the fit.
+      ++failed_;
+      mean.bed_height_m = s.apparatus.fill_height_m;
+      mean.loading.displacement_m.assign(mean.loading.size(), mean.bed_height_m);
+      mean.unloading.displacement_m.assign(mean.unloading.size(), mean.bed_height_m);
+      mean.loading.scatter_m.assign(mean.loading.size(), 0.015 * mean.bed_height_m);
+      mean.unloading.scatter_m.assign(mean.unloading.size(), 0.015 * mean.bed_height_m);
+      derive_curve_observables(mean);
+      out.push_back(std::move(mean));
+      continue;
+    }
+    double h = 0;
+    for (const auto& r : reps) h += r.bed_height_m / static_cast<double>(reps.size());
+    mean.bed_height_m = h;
+    std::vector<const BranchCurve*> load, unload;
+    for (const auto& r : reps) {
+      load.push_back(&r.loading);
+      unload.push_back(&r.unloading);
+    }
+    const double peak = std::abs(reps.front().loading.displacement_m.back());
+    const double single = settings_.single_seed_band_fraction * peak;
+    average_branch(mean.loading, load, single, settings_.band_floor_of_pooled);
+    average_branch(mean.unloading, unload, single, settings_.band_floor_of_pooled);
+    derive_curve_observables(mean);
+    // Simulation-only observables are averaged; every observable's band is its seed scatter.
+    for (const auto& [obs, unused] : reps.front().observables) {
+      double sum = 0, ss = 0;
+      std::size_t count = 0;
+      for (const auto& r : reps)
+        if (auto it = r.observables.find(obs); it != r.observables.end()) {
+          sum += it->second;
+          ++count;
+        }
+      if (!count) continue;
+      const double m = sum / static_cast<double>(count);
+      for (const auto& r : reps)
+        if (auto it = r.observables.find(obs); it != r.observables.end()) ss += (it->second - m) * (it->second - m);
+      if (!mean.observables.count(obs)) mean.observables[obs] = m;
+      // One seed: the residual strain (and the hysteresis it sets) scattered by ~15 % over
+      // three fills in the notes, the rest by ~1.5 %.
+      const bool residual_like = obs == observable::residual_strain || obs == observable::hysteresis_area;
+      mean.observable_scatter[obs] = count >= 2 ? std::sqrt(ss / static_cast<double>(count - 1))
+                                                : (residual_like ? 10.0 : 1.0) * settings_.single_seed_band_fraction *
+                                                      std::abs(mean.observables[obs]);
+      (void)unused;
+    }
+    out.push_back(std::move(mean));
+  }
+  return out;
+}
+
+}  // namespace graincal::diagnosis

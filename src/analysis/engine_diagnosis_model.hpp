@@ -1,0 +1,79 @@
+#pragma once
+// The engine-backed DiagnosisModel: a calibration job's free parameters are the baseline,
+// effects change the Scenario, and every prediction runs the job's tests over its packing
+// seeds through FitProblem and the job's Evaluator (so the cache, resume and parallel runs
+// are the calibration's). Each test's prediction is the mean over the seeds on the
+// diagnosis force grids; the seed scatter is the band.
+//
+// Effects on the engine (apply_effects), each a change of the Scenario only:
+//   wall_friction      particle_wall.static_friction *= ratio: the ratio is taken against the
+//                      baseline's own wall friction, so that ratio = 1 (absent) is the baseline
+//                      exactly; in a job whose friction parameter sets both pairs it is
+//                      mu_wall / mu_s, as the effect defines it (also in the fill material
+//                      when the job fills with the candidate)
+//   polydispersity     radii spread about their mass-weighted mean by
+//                      k = sqrt(1 + (w / s0)^2), s0 the baseline's relative standard deviation:
+//                      the relative standard deviation becomes sqrt(s0^2 + w^2)
+//   packing_density    the fill material's static friction (particle-particle and -wall) is
+//                      scaled by 1 - dphi / 0.06: dphi = +0.06 fills frictionless (the densest
+//                      random packing), -0.06 with twice the friction. A nominal map, not a
+//                      measured one: the fitted shift is a label for "filled denser/looser";
+//                      the bulk density observable shows the solid fraction it gave.
+//   contact_plasticity Scenario::contact_plasticity_ratio (LIGGGHTS edinburgh; not native)
+//   machine_compliance exact: the diagnosis layer transforms the curves
+//   particle_shape     not implemented (clumps need multisphere in fill and compression)
+#include <cstddef>
+#include <string>
+#include <vector>
+
+#include "analysis/diagnosis_model.hpp"
+#include "core/job.hpp"
+#include "evaluate/evaluator.hpp"
+
+namespace graincal::diagnosis {
+
+struct EngineModelSettings {
+  std::size_t loading_points = 20;    // force-grid points per branch (diagnosis residuals)
+  std::size_t unloading_points = 15;
+  // With fewer than two packing seeds there is no seed scatter: the band is this fraction of
+  // the peak displacement (and of each observable). 1.5 %: three LIGGGHTS fills of the base
+  // case scattered by about 1.5 % in peak displacement (shared/notes/liggghts-3.8-debian.md).
+  double single_seed_band_fraction = 0.015;
+  // With 2-3 seeds the point-wise standard deviation is itself uncertain by ~50 %; it is
+  // floored at this fraction of the branch's pooled (RMS) scatter so that no point gets a
+  // near-zero band by chance.
+  double band_floor_of_pooled = 0.5;
+};
+
+// Changes `s` for the active effects at `values` (see the header comment). Throws
+// ConfigError for an effect the engine cannot do or a value it cannot realise.
+void apply_effects(Scenario& s, const ParamValues& values, const std::vector<std::string>& active_effects);
+
+// The job's measured curves on the force grids of the diagnosis.
+TestSet measured_test_set(const CalibrationJob& job, const EngineModelSettings& settings = {});
+
+class EngineDiagnosisModel final : public DiagnosisModel {
+ public:
+  // job and evaluator must outlive the model; job.engine names the engine behind evaluator.
+  EngineDiagnosisModel(const CalibrationJob& job, Evaluator& evaluator, EngineModelSettings settings = {});
+
+  std::string name() const override;
+  std::vector<ParamSpec> baseline_parameters() const override;
+  ParamValues nominal() const override;
+  bool implements(const std::string& effect_name) const override;
+  TestSet predict(const ParamValues& values, const std::vector<std::string>& active_effects) const override;
+
+  // The replicate scenarios a prediction runs ([test][seed]), for tests and reports.
+  std::vector<std::vector<Scenario>> scenarios(const ParamValues& values,
+                                               const std::vector<std::string>& active_effects) const;
+  int predictions() const { return predictions_; }
+  int failed_predictions() const { return failed_; }
+
+ private:
+  const CalibrationJob& job_;
+  Evaluator& evaluator_;
+  EngineModelSettings settings_;
+  mutable int predictions_ = 0, failed_ = 0;
+};
+
+}  // namespace graincal::diagnosis

@@ -1,0 +1,218 @@
+// The engine-backed diagnosis model: effects map onto the right Scenario fields, the deck
+// writer emits plasticity/polydispersity settings only when active (elastic decks and cache
+// keys unchanged), and the EEPA damping matches Hertz's at the reference overlap.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+#include <regex>
+
+#include "analysis/engine_diagnosis.hpp"
+#include "core/error.hpp"
+#include "core/packing.hpp"
+#include "core/scenario_json.hpp"
+#include "liggghts/deck_writer.hpp"
+#include "native/reference_materials.hpp"
+
+using namespace graincal;
+using namespace graincal::diagnosis;
+
+namespace {
+
+Scenario base_scenario() {
+  Scenario s;
+  s.material = native::sunflower_on_steel();
+  s.material.particle_particle.static_friction = 0.6;
+  s.material.particle_wall.static_friction = 0.3;
+  s.fill_material = s.material;
+  s.sizes = {{0.0035, 0.0040, 0.0045}, {0.3, 0.4, 0.3}};
+  s.apparatus = {0.04, 0.08, 0.04};
+  return s;
+}
+
+double relative_spread(const SizeDistribution& d) {
+  const double mean = d.mean_radius_m();
+  double var = 0;
+  for (std::size_t i = 0; i < d.radius_m.size(); ++i) var += d.mass_fraction[i] * std::pow(d.radius_m[i] - mean, 2);
+  return std::sqrt(var) / mean;
+}
+
+std::size_t count(const std::string& text, const std::string& what) {
+  std::size_t n = 0;
+  for (auto pos = text.find(what); pos != std::string::npos; pos = text.find(what, pos + 1)) ++n;
+  return n;
+}
+
+Packing one_layer() {
+  Packing p;
+  p.spheres.push_back({0.0, 0.0, 0.004, 0.004, 759});
+  p.spheres.push_back({0.01, 0.0, 0.004, 0.004, 759});
+  return p;
+}
+
+}  // namespace
+
+TEST(EngineEffects, WallFrictionScalesTheBaselineWallFrictionOnly) {
+  Scenario s = base_scenario();
+  apply_effects(s, {{"wall_friction_ratio", 0.45}}, {"wall_friction"});
+  EXPECT_DOUBLE_EQ(s.material.particle_wall.static_friction, 0.3 * 0.45);
+  EXPECT_DOUBLE_EQ(s.material.particle_particle.static_friction, 0.6);
+  // The fill is the reference material's (fill_with_reference_material defaults to true).
+  EXPECT_DOUBLE_EQ(s.fill_material.particle_wall.static_friction, 0.3);
+  Scenario candidate_fill = base_scenario();
+  candidate_fill.numerics.fill.fill_with_reference_material = false;
+  apply_effects(candidate_fill, {{"wall_friction_ratio", 2.0}}, {"wall_friction"});
+  EXPECT_DOUBLE_EQ(candidate_fill.fill_material.particle_wall.static_friction, 0.6);
+}
+
+TEST(EngineEffects, AbsentValuesLeaveTheScenarioAsItWas) {
+  Scenario s = base_scenario();
+  const std::string before = to_json(s).dump();
+  apply_effects(s,
+                {{"wall_friction_ratio", 1.0}, {"size_spread", 0.0}, {"packing_fraction_shift", 0.0},
+                 {"plasticity_ratio", 0.0}, {"compliance", 3e-7}},
+                {"wall_friction", "polydispersity", "packing_density", "contact_plasticity", "machine_compliance"});
+  // Compliance is exact and applied to the curves, never to the scenario (else it would count twice).
+  EXPECT_EQ(to_json(s).dump(), before);
+}
+
+TEST(EngineEffects, PolydispersityAddsSpreadInQuadratureAboutTheMean) {
+  Scenario s = base_scenario();
+  const double s0 = relative_spread(s.sizes);
+  const double mean = s.sizes.mean_radius_m();
+  ASSERT_NEAR(s0, std::sqrt(0.6 * 0.25e-6) / 0.004, 1e-15);
+  apply_effects(s, {{"size_spread", 0.25}}, {"polydispersity"});
+  // Rounding only (a few ulp of the radii): 1e-12 relative.
+  EXPECT_NEAR(relative_spread(s.sizes), std::sqrt(s0 * s0 + 0.25 * 0.25), 1e-12);
+  EXPECT_NEAR(s.sizes.mean_radius_m(), mean, 1e-15);
+  EXPECT_EQ(s.sizes.mass_fraction, (std::vector<double>{0.3, 0.4, 0.3}));
+  Scenario mono = base_scenario();
+  mono.sizes = {{0.004}, {1.0}};
+  EXPECT_THROW(apply_effects(mono, {{"size_spread", 0.1}}, {"polydispersity"}), ConfigError);
+  Scenario wide = base_scenario();
+  EXPECT_THROW(apply_effects(wide, {{"size_spread", 2.0}}, {"polydispersity"}), ConfigError);  // negative radii
+}
+
+TEST(EngineEffects, PackingDensityScalesTheFillFrictionOnly) {
+  Scenario s = base_scenario();
+  apply_effects(s, {{"packing_fraction_shift", -0.03}}, {"packing_density"});
+  EXPECT_DOUBLE_EQ(s.fill_material.particle_particle.static_friction, 0.6 * 1.5);
+  EXPECT_DOUBLE_EQ(s.fill_material.particle_wall.static_friction, 0.3 * 1.5);
+  EXPECT_DOUBLE_EQ(s.material.particle_particle.static_friction, 0.6);
+  Scenario dense = base_scenario();
+  apply_effects(dense, {{"packing_fraction_shift", 0.06}}, {"packing_density"});
+  EXPECT_DOUBLE_EQ(dense.fill_material.particle_particle.static_friction, 0.0);
+}
+
+TEST(EngineEffects, PlasticityAndUnknownEffects) {
+  Scenario s = base_scenario();
+  apply_effects(s, {{"plasticity_ratio", 0.35}}, {"contact_plasticity"});
+  EXPECT_DOUBLE_EQ(s.contact_plasticity_ratio, 0.35);
+  EXPECT_THROW(apply_effects(s, {{"aspect_ratio", 1.6}}, {"particle_shape"}), ConfigError);
+}
+
+TEST(EngineDeck, ElasticDecksAndCacheKeysDoNotMentionPlasticity) {
+  const Scenario s = base_scenario();
+  const auto deck = liggghts::write_compression_deck(s, one_layer()).at(liggghts::kDeckName);
+  EXPECT_EQ(count(deck, "edinburgh"), 0u);
+  EXPECT_EQ(count(deck, "UnloadingStiffness"), 0u);
+  EXPECT_EQ(count(deck, "model hertz tangential history rolling_friction cdt"), 4u);  // pair, base, side, piston
+  EXPECT_FALSE(to_json(s).contains("contact_plasticity_ratio"));
+}
+
+TEST(EngineDeck, PlasticityWritesEdinburghEverywhereInTheCompressionOnly) {
+  Scenario plastic = base_scenario();
+  plastic.contact_plasticity_ratio = 0.35;
+  const auto deck = liggghts::write_compression_deck(plastic, one_layer()).at(liggghts::kDeckName);
+  EXPECT_EQ(count(deck, "model edinburgh tangential history rolling_friction cdt"), 4u);
+  EXPECT_EQ(count(deck, "hertz"), 0u);
+  const std::string k = liggghts::number(1 / (1 - 0.35), "k");
+  EXPECT_NE(deck.find("UnloadingStiffness peratomtypepair 2 " + k + " " + k + " " + k + " " + k), std::string::npos);
+  EXPECT_NE(deck.find("overlapExponent scalar 1.5"), std::string::npos);
+  // The fill (and so the cached packing) is the elastic one either way.
+  EXPECT_EQ(liggghts::write_fill_deck(plastic).at(liggghts::kDeckName),
+            liggghts::write_fill_deck(base_scenario()).at(liggghts::kDeckName));
+  EXPECT_DOUBLE_EQ(to_json(plastic).at("contact_plasticity_ratio").get<double>(), 0.35);
+  plastic.contact_plasticity_ratio = 1.0;
+  EXPECT_THROW(liggghts::write_compression_deck(plastic, one_layer()), ConfigError);
+}
+
+TEST(EngineDeck, PolydispersityChangesOnlyTheRadiusTemplates) {
+  Scenario wide = base_scenario();
+  apply_effects(wide, {{"size_spread", 0.2}}, {"polydispersity"});
+  const auto fill = liggghts::write_fill_deck(wide).at(liggghts::kDeckName);
+  for (double r : wide.sizes.radius_m)
+    EXPECT_NE(fill.find("radius constant " + liggghts::number(r, "r") + "\n"), std::string::npos);
+  EXPECT_EQ(fill.find("radius constant " + liggghts::number(0.0035, "r") + "\n"), std::string::npos);
+}
+
+TEST(EngineDeck, EdinburghRestitutionGivesHertzDampingAtTheReferenceOverlap) {
+  // LIGGGHTS hertz: gamma = 2 sqrt(5/6) |beta| sqrt(m Sn), Sn = 2 Y sqrt(R d);
+  // edinburgh: gamma = sqrt(4 m kn / (1 + (pi / ln e)^2)), kn = 4/3 Y sqrt(R). Any Y, R, m.
+  const double y = 1.5e7, r = 0.002, m = 2e-4, d = 8e-6, e = 0.5;
+  const double pi = std::numbers::pi;
+  const double beta = std::log(e) / std::sqrt(std::log(e) * std::log(e) + pi * pi);
+  const double hertz = 2 * std::sqrt(5.0 / 6.0) * std::abs(beta) * std::sqrt(m * 2 * y * std::sqrt(r * d));
+  const double e2 = liggghts::edinburgh_restitution(e, d);
+  const double eepa = std::sqrt(4 * m * (4.0 / 3.0) * y * std::sqrt(r) / (1 + std::pow(pi / std::log(e2), 2)));
+  EXPECT_NEAR(eepa / hertz, 1.0, 1e-12);  // an identity up to rounding
+  EXPECT_NEAR(e2, 0.96055, 5e-5);          // by hand: beta' = 0.012811
+  EXPECT_DOUBLE_EQ(liggghts::edinburgh_restitution(1.0, d), 1.0);
+}
+
+TEST(EngineDiagnosisModel, ImplementsWhatTheEngineCanDo) {
+  CalibrationJob job;
+  job.name = "t";
+  job.free = {{"shear_modulus_pa", {"particle.shear_modulus_pa"}, 2e6, 60e6, 11e6, Scale::log},
+              {"static_friction", {"particle_particle.static_friction"}, 0.1, 1.0, 0.6, Scale::linear}};
+  job.packing_seeds = {1, 2};
+  TestCase test;
+  test.name = "d40";
+  test.scenario = base_scenario();
+  job.tests = {test};
+  struct Fake final : Engine {
+    std::string engine_name;
+    std::string name() const override { return engine_name; }
+    std::string version() const override { return "0"; }
+    std::string fingerprint(const Scenario& s) const override { return to_json(s).dump(); }
+    Expected<SimulationResult> run(const Scenario&, const std::filesystem::path&, const ProgressFn&) const override {
+      return tl::unexpected(Failure{Failure::Kind::engine_error, "not run"});
+    }
+  };
+  Fake native_engine, liggghts_engine;
+  native_engine.engine_name = "native";
+  liggghts_engine.engine_name = "liggghts";
+  Evaluator en(native_engine, std::filesystem::temp_directory_path() / "graincal_edm_n", 1);
+  Evaluator el(liggghts_engine, std::filesystem::temp_directory_path() / "graincal_edm_l", 1);
+  const EngineDiagnosisModel mn(job, en), ml(job, el);
+  EXPECT_FALSE(mn.implements("contact_plasticity"));
+  EXPECT_TRUE(ml.implements("contact_plasticity"));
+  for (const auto* m : {&mn, &ml}) {
+    EXPECT_TRUE(m->implements("wall_friction"));
+    EXPECT_TRUE(m->implements("polydispersity"));
+    EXPECT_TRUE(m->implements("packing_density"));
+    EXPECT_FALSE(m->implements("particle_shape"));
+  }
+  const auto params = ml.baseline_parameters();
+  ASSERT_EQ(params.size(), 2u);
+  EXPECT_EQ(params[0].unit, "Pa");
+  EXPECT_TRUE(params[0].log_scale);
+  EXPECT_EQ(params[1].unit, "1");
+  // Parameters and effects reach every replicate scenario; seeds come from the job.
+  const auto sc = ml.scenarios({{"shear_modulus_pa", 20e6}, {"static_friction", 0.4}, {"plasticity_ratio", 0.2},
+                                {"wall_friction_ratio", 2.0}},
+                               {"contact_plasticity", "wall_friction"});
+  ASSERT_EQ(sc.size(), 1u);
+  ASSERT_EQ(sc[0].size(), 2u);
+  EXPECT_EQ(sc[0][0].packing_seed, 1u);
+  EXPECT_EQ(sc[0][1].packing_seed, 2u);
+  EXPECT_DOUBLE_EQ(sc[0][1].material.particle.shear_modulus_pa, 20e6);
+  EXPECT_DOUBLE_EQ(sc[0][1].material.particle_particle.static_friction, 0.4);
+  EXPECT_DOUBLE_EQ(sc[0][1].material.particle_wall.static_friction, 0.6);
+  EXPECT_DOUBLE_EQ(sc[0][1].contact_plasticity_ratio, 0.2);
+  // A prediction whose replicates all fail is a strain-1 bed, never a silent empty curve.
+  const TestSet p = mn.predict(mn.nominal(), {});
+  ASSERT_EQ(p.size(), 1u);
+  EXPECT_EQ(mn.failed_predictions(), 1);
+  EXPECT_DOUBLE_EQ(p[0].loading.displacement_m.front(), 0.04);
+}
