@@ -11,10 +11,12 @@ void set_exit_code(int code) { g_exit_code = code; }
 void register_fit(CLI::App& app);
 void register_synth(CLI::App& app);
 void register_run(CLI::App& app);
+void register_diagnose(CLI::App& app);
 
 void register_all(CLI::App& app) {
   register_fit(app);
   register_synth(app);
   register_run(app);
+  register_diagnose(app);
 }
 }  // namespace graincal::cli
