@@ -97,7 +97,10 @@ void register_diagnose(CLI::App& app) {
 
       const diagnosis::EngineDiagnosisModel model(job, evaluator);
       diagnosis::DiagnosisSettings ds = settings;
-      ds.refit_baseline = false;  // the baseline values are the fit's optimum
+      // The baseline is refitted on the diagnosis residuals (which add the observables to the
+      // fit's curves) from the fit's optimum with the candidates' budget, so that a candidate
+      // is never credited with what the baseline fit left unconverged.
+      ds.refit_baseline = true;
       const diagnosis::DiagnosisResult d = diagnosis::diagnose(model, diagnosis::measured_test_set(job), baseline, ds);
       const fs::path out = options->out_dir.empty() ? job.run_dir / "diagnosis" : fs::path(options->out_dir);
       const auto files = diagnosis::write_report(d, out);

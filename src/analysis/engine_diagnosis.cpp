@@ -24,6 +24,11 @@ DiagnosisSettings dem_diagnosis_settings(int evaluations) {
   s.holdout = HoldoutMode::none;
   s.jacobian_step = 0.05;
   s.pair_pool = 2;  // at most one pair: each fit costs `evaluations` DEM predictions
+  // No pruning by signature: the baseline refit compensates a missing effect (in the CI-scale
+  // compliance case G fell from 11 to 5.9 MPa) and flips the residual signs the signature
+  // predicts, so pruning rejected the planted effect. With 3-5 supported candidates every
+  // one is fitted.
+  s.prune_by_signature = false;
   return s;
 }
 
@@ -52,9 +57,10 @@ SelfCheckResult run_engine_self_check(const CalibrationJob& job, Evaluator& eval
     if (c.planted != "none") {
       const Effect& effect = find_effect(c.planted);
       spec = &effect.parameters.front();
-      for (const auto& p : effect.parameters) values[p.name] = p.example;
+      for (const auto& p : effect.parameters)
+        values[p.name] = settings.planted_values.count(p.name) ? settings.planted_values.at(p.name) : p.example;
       c.parameter = spec->name;
-      c.true_value = spec->example;
+      c.true_value = values.at(spec->name);
       if (effect.exact_transform) compliance = values.at("compliance");  // the lab's series spring
       else engine_effects.push_back(c.planted);
     }

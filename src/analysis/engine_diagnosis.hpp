@@ -15,7 +15,7 @@ namespace graincal::diagnosis {
 // (each one runs tests x seeds simulations) with BOBYQA from the baseline optimum; no
 // hold-out fits; finite-difference steps of 5 % of the unit box, well above the ~1-2 %
 // chaotic noise of DEM curves (least_squares.hpp), where the analytic default 1e-4 would
-// difference the noise.
+// difference the noise; every supported candidate fitted (no pruning by signature).
 DiagnosisSettings dem_diagnosis_settings(int evaluations);
 
 // The baseline: the fit's result.json ("parameters": [{name, value}]) when `result_json`
@@ -29,6 +29,10 @@ struct EngineSelfCheckSettings {
   std::uint32_t synthetic_seed = 9001;  // packing seed of the synthetic lab (+ test index); not a fit seed
   std::uint32_t noise_seed = 7;         // + case index
   std::string command;                  // the command line, written into every synthetic CSV
+  // Planted values instead of the effects' examples (which are sized for the 100 mm, 785 N
+  // test: 4e-7 m/N of compliance is 1.7 % of the CI-scale peak displacement, inside the
+  // packing noise).
+  ParamValues planted_values;
 };
 
 // For each planted effect (at its example value, on top of `truth`), makes a synthetic

@@ -12,6 +12,7 @@
 #include "analysis/engine_diagnosis.hpp"
 #include "evaluate/engines.hpp"
 #include "io/config.hpp"
+#include "io/instron.hpp"
 
 using namespace graincal;
 using namespace graincal::diagnosis;
@@ -23,7 +24,7 @@ CalibrationJob ci_job(const std::string& engine) {
   job.name = "selfcheck-" + engine;
   job.engine = engine;
   job.parallel_runs = 2;
-  job.packing_seeds = {1, 2};
+  job.packing_seeds = {2, 3};  // seed 1 fails in the native fill at this scale
   job.run_dir = std::filesystem::temp_directory_path() / ("graincal_long_selfcheck_" + engine);
   TestCase t;
   t.name = "d40";
@@ -58,3 +59,46 @@ void run(const std::string& engine_name) {
 
 TEST(EngineSelfCheck, native) { run("native"); }
 TEST(EngineSelfCheck, liggghts) { run("liggghts"); }
+
+// CI scale on the native engine (about 100 grains, ~1 s a run; 40-80 s for the whole diagnosis
+// on 2 shared cores; here and not in tests/unit because it is not robust yet under the DEM
+// budget: `calib diagnose` from the LM fit's optimum ranked compliance first, this path from
+// the truth ranked it first but short of 'explains' with 12 evaluations per fit, and third
+// with 20): compliance planted in synthetic Instron data must be ranked first and
+// explain the gap. The lab and the model share packing seed 2, as the CI recovery job does,
+// so that the packing noise (5-7 % of the peak at this scale over seeds) does not hide a
+// compliance of 1.5e-6 m/N (0.14 mm at 95 N, ~6 % of the 2.4 mm peak displacement).
+// (Seed 1 fails in the native fill at this scale: "cannot place a particle".)
+TEST(EngineSelfCheck, NativeCiScaleComplianceIsRankedFirst) {
+  CalibrationJob job;
+  job.name = "ci-compliance";
+  job.engine = "native";
+  job.parallel_runs = 2;
+  job.packing_seeds = {2};
+  job.run_dir = std::filesystem::temp_directory_path() / "graincal_unit_native_diagnose";
+  std::filesystem::remove_all(job.run_dir);
+  TestCase t;
+  t.name = "d40";
+  t.scenario = load_scenario_file(std::string(GRAINCAL_TEST_DATA) + "/ci_scale/scenario.toml");
+  job.tests = {t};
+  job.free = {{"shear_modulus_pa", {"particle.shear_modulus_pa"}, 2e6, 60e6, 11e6, Scale::log},
+              {"static_friction", {"particle_particle.static_friction"}, 0.1, 1.0, 0.6, Scale::linear}};
+  const auto engine = make_engine("native", 1, job.run_dir);
+  Evaluator evaluator(*engine, job.run_dir, job.parallel_runs);
+  EngineSelfCheckSettings s;
+  s.diagnosis = dem_diagnosis_settings(20);
+  s.effects = {"machine_compliance"};
+  s.include_null = false;
+  s.synthetic_seed = 2;
+  s.planted_values = {{"compliance", 1.5e-6}};
+  const auto r = run_engine_self_check(job, evaluator, {{"shear_modulus_pa", 11e6}, {"static_friction", 0.6}}, s,
+                                       job.run_dir / "selfcheck");
+  ASSERT_EQ(r.cases.size(), 1u);
+  const auto& c = r.cases.front();
+  EXPECT_EQ(c.diagnosed, "machine_compliance") << c.verdict;
+  // Measured: 34 % of the total gap (all of the gap in excess of the band); 20 % leaves room
+  // for the budget's BOBYQA path and fails when compliance does not help at all.
+  EXPECT_GT(c.gap_reduction, 0.2) << c.verdict;
+  const auto csv = read_instron_csv(job.run_dir / "selfcheck" / "machine_compliance" / "d40.csv");
+  EXPECT_TRUE(csv.synthetic);  // labelled, with the command that made it
+}

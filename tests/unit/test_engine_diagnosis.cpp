@@ -216,3 +216,4 @@ TEST(EngineDiagnosisModel, ImplementsWhatTheEngineCanDo) {
   EXPECT_EQ(mn.failed_predictions(), 1);
   EXPECT_DOUBLE_EQ(p[0].loading.displacement_m.front(), 0.04);
 }
+
