@@ -70,13 +70,16 @@ SelfCheckResult run_engine_self_check(const CalibrationJob& job, Evaluator& eval
     fs::create_directories(case_dir);
     CalibrationJob lab = job;
     const auto scen = probe.scenarios(values, engine_effects);
+    std::string lab_failure;  // a case whose lab cannot be simulated is reported, not fatal
     for (std::size_t t = 0; t < job.tests.size(); ++t) {
       Scenario s = scen[t].front();
       s.packing_seed = settings.synthetic_seed + static_cast<std::uint32_t>(t);
       auto outcome = evaluator.run_all({s}).front();
-      if (!outcome.result)
-        throw ConfigError(fmt::format("self-check case {}: the synthetic lab run of test {} failed: {}", c.planted,
-                                      job.tests[t].name, outcome.result.error().message));
+      if (!outcome.result) {
+        lab_failure = fmt::format("the synthetic lab run of test {} failed: {}", job.tests[t].name,
+                                  outcome.result.error().message);
+        break;
+      }
       Scenario recorded = s;
       recorded.compliance_m_per_n += compliance;
       const std::uint32_t noise_seed = settings.noise_seed + static_cast<std::uint32_t>(i);
@@ -95,6 +98,12 @@ SelfCheckResult run_engine_self_check(const CalibrationJob& job, Evaluator& eval
       lab.tests[t].measurement_path = csv;
       lab.tests[t].measured = data.curve;
       lab.tests[t].measured_is_synthetic = data.synthetic;
+    }
+    if (!lab_failure.empty()) {
+      c.diagnosed = "lab run failed";
+      c.verdict = lab_failure;
+      result.cases.push_back(std::move(c));
+      continue;
     }
     const EngineDiagnosisModel model(lab, evaluator);
     const TestSet measured = measured_test_set(lab);

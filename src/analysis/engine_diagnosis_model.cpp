@@ -15,9 +15,19 @@ namespace {
 
 constexpr double kPackingShiftRange = 0.06;  // the packing_density parameter's bound
 
+// Values reach scenarios rounded to 10 significant digits: the optimizer's unit-box round
+// trip (log scale) changes the last bits, and a DEM run whose G differs in the 15th digit
+// differs by 1-2 % (least_squares.hpp). Rounded, a candidate's start is bitwise the
+// baseline optimum, hits its cache entry, and no candidate can end worse than the baseline.
+double rounded(double v) {
+  if (v == 0 || !std::isfinite(v)) return v;
+  const double scale = std::pow(10.0, 9 - std::floor(std::log10(std::abs(v))));
+  return std::round(v * scale) / scale;
+}
+
 double value_of(const ParamValues& values, const std::string& name, double fallback) {
   const auto it = values.find(name);
-  return it == values.end() ? fallback : it->second;
+  return rounded(it == values.end() ? fallback : it->second);
 }
 
 // Mass-weighted relative standard deviation of the radius.
