@@ -67,6 +67,15 @@ void register_diagnose(CLI::App& app) {
         for (std::size_t k = 0; k < job.free.size(); ++k) baseline[job.free[k].name] = fit.best.physical[k];
         baseline_source = fmt::format("a baseline fit of {} evaluations made by this command", options->baseline_evaluations);
       }
+      // BOBYQA spends its first 2k+1 evaluations on its initial model, the effect's coordinate
+      // last: with fewer, every candidate returns the same baseline step (seen on LIGGGHTS with
+      // 6 for k = 3). At least 2k+3 with k = baseline parameters + 1.
+      const int min_evaluations = 2 * (static_cast<int>(job.free.size()) + 1) + 3;
+      if (options->evaluations < min_evaluations) {
+        board.message(fmt::format("--evaluations {} is below BOBYQA's initial model for one effect; using {}",
+                                  options->evaluations, min_evaluations));
+        options->evaluations = min_evaluations;
+      }
       const diagnosis::DiagnosisSettings settings = diagnosis::dem_diagnosis_settings(options->evaluations);
       const std::string budget_text = fmt::format(
           "DEM budget: {} prediction(s) per fit (BOBYQA from the baseline optimum), each running {} test(s) x {} packing "
