@@ -13,6 +13,7 @@ void register_synth(CLI::App& app);
 void register_run(CLI::App& app);
 void register_crosscheck(CLI::App& app);
 void register_sensitivity(CLI::App& app);
+void register_diagnose(CLI::App& app);
 
 void register_all(CLI::App& app) {
   register_fit(app);
@@ -20,5 +21,6 @@ void register_all(CLI::App& app) {
   register_run(app);
   register_crosscheck(app);
   register_sensitivity(app);
+  register_diagnose(app);
 }
 }  // namespace graincal::cli

@@ -52,6 +52,8 @@ nlohmann::json to_json(const Scenario& s) {
   };
   // Written only when set, so that unperturbed runs keep their cache keys.
   if (s.perturbation != 0) j["perturbation"] = s.perturbation;
+  // Written only when present, so that the cache keys of every elastic scenario stay as they were.
+  if (s.contact_plasticity_ratio != 0) j["contact_plasticity_ratio"] = s.contact_plasticity_ratio;
   return j;
 }
 

@@ -9,14 +9,18 @@
 namespace graincal::native {
 
 // Bump whenever the kernel's results change for the same scenario, to invalidate caches.
-std::string NativeEngine::version() const { return std::string("graincal-native-1 (") + graincal_git_commit() + ")"; }
+std::string NativeEngine::version() const { return std::string("graincal-native-3 (") + graincal_git_commit() + ")"; }
 
 std::string NativeEngine::fingerprint(const Scenario& scenario) const {
-  return "graincal-native-2\n" + to_json(scenario).dump();
+  return "graincal-native-3\n" + to_json(scenario).dump();
 }
 
 Expected<SimulationResult> NativeEngine::run(const Scenario& scenario, const std::filesystem::path& work_dir,
                                              const graincal::ProgressFn& progress) const {
+  // The native kernel has no plastic contact law: refuse rather than run the elastic one.
+  if (scenario.contact_plasticity_ratio != 0)
+    return tl::unexpected(Failure{Failure::Kind::engine_error,
+                                  "the native engine does not implement contact plasticity (use liggghts)"});
   const auto adapt = [&](const native::Progress& p) {
     if (!progress) return;
     graincal::Progress q;

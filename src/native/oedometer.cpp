@@ -45,7 +45,9 @@ class OedometerRun {
         dir_(std::move(work_dir)),
         on_progress_(on_progress),
         // Skin 0.4 r_min: few rebuilds while grains fall, a short pair list when packed.
-        sim_(timestep_s(s), 0.4 * s.sizes.min_radius_m()),
+        // The fill steps with the fill material's time step, so that a shared fill does not
+        // depend on the candidate G; compression switches to the material's (use_material).
+        sim_(fill_timestep_s(s), 0.4 * s.sizes.min_radius_m()),
         start_(std::chrono::steady_clock::now()) {
     if (s.sizes.radius_m.empty() || s.sizes.radius_m.size() != s.sizes.mass_fraction.size())
       throw ConfigError("native oedometer: size distribution is empty or inconsistent");
@@ -80,8 +82,15 @@ class OedometerRun {
   }
 
   // Switches to the scenario's material and runs exactly `time_s` (no early stop).
-  void settle_with_material(double time_s) {
+  void use_material() {
     set_materials(sim_, s_.material);
+    sim_.dt_s = timestep_s(s_);
+    result_.timestep_s = sim_.dt_s;
+    result_.rayleigh_time_s = sim_.dt_s / s_.numerics.timestep_rayleigh_fraction;
+  }
+
+  void settle_with_material(double time_s) {
+    use_material();
     sim_.compute_forces();
     const double t_end = sim_.time_s() + time_s;
     while (sim_.time_s() < t_end - 0.5 * sim_.dt_s) advance(Stage::fill);
@@ -100,7 +109,7 @@ class OedometerRun {
     const Particles& p = sim_.particles;
     double solid = 0, mass = 0;
     for (std::size_t i = 0; i < p.size(); ++i) solid += sphere_volume(p.radius[i]);
-    set_materials(sim_, s_.material);
+    use_material();
     for (std::size_t i = 0; i < p.size(); ++i) mass += p.mass[i];
     const double rc = sim_.side.radius_m;
     result_.bed_height_after_fill_m = sim_.bed_top_m();

@@ -135,7 +135,7 @@ TEST(SensitivityNative, MorrisRanksShearModulusFirstForStiffness) {
 // the candidate's time step (src/native/oedometer.cpp:47 builds the simulation with
 // timestep_s(s), not fill_timestep_s(s)), so the "reference" packing still depends on G.
 // Enable once the native fill uses fill_timestep_s.
-TEST(SensitivityNative, DISABLED_ReferenceFillIsIndependentOfShearModulus) {
+TEST(SensitivityNative, ReferenceFillIsIndependentOfShearModulus) {
   const SensitivityReport& r = morris_run().report;
   EXPECT_EQ(r.morris->mu_star[0][column(r, "porosity")], 0.0);
 }
