@@ -74,7 +74,7 @@ INSTANTIATE_TEST_SUITE_P(
     Config, BadJob,
     ::testing::Values(
         BadCase{"job_unknown_target.toml",
-                ":33: field 'free[1].targets': unknown target 'particle.colour' (known: compliance_m_per_n, "
+                ":33: field 'free[1].targets': unknown target 'particle.colour' (known: compliance_m_per_n, contact_plasticity_ratio, "
                 "particle.density_kg_m3, particle.poisson_ratio, particle.shear_modulus_pa, particle_particle.restitution, "
                 "particle_particle.rolling_friction, particle_particle.static_friction, particle_wall.restitution, "
                 "particle_wall.rolling_friction, particle_wall.static_friction)"},

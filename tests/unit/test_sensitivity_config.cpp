@@ -104,7 +104,7 @@ TEST(SensitivityConfig, ExactErrorTexts) {
       {"axis0", "[sensitivity]\nmethod = 'grid'\naxes = [9, 0]\n",
        "31: field 'sensitivity.axes': level counts are integers 1..1000"},
       {"both", "[sensitivity]\nmethod = 'grid'\naxes = [9, 3]\npoints = [[11e6, 0.5]]\n",
-       "29: field 'sensitivity.axes': give either axes or points"},
+       "31: field 'sensitivity.axes': give either axes or points"},
       {"outside", "[sensitivity]\nmethod = 'grid'\npoints = [[11e6, 0.5],\n  [1e6, 0.5]]\n",
        "32: field 'sensitivity.points': shear_modulus_pa = 1000000 lies outside [2000000, 60000000]"},
       {"center", "[sensitivity]\nmethod = 'profile'\ncenter = [11e6]\n",
