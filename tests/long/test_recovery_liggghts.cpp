@@ -1,0 +1,98 @@
+// Parameter recovery on LIGGGHTS (label long: minutes).
+//  - CI scale: truth and fit share packing seed 1 (checks the machinery).
+//  - Full size (100 mm): truth on seed 101, fit on seeds 1-3 (what real data are).
+// Both assert the issue's tolerances and print what they measured.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <regex>
+#include <sstream>
+
+#include "evaluate/engines.hpp"
+#include "fit/calibration.hpp"
+#include "fit/synthetic.hpp"
+#include "io/config.hpp"
+#include "io/instron.hpp"
+
+using namespace graincal;
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string read(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream b;
+  b << in.rdbuf();
+  return b.str();
+}
+
+struct Recovery {
+  CalibrationResult result;
+  CalibrationJob job;
+};
+
+// Writes the truth (synthetic, labelled) next to a copy of the job, then fits.
+Recovery recover(const std::string& job_template, const std::string& scenario_file, std::uint32_t truth_seed,
+                 double g_truth, double mu_truth, const std::string& name) {
+  const fs::path dir = fs::temp_directory_path() / ("graincal-long-" + name);
+  fs::create_directories(dir);
+  Scenario truth = load_scenario_file(scenario_file);
+  truth.material.particle.shear_modulus_pa = g_truth;
+  truth.material.particle_particle.static_friction = mu_truth;
+  truth.packing_seed = truth_seed;
+  const auto engine = make_engine("liggghts", 1, dir);
+  std::ostringstream sink;
+  ProgressBoard board(std::cerr, 30);
+  Evaluator truth_eval(*engine, dir / "truth", 1, &board);
+  auto outcome = truth_eval.run_all({truth}).front();
+  EXPECT_TRUE(outcome.result);
+  const Curve noisy = add_instron_noise(laboratory_curve(*outcome.result, truth), InstronNoise{}, 7);
+  write_instron_csv(dir / "truth.csv", noisy,
+                    {{"Synthetic", "yes"},
+                     {"Command", "tests/long/test_recovery_liggghts.cpp (" + name + ")"},
+                     {"Parameters", "G=" + std::to_string(g_truth) + " mu_s=" + std::to_string(mu_truth) +
+                                        " seed=" + std::to_string(truth_seed)}});
+  std::string text = read(job_template);
+  text = std::regex_replace(text, std::regex("material = \"[^\"]*\""),
+                            "material = \"" + std::string(GRAINCAL_SOURCE_DIR) + "/data/materials/sunflower.toml\"");
+  text = std::regex_replace(text, std::regex("measurement = \"[^\"]*\""), "measurement = \"truth.csv\"");
+  text = std::regex_replace(text, std::regex("run_dir = \"[^\"]*\"\n"), "");
+  std::ofstream(dir / "job.toml") << text;
+  Recovery r;
+  r.job = load_job_file(dir / "job.toml");
+  r.job.run_dir = dir / "fit";
+  Evaluator evaluator(*engine, r.job.run_dir, 2, &board);
+  r.result = calibrate(r.job, evaluator, board);
+  write_calibration_outputs(r.job, r.result, dir / "result");
+  for (const auto& p : r.result.parameters)
+    std::cout << "[ measured ] " << name << " " << p.name << " = " << p.value << " 95% [" << p.lower_95 << ", "
+              << p.upper_95 << "]" << (p.identifiable ? "" : " NOT PINNED: " + p.reason) << "\n";
+  std::cout << "[ measured ] " << name << " evaluations " << r.result.history.size() << ", simulations "
+            << r.result.simulations_run << ", wall " << r.result.wall_time_s << " s\n";
+  return r;
+}
+
+}  // namespace
+
+TEST(RecoveryLiggghts, CiScaleSharedSeed) {
+  const std::string data = GRAINCAL_TEST_DATA;
+  const Recovery r = recover(data + "/ci_scale/job.toml", data + "/ci_scale/scenario.toml", 1, 11e6, 0.5, "ci");
+  EXPECT_NEAR(r.result.parameters[0].value / 11e6, 1.0, 0.05);
+  EXPECT_NEAR(r.result.parameters[1].value, 0.5, 0.05);
+}
+
+TEST(RecoveryLiggghts, FullSizeUnseenSeeds) {
+  const std::string src = GRAINCAL_SOURCE_DIR;
+  const Recovery r = recover(src + "/tests/data/full_size/job.toml", src + "/data/examples/sunflower/scenario.toml", 101,
+                             11e6, 0.6, "full");
+  const auto& g = r.result.parameters[0];
+  const auto& mu = r.result.parameters[1];
+  EXPECT_NEAR(g.value / 11e6, 1.0, 0.10);
+  EXPECT_NEAR(mu.value, 0.6, 0.05);
+  EXPECT_LE(g.lower_95, 11e6);
+  EXPECT_GE(g.upper_95, 11e6);
+  EXPECT_LE(mu.lower_95, 0.6);
+  EXPECT_GE(mu.upper_95, 0.6);
+}

@@ -1,0 +1,101 @@
+// The fit machinery on an analytic stand-in engine: recovery, resume without reruns, and a
+// calibration that goes on when runs fail.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <sstream>
+
+#include "analytic_engine.hpp"
+#include "fit/calibration.hpp"
+#include "fit/synthetic.hpp"
+#include "io/config.hpp"
+#include "io/instron.hpp"
+
+using namespace graincal;
+namespace fs = std::filesystem;
+
+namespace {
+
+// A job on the config tests' files, its measurement made by the analytic engine at truth.
+CalibrationJob analytic_job(const fs::path& dir, double g_truth, double mu_truth) {
+  CalibrationJob job = load_job_file(std::string(GRAINCAL_TEST_DATA) + "/config/good_job.toml");
+  job.run_dir = dir;
+  job.packing_seeds = {1};
+  Scenario truth = job.tests[0].scenario;
+  truth.material.particle.shear_modulus_pa = g_truth;
+  truth.material.particle_particle.static_friction = mu_truth;
+  fakes::AnalyticEngine engine;
+  const auto r = engine.run(truth, dir, {});
+  job.tests[0].measured = laboratory_curve(*r, truth);
+  job.free[0].start = 2 * g_truth;  // a factor 2 away
+  job.free[1].start = 0.3;
+  job.optimizer.max_evaluations = 40;
+  return job;
+}
+
+struct Quiet {
+  std::ostringstream sink;
+  ProgressBoard board{sink, 1e9};
+};
+
+}  // namespace
+
+TEST(FitPipeline, LeastSquaresRecoversAnalyticTruthFromAFactorTwoAway) {
+  const fs::path dir = fs::temp_directory_path() / "graincal-test-recovery";
+  fs::remove_all(dir);
+  const CalibrationJob job = analytic_job(dir, 11e6, 0.5);
+  fakes::AnalyticEngine engine;
+  Quiet q;
+  Evaluator evaluator(engine, dir, 2, &q.board);
+  const CalibrationResult r = calibrate(job, evaluator, q.board);
+  // Noise-free model and data: recovery is limited by the stopping rule and by binning the
+  // 600-row curves onto the force grid, which leaves an nrmse of about 1e-3.
+  EXPECT_NEAR(r.parameters[0].value / 11e6, 1.0, 0.01);
+  EXPECT_NEAR(r.parameters[1].value, 0.5, 0.01);
+  EXPECT_LT(r.best.nrmse, 5e-3);
+  EXPECT_TRUE(r.parameters[0].identifiable);
+  EXPECT_LE(r.parameters[0].lower_95, r.parameters[0].value);
+  EXPECT_GE(r.parameters[0].upper_95, r.parameters[0].value);
+}
+
+TEST(FitPipeline, SecondRunResumesFromTheCacheWithoutRerunningAnySimulation) {
+  const fs::path dir = fs::temp_directory_path() / "graincal-test-resume";
+  fs::remove_all(dir);
+  CalibrationJob job = analytic_job(dir, 11e6, 0.5);
+  job.optimizer.max_evaluations = 8;  // "killed" after 8 evaluations
+  Quiet q;
+  fakes::AnalyticEngine first;
+  {
+    Evaluator evaluator(first, dir, 2, &q.board);
+    calibrate(job, evaluator, q.board);
+  }
+  const int first_runs = first.runs;
+  EXPECT_GT(first_runs, 0);
+  job.optimizer.max_evaluations = 20;  // the resumed job goes further
+  fakes::AnalyticEngine second;
+  Evaluator evaluator(second, dir, 2, &q.board);
+  const CalibrationResult r = calibrate(job, evaluator, q.board);
+  // The optimizer replays the same path: the first 8 evaluations come from the cache.
+  EXPECT_GE(r.cache_hits, 8);
+  EXPECT_EQ(second.runs + r.cache_hits, static_cast<int>(r.history.size()));
+  EXPECT_LT(second.runs, static_cast<int>(r.history.size()));
+}
+
+TEST(FitPipeline, FailedRunsAreReportedAndTheCalibrationGoesOn) {
+  const fs::path dir = fs::temp_directory_path() / "graincal-test-failures";
+  fs::remove_all(dir);
+  const CalibrationJob job = analytic_job(dir, 11e6, 0.5);
+  fakes::AnalyticEngine engine;
+  // Stiff grains "lose atoms": the start (22 MPa) and everything above 16 MPa fail.
+  engine.fails_when = [](const Scenario& s) { return s.material.particle.shear_modulus_pa > 16e6; };
+  Quiet q;
+  Evaluator evaluator(engine, dir, 2, &q.board);
+  const CalibrationResult r = calibrate(job, evaluator, q.board);
+  ASSERT_FALSE(r.history.empty());
+  EXPECT_TRUE(r.history.front().failed);
+  EXPECT_EQ(r.history.front().objective, FitProblem::kFailurePenalty);
+  EXPECT_EQ(r.history.front().failures.at(0), "d100 seed 1 replicate 0: ERROR: Lost atoms (analytic stand-in) (lost_atoms)");
+  EXPECT_NE(q.sink.str().find("run failed, calibration goes on"), std::string::npos);
+  // The failure is cached too: the same point is not run again.
+  EXPECT_TRUE(fs::exists(evaluator.folder_of(r.history.front().simulation_keys.front()) / "failure.json"));
+}
