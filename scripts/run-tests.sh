@@ -4,4 +4,5 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 ./scripts/setup.sh
-exec ctest --test-dir build -LE long --output-on-failure -j 2 "$@"
+# One test at a time: several tests share run folders (their cache) and LIGGGHTS runs use both cores.
+exec ctest --test-dir build -LE long --output-on-failure "$@"
