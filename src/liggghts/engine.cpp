@@ -49,6 +49,9 @@ std::mutex& fill_lock(const std::string& key) {
 LiggghtsEngine::LiggghtsEngine(LiggghtsOptions options) : options_(std::move(options)) {}
 
 std::string LiggghtsEngine::version() const {
+  // Parallel evaluations ask at once: probe once, under a lock (a race here once gave one
+  // run the version "unknown", hence another cache key, and a needless rerun on resume).
+  std::lock_guard guard(version_mutex_);
   if (version_.empty()) {
     // `liggghts -h` prints the banner and exits; the version is part of every cache key.
     const fs::path tmp = fs::temp_directory_path() / fmt::format("graincal-version-{}", ::getpid());

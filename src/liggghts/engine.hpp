@@ -1,6 +1,7 @@
 #pragma once
 // The LIGGGHTS engine: deck writer -> runner -> output parser.
 #include <filesystem>
+#include <mutex>
 #include <string>
 
 #include "core/engine.hpp"
@@ -28,6 +29,7 @@ class LiggghtsEngine final : public Engine {
  private:
   LiggghtsOptions options_;
   mutable std::string version_;
+  mutable std::mutex version_mutex_;
 };
 
 }  // namespace graincal::liggghts
