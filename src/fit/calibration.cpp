@@ -121,7 +121,10 @@ Eigen::MatrixXd residual_covariance(const Evaluation& best) {
   mean_square /= std::max<double>(1, static_cast<double>(n));
   const double rho = lag1_autocorrelation(r0);
   const double inflation = (1 + rho) / (1 - rho);
-  sigma.diagonal().array() += std::max(mean_square * inflation, 1e-12);
+  // With few seeds S has low rank (one direction for two seeds) while the measured packing
+  // may deviate in any other: the floor is at least the mean per-point seed variance.
+  const double seed_variance = n > 0 ? sigma.diagonal().mean() : 0.0;
+  sigma.diagonal().array() += std::max(std::max(mean_square, seed_variance) * inflation, 1e-12);
   return sigma;
 }
 
