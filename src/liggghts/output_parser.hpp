@@ -25,7 +25,7 @@ bool has_line_starting(const std::string& text, const std::string& marker);
 // The banner's version, e.g. "LIGGGHTS-PUBLIC 3.8.0".
 std::string parse_version(const std::string& log_text);
 
-// The last "Step Atoms KinEng ..." progress: the newest step number in the log, if any.
+// The simulated time in the last row of a progress file (fill_progress.txt, series.txt), if any.
 std::optional<double> last_series_time(const std::string& series_text);
 
 }  // namespace graincal::liggghts

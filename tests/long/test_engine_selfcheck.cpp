@@ -70,19 +70,11 @@ TEST(EngineSelfCheck, liggghts) { run("liggghts"); }
 // compliance of 1.5e-6 m/N (0.14 mm at 95 N, ~6 % of the 2.4 mm peak displacement).
 // (Seed 1 fails in the native fill at this scale: "cannot place a particle".)
 TEST(EngineSelfCheck, NativeCiScaleComplianceIsRankedFirst) {
-  CalibrationJob job;
+  CalibrationJob job = ci_job("native");
   job.name = "ci-compliance";
-  job.engine = "native";
-  job.parallel_runs = 2;
   job.packing_seeds = {2};
   job.run_dir = std::filesystem::temp_directory_path() / "graincal_unit_native_diagnose";
   std::filesystem::remove_all(job.run_dir);
-  TestCase t;
-  t.name = "d40";
-  t.scenario = load_scenario_file(std::string(GRAINCAL_TEST_DATA) + "/ci_scale/scenario.toml");
-  job.tests = {t};
-  job.free = {{"shear_modulus_pa", {"particle.shear_modulus_pa"}, 2e6, 60e6, 11e6, Scale::log},
-              {"static_friction", {"particle_particle.static_friction"}, 0.1, 1.0, 0.6, Scale::linear}};
   const auto engine = make_engine("native", 1, job.run_dir);
   Evaluator evaluator(*engine, job.run_dir, job.parallel_runs);
   EngineSelfCheckSettings s;
