@@ -33,6 +33,7 @@ double start_z(const native::ImpactCase& c, double youngs_eff) {
   if (c.start_at_static_overlap && !c.other)
     z0 -= std::pow(sphere_mass(c.sphere) * c.gravity_m_s2 / (4.0 / 3.0 * youngs_eff * std::sqrt(c.sphere.radius_m)),
                    2.0 / 3.0);
+  if (!c.other) z0 += c.start_gap_m;
   return z0;
 }
 

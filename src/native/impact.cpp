@@ -50,6 +50,7 @@ ImpactResult simulate_impact(const ImpactCase& c) {
     z0 -= std::pow(ma * c.gravity_m_s2 / (4.0 / 3.0 * coeff.youngs_eff_pa * std::sqrt(reff)),
                    2.0 / 3.0);
   }
+  if (!two) z0 += c.start_gap_m;
   sim.particles.add({0, 0, z0}, a.radius_m, a.material.density_kg_m3);
   sim.particles.set_vel(0, a.velocity_m_s);
   sim.particles.set_omega(0, a.angular_velocity_rad_s);

@@ -27,6 +27,12 @@ struct ImpactCase {
   double timestep_s = 0;       // 0: Hertz contact time / steps_per_contact
   int steps_per_contact = 2000;
   bool start_at_static_overlap = false;  // resting on the wall under gravity from the start
+  // > 0: the sphere starts this far above touching the wall and falls onto it, so the contact
+  // begins on an ordinary step. LIGGGHTS computes the forces of a run's set-up pass without
+  // updating contact history, so a contact present at set-up with zero history gets the
+  // tangential damping -gamma_t v_t uncapped for the first half step (tangential_model_history.h:
+  // shrmag = 0 takes the damping branch); sliding cases start with a gap to avoid it.
+  double start_gap_m = 0;
 };
 
 struct ImpactResult {

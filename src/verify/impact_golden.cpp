@@ -73,6 +73,7 @@ GoldenCase load_golden_case(const std::filesystem::path& file) {
     c.timestep_s = (*r)["timestep_s"].value_or(0.0);
     c.steps_per_contact = (*r)["steps_per_contact"].value_or(2000);
     c.start_at_static_overlap = (*r)["start_at_static_overlap"].value_or(false);
+    c.start_gap_m = (*r)["start_gap_m"].value_or(0.0);
   }
   gc.expected = numbers(doc["expected"].as_table());
   gc.tolerance = numbers(doc["tolerance"].as_table());

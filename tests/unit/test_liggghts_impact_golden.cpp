@@ -19,13 +19,10 @@ using namespace graincal;
 
 namespace {
 
-// Measured and not yet explained: in sliding_coulomb_cap (sliding under gravity from the
-// static overlap, checked at t*/2) LIGGGHTS 3.8 ends with 0.8 % more spin and 0.14 % less
-// speed than both the analytic value and the native kernel (45.008 vs 44.635 rad/s, analytic
-// 44.643), although the two engines agree to 1e-14 in every other case, including the same
-// sphere run on to rolling. Not neighbour rebuilds (none with a 30 mm skin gives the same
-// numbers). Listed here, the case must keep failing: once it passes, this entry must go.
-const std::set<std::string> kKnownDifferences = {"sliding_coulomb_cap"};
+// Cases where LIGGGHTS is known to differ from the analytic values and the native kernel. Listed
+// here, a case must keep failing: once it passes, its entry must go. (sliding_coulomb_cap was
+// here until its start was traced to LIGGGHTS's set-up pass; see that case's file.)
+const std::set<std::string> kKnownDifferences = {};
 
 bool liggghts_installed() { return std::system("command -v liggghts > /dev/null 2>&1") == 0; }
 
