@@ -5,9 +5,13 @@
 // kernel (one core; PackingSettle::like_liggghts_deck, so both do the same work), and by
 // LIGGGHTS under mpirun -np 2. Prints particle-steps per second of each compression and the
 // ratios. A benchmark target, never a timed test.
-// Usage: bench_engines [work_dir] [target_force_n]
+// The three runs are repeated, interleaved, and each engine's best rate is kept: on a shared
+// machine one run of the same deck varied by 40 % (10.9 s and 15.5 s for LIGGGHTS serial).
+// Usage: bench_engines [work_dir] [target_force_n] [repeats (default 3)]
 #include <cstdio>
+#include <algorithm>
 #include <cstdlib>
+#include <string>
 #include <filesystem>
 
 #include "liggghts/deck_writer.hpp"
@@ -35,30 +39,41 @@ int main(int argc, char** argv) {
   // LIGGGHTS particle-steps: compression steps times grains, over the process's wall time
   // (start-up and reading the packing included, as a calibration pays them).
   const auto rate = [](const SimulationResult& r) { return r.steps * static_cast<double>(r.particle_count) / r.wall_time_s; };
-  auto l1 = ligg.run(s, work / "liggghts_np1", {});
-  if (!l1) {
-    std::fprintf(stderr, "LIGGGHTS serial failed: %s\n", l1.error().message.c_str());
-    return 1;
-  }
-  native::Progress last;
-  const SimulationResult nr = native::run_oedometer_from_packing(
-      s, packing, {}, [&](const native::Progress& p) { last = p; }, native::PackingSettle::like_liggghts_deck);
-  const double native_rate = last.particle_steps / nr.wall_time_s;
+  const int repeats = argc > 3 ? std::max(1, std::atoi(argv[3])) : 3;
   liggghts::LiggghtsOptions two = serial;
   two.mpi_ranks = 2;
-  auto l2 = liggghts::LiggghtsEngine(two).run(s, work / "liggghts_np2", {});
-
-  std::printf("%-22s %10s %10s %10s %16s\n", "engine", "grains", "steps", "wall_s", "particle-steps/s");
-  std::printf("%-22s %10zu %10.0f %10.2f %16.3g\n", "liggghts serial", l1->particle_count, l1->steps, l1->wall_time_s,
-              rate(*l1));
-  std::printf("%-22s %10zu %10.0f %10.2f %16.3g\n", "native (1 core)", nr.particle_count, nr.steps, nr.wall_time_s,
-              native_rate);
-  if (l2)
-    std::printf("%-22s %10zu %10.0f %10.2f %16.3g\n", "liggghts mpirun -np 2", l2->particle_count, l2->steps,
-                l2->wall_time_s, rate(*l2));
-  else
-    std::printf("liggghts mpirun -np 2 failed: %s\n", l2.error().message.c_str());
-  std::printf("ratio native / liggghts serial: %.3f\n", native_rate / rate(*l1));
-  if (l2) std::printf("ratio liggghts np2 / serial: %.3f\n", rate(*l2) / rate(*l1));
+  const liggghts::LiggghtsEngine ligg2(two);
+  double best_serial = 0, best_native = 0, best_np2 = 0;
+  std::printf("%-22s %6s %10s %10s %10s %16s\n", "engine", "repeat", "grains", "steps", "wall_s", "particle-steps/s");
+  const auto row = [](const char* name, int r, std::size_t grains, double steps, double wall, double rate_) {
+    std::printf("%-22s %6d %10zu %10.0f %10.2f %16.3g\n", name, r, grains, steps, wall, rate_);
+  };
+  for (int r = 1; r <= repeats; ++r) {
+    const std::string tag = std::to_string(r);
+    auto l1 = ligg.run(s, work / ("liggghts_np1_" + tag), {});
+    if (!l1) {
+      std::fprintf(stderr, "LIGGGHTS serial failed: %s\n", l1.error().message.c_str());
+      return 1;
+    }
+    row("liggghts serial", r, l1->particle_count, l1->steps, l1->wall_time_s, rate(*l1));
+    best_serial = std::max(best_serial, rate(*l1));
+    native::Progress last;
+    const SimulationResult nr = native::run_oedometer_from_packing(
+        s, packing, {}, [&](const native::Progress& p) { last = p; }, native::PackingSettle::like_liggghts_deck);
+    const double native_rate = last.particle_steps / nr.wall_time_s;
+    row("native (1 core)", r, nr.particle_count, nr.steps, nr.wall_time_s, native_rate);
+    best_native = std::max(best_native, native_rate);
+    auto l2 = ligg2.run(s, work / ("liggghts_np2_" + tag), {});
+    if (l2) {
+      row("liggghts mpirun -np 2", r, l2->particle_count, l2->steps, l2->wall_time_s, rate(*l2));
+      best_np2 = std::max(best_np2, rate(*l2));
+    } else {
+      std::printf("liggghts mpirun -np 2 failed: %s\n", l2.error().message.c_str());
+    }
+  }
+  std::printf("best of %d: liggghts serial %.3g, native %.3g, liggghts np2 %.3g particle-steps/s\n", repeats,
+              best_serial, best_native, best_np2);
+  std::printf("ratio native / liggghts serial: %.3f\n", best_native / best_serial);
+  if (best_np2 > 0) std::printf("ratio liggghts np2 / serial: %.3f\n", best_np2 / best_serial);
   return 0;
 }

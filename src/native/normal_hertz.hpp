@@ -18,18 +18,16 @@ struct NormalForce {
 // vn_m_s = (v_i - v_j) . e_n (negative while approaching).
 inline NormalForce hertz_normal(const PairCoefficients& c, double overlap_m, double reff_m,
                                 double meff_kg, double vn_m_s) {
-  // sqrt(5/6), the constant in normal_model_hertz.h
-  constexpr double sqrt_five_over_six = 0.91287092917527685576;
   const double sqrtval = std::sqrt(reff_m * overlap_m);  // sqrt(R* delta)
-  const double sn = 2.0 * c.youngs_eff_pa * sqrtval;     // Sn = 2 E* sqrt(R* delta)
-  const double st = 8.0 * c.shear_eff_pa * sqrtval;      // St = 8 G* sqrt(R* delta)
   NormalForce out;
   out.kn_n_per_m = 4.0 / 3.0 * c.youngs_eff_pa * sqrtval;  // kn = 4/3 E* sqrt(R* delta)
-  out.kt_n_per_m = st;                                     // kt = St
-  // gamma_n = -2 sqrt(5/6) beta sqrt(Sn m*); beta <= 0, so gamma_n >= 0
-  const double gamman = -2.0 * sqrt_five_over_six * c.beta * std::sqrt(sn * meff_kg);
-  // gamma_t = -2 sqrt(5/6) beta sqrt(St m*) (tangential_damping on, the LIGGGHTS default)
-  out.gammat_kg_s = -2.0 * sqrt_five_over_six * c.beta * std::sqrt(st * meff_kg);
+  out.kt_n_per_m = 8.0 * c.shear_eff_pa * sqrtval;         // kt = St = 8 G* sqrt(R* delta)
+  // gamma_n = -2 sqrt(5/6) beta sqrt(Sn m*), Sn = 2 E* sqrt(R* delta); beta <= 0, so gamma_n >= 0.
+  // gamma_t = -2 sqrt(5/6) beta sqrt(St m*) (tangential_damping on, the LIGGGHTS default).
+  // Both as factor * sqrt(m* sqrt(R* delta)), the factors mixed once (pair_coefficients.hpp).
+  const double root_mass_stiffness = std::sqrt(meff_kg * sqrtval);
+  const double gamman = c.normal_damping_factor * root_mass_stiffness;
+  out.gammat_kg_s = c.tangential_damping_factor * root_mass_stiffness;
   // Fn = kn delta - gamma_n vn; limitForce is off by default, so Fn may go negative.
   out.fn_n = out.kn_n_per_m * overlap_m - gamman * vn_m_s;
   return out;

@@ -41,6 +41,9 @@ PairCoefficients mix_pair(const ElasticMaterial& a, const ElasticMaterial& b,
   // createBetaEff: beta = ln(e) / sqrt(ln(e)^2 + pi^2)
   const double log_e = std::log(pair.restitution);
   c.beta = log_e / std::sqrt(log_e * log_e + std::numbers::pi * std::numbers::pi);
+  const double sqrt_five_over_six = std::sqrt(5.0 / 6.0);
+  c.normal_damping_factor = -2.0 * sqrt_five_over_six * c.beta * std::sqrt(2.0 * c.youngs_eff_pa);
+  c.tangential_damping_factor = -2.0 * sqrt_five_over_six * c.beta * std::sqrt(8.0 * c.shear_eff_pa);
   c.friction = pair.static_friction;
   c.rolling_friction = pair.rolling_friction;
   return c;

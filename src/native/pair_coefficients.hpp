@@ -12,6 +12,11 @@ struct PairCoefficients {
   double beta = 0;           // ln(e) / sqrt(ln^2(e) + pi^2), <= 0
   double friction = 0;       // mu_s (coefficientFriction)
   double rolling_friction = 0;  // mu_r (coefficientRollingFriction)
+  // The damping coefficients of normal_model_hertz.h, gamma = -2 sqrt(5/6) beta sqrt(S m*), with
+  // S = 2 E* sqrt(R* delta) (normal) or 8 G* sqrt(R* delta) (tangential), factor as
+  // gamma = factor sqrt(m* sqrt(R* delta)): one square root per contact instead of two.
+  double normal_damping_factor = 0;      // -2 sqrt(5/6) beta sqrt(2 E*)
+  double tangential_damping_factor = 0;  // -2 sqrt(5/6) beta sqrt(8 G*)
 };
 
 // Mixes two materials and a pair's properties as LIGGGHTS 3.8 does
