@@ -10,6 +10,7 @@
 
 #include "analysis/diagnosis_stats.hpp"
 #include "analysis/effects/registry.hpp"
+#include "fit/least_squares.hpp"
 
 namespace graincal::diagnosis {
 namespace {
@@ -197,11 +198,33 @@ FitResult fit_model(const DiagnosisModel& model, const TestSet& measured, const 
     const auto it = start.find(spec.name);
     start_unit.push_back(to_unit(spec, it != start.end() ? it->second : spec.absent));
   }
-  const auto objective = [&](const std::vector<double>& u) {
-    const auto r = residuals_at(model, measured, effects, values_at(result.free_parameters, u), settings.segments);
-    return weighted_sum_of_squares(r, keep);
-  };
-  const OptimizationResult opt = minimize(objective, start_unit, settings.optimizer);
+  OptimizationResult opt;
+  if (settings.optimizer.algorithm == "lm") {
+    // Least squares on sqrt(weight) * residual: its sum of squares is the scalar objective
+    // below, and LM's large batched difference steps average DEM noise (least_squares.hpp).
+    const BatchResiduals residuals = [&](const std::vector<std::vector<double>>& points) {
+      std::vector<std::vector<double>> out;
+      for (const auto& u : points) {
+        std::vector<double> v;
+        for (const auto& e : residuals_at(model, measured, effects, values_at(result.free_parameters, u), settings.segments))
+          if (keep(e)) v.push_back(std::sqrt(e.weight) * e.value);
+        out.push_back(std::move(v));
+      }
+      return out;
+    };
+    LeastSquaresSettings ls;
+    ls.max_evaluations = settings.optimizer.max_evaluations;
+    // No regression polish: its point may score above the start, and a candidate refit starts
+    // at the baseline optimum, so keeping the best run keeps every candidate at or below it.
+    ls.polish = false;
+    opt = minimize_least_squares(residuals, start_unit, ls);
+  } else {
+    const auto objective = [&](const std::vector<double>& u) {
+      const auto r = residuals_at(model, measured, effects, values_at(result.free_parameters, u), settings.segments);
+      return weighted_sum_of_squares(r, keep);
+    };
+    opt = minimize(objective, start_unit, settings.optimizer);
+  }
   result.unit_x = opt.best_unit_x;
   result.values = values_at(result.free_parameters, result.unit_x);
   result.objective = opt.best_objective;

@@ -16,7 +16,7 @@ namespace fs = std::filesystem;
 
 DiagnosisSettings dem_diagnosis_settings(int evaluations) {
   DiagnosisSettings s;
-  s.optimizer.algorithm = "bobyqa";
+  s.optimizer.algorithm = "lm";  // noise-robust on DEM curves (fit/least_squares.hpp)
   s.optimizer.max_evaluations = evaluations;
   s.optimizer.relative_x_tolerance = 1e-3;
   s.optimizer.relative_f_tolerance = 1e-4;

@@ -78,7 +78,7 @@ Recovery recover(const std::string& job_template, const std::string& scenario_fi
 
 TEST(RecoveryLiggghts, CiScaleSharedSeed) {
   const std::string data = GRAINCAL_TEST_DATA;
-  const Recovery r = recover(data + "/ci_scale/job.toml", data + "/ci_scale/scenario.toml", 1, 11e6, 0.5, "ci");
+  const Recovery r = recover(data + "/ci_recovery/job.toml", data + "/ci_recovery/scenario.toml", 1, 11e6, 0.5, "ci");
   EXPECT_NEAR(r.result.parameters[0].value / 11e6, 1.0, 0.05);
   EXPECT_NEAR(r.result.parameters[1].value, 0.5, 0.05);
 }
