@@ -136,6 +136,11 @@ void apply_effects(Scenario& s, const ParamValues& values, const std::vector<std
       const double factor = std::max(0.0, 1 - dphi / kPackingShiftRange);
       s.fill_material.particle_particle.static_friction *= factor;
       s.fill_material.particle_wall.static_friction *= factor;
+    } else if (name == "particle_shape") {
+      // Clumps fill by mass only (a levelled bed would cut them): the job must give the mass.
+      s.sizes.clump_aspect_ratio = value_of(values, "aspect_ratio", 1.0);
+      if (s.sizes.clumps() && s.sample_mass_kg <= 0)
+        throw ConfigError("particle_shape: clumps need the fill mass of every test (sample_mass_kg)");
     } else if (name == "contact_plasticity") {
       s.contact_plasticity_ratio = value_of(values, "plasticity_ratio", 0.0);
     } else if (name == "machine_compliance") {
@@ -188,8 +193,9 @@ ParamValues EngineDiagnosisModel::nominal() const {
 
 bool EngineDiagnosisModel::implements(const std::string& effect) const {
   if (effect == "wall_friction" || effect == "polydispersity" || effect == "packing_density") return true;
-  if (effect == "contact_plasticity") return evaluator_.engine().name() == "liggghts";
-  return false;  // particle_shape: no clumps yet
+  // LIGGGHTS only: the native kernel has neither plastic contacts nor clumps.
+  if (effect == "contact_plasticity" || effect == "particle_shape") return evaluator_.engine().name() == "liggghts";
+  return false;
 }
 
 std::vector<std::vector<Scenario>> EngineDiagnosisModel::scenarios(const ParamValues& values,

@@ -59,6 +59,7 @@ OverlapStats overlap_stats(const Packing& packing, double cylinder_radius_m, dou
             const std::size_t b = it->second;
             if (b <= a) continue;
             const auto& t = spheres[b];
+            if (s.body_id != 0 && s.body_id == t.body_id) continue;  // members of one rigid clump
             const double d = std::hypot(s.x_m - t.x_m, s.y_m - t.y_m, s.z_m - t.z_m);
             const double overlap = s.radius_m + t.radius_m - d;
             if (overlap > 0) record(overlap, std::min(s.radius_m, t.radius_m), a, b);

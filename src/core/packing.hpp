@@ -8,6 +8,7 @@ struct Sphere {
   double x_m = 0, y_m = 0, z_m = 0;
   double radius_m = 0;
   double density_kg_m3 = 0;
+  long body_id = 0;  // the clump a member sphere belongs to (LIGGGHTS `mol`); 0: a free sphere
 };
 
 struct Packing {

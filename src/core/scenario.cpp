@@ -28,14 +28,25 @@ double rayleigh_time_s(const ElasticMaterial& particle, double radius_m) {
          (0.1631 * particle.poisson_ratio + 0.8766);
 }
 
+double clump_volume_factor(double aspect_ratio) {
+  const double a = aspect_ratio;
+  return 4 * std::numbers::pi - std::numbers::pi / 6 * (3 + a) * (3 - a) * (3 - a);
+}
+
+double SizeDistribution::member_radius_factor() const {
+  if (!clumps()) return 1.0;
+  // Same volume as the sphere of radius R: r^3 clump_volume_factor = 4/3 pi R^3.
+  return std::cbrt(4.0 / 3.0 * std::numbers::pi / clump_volume_factor(clump_aspect_ratio));
+}
+
 double timestep_s(const Scenario& scenario) {
   return scenario.numerics.timestep_rayleigh_fraction *
-         rayleigh_time_s(scenario.material.particle, scenario.sizes.min_radius_m());
+         rayleigh_time_s(scenario.material.particle, scenario.sizes.min_contact_radius_m());
 }
 
 double fill_timestep_s(const Scenario& scenario) {
   return scenario.numerics.timestep_rayleigh_fraction *
-         rayleigh_time_s(scenario.fill_material.particle, scenario.sizes.min_radius_m());
+         rayleigh_time_s(scenario.fill_material.particle, scenario.sizes.min_contact_radius_m());
 }
 
 }  // namespace graincal

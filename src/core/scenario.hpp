@@ -34,12 +34,27 @@ struct MaterialSet {
 // Particle sizes as a discrete distribution: radius_m[i] with mass fraction mass_fraction[i]
 // (fractions sum to 1). A continuous range is discretised into classes by the loader.
 struct SizeDistribution {
-  std::vector<double> radius_m;
+  std::vector<double> radius_m;  // of the volume-equivalent sphere of each class
   std::vector<double> mass_fraction;
+  // Grain shape: 1 = spheres; > 1 = rigid 3-sphere clumps in a row (the dryer paper's
+  // 3-sphere grain; mixed_flow_dryer_particle_motion.txt) of length / width = aspect ratio,
+  // each of the volume of its class's sphere. Below 3, where the outer spheres part.
+  double clump_aspect_ratio = 1.0;
   double mean_radius_m() const;  // mass-weighted
   double min_radius_m() const;
   double max_radius_m() const;
+  bool clumps() const { return clump_aspect_ratio > 1.0; }
+  // The radius of a clump's member spheres over that of the volume-equivalent sphere (1 for
+  // spheres); the contacts, and so the Rayleigh time step, see the member spheres.
+  double member_radius_factor() const;
+  double min_contact_radius_m() const { return member_radius_factor() * min_radius_m(); }
 };
+
+// A 3-sphere clump of member radius r, centres at 0 and +-d with d = (alpha - 1) r: by
+// inclusion-exclusion its volume is 3 V_s - 2 V_lens(d) (the outer pair's lens lies inside
+// the middle sphere), with the lens of two spheres V_lens(d) = pi (4r + d)(2r - d)^2 / 12:
+//   V = r^3 [4 pi - (pi / 6)(3 + alpha)(3 - alpha)^2].
+double clump_volume_factor(double aspect_ratio);
 
 // The cylinder oedometer: a steel cylinder, base at z = 0, piston from the top.
 struct Oedometer {

@@ -12,7 +12,11 @@ constexpr double kGravity = 9.81;
 // Thresholds for warnings, with their reasons.
 constexpr double kMaxTimestepFraction = 0.3;   // the seeds use 0.25 of the Rayleigh time
 constexpr double kMaxInertialNumber = 1e-3;    // quasi-static regime: I < 1e-3 (GDR MiDi 2004)
-constexpr double kMaxKineticRatio = 1e-2;      // kinetic energy under 1 % of the work done
+// Kinetic energy against the piston work during loading. Measured on the 100 mm sunflower bed:
+// at most 4.3e-4 in healthy runs; 2e-3 to 6e-3 where the bed heated numerically (restitution
+// 0.375 and 0.2 at 0.25 T_R: KE rose to 1.5e-2 and 9.8e-2 J against 8e-6 J, in LIGGGHTS and
+// in the native kernel alike; at 0.21 T_R the same run stayed cold).
+constexpr double kMaxKineticRatio = 1e-3;
 constexpr double kMaxForceBalance = 0.02;      // the acceptance limit of the calibration issue
 constexpr double kMeanOverlapWarning = 0.03;   // Hertz is a small-strain theory: a few % of R
 constexpr double kMaxOverlapWarning = 0.10;
@@ -70,7 +74,11 @@ RunChecks check_run(const Scenario& s, const SimulationResult& r, int window_row
     c.warnings.push_back(fmt::format("inertial number {:.2g} > {:.0e}: loading is not quasi-static; lower piston_speedup",
                                      c.inertial_number, kMaxInertialNumber));
   if (c.max_kinetic_energy_ratio > kMaxKineticRatio)
-    c.warnings.push_back(fmt::format("kinetic energy reached {:.2g} of the piston work during loading", c.max_kinetic_energy_ratio));
+    c.warnings.push_back(fmt::format(
+        "kinetic energy reached {:.2g} of the piston work during loading: the bed is not quasi-static (a bed that "
+        "heats up under a slow piston is numerically unstable: lower numerics.timestep_rayleigh_fraction, which "
+        "restitution below ~0.5 needs at 0.25)",
+        c.max_kinetic_energy_ratio));
   if (c.max_force_balance_error > kMaxForceBalance)
     c.warnings.push_back(fmt::format("force balance off by {:.1f} % at quasi-static states", 100 * c.max_force_balance_error));
   if (c.mean_overlap_ratio > kMeanOverlapWarning || c.max_overlap_ratio > kMaxOverlapWarning)

@@ -7,6 +7,7 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
+#include "core/text_file.hpp"
 #include "core/hash.hpp"
 #include "core/scenario_json.hpp"
 
@@ -18,13 +19,6 @@ void write_atomically(const fs::path& path, const std::string& text) {
   const fs::path tmp = path.string() + ".tmp";
   std::ofstream(tmp, std::ios::binary) << text;
   fs::rename(tmp, path);
-}
-
-std::string read_text(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream buffer;
-  buffer << in.rdbuf();
-  return buffer.str();
 }
 
 Failure::Kind kind_from_string(const std::string& s) {
@@ -48,7 +42,7 @@ SimulationOutcome Evaluator::run_one(const Scenario& scenario) {
   const fs::path dir = folder_of(outcome.key);
   if (fs::exists(dir / "result.json")) {
     try {
-      outcome.result = simulation_result_from_json(nlohmann::json::parse(read_text(dir / "result.json")));
+      outcome.result = simulation_result_from_json(nlohmann::json::parse(read_text_file(dir / "result.json")));
       outcome.from_cache = true;
       ++cache_hits_;
       return outcome;
@@ -57,7 +51,7 @@ SimulationOutcome Evaluator::run_one(const Scenario& scenario) {
     }
   }
   if (fs::exists(dir / "failure.json")) {
-    const auto j = nlohmann::json::parse(read_text(dir / "failure.json"), nullptr, false);
+    const auto j = nlohmann::json::parse(read_text_file(dir / "failure.json"), nullptr, false);
     if (!j.is_discarded()) {
       outcome.result = fail(kind_from_string(j.value("kind", "")), j.value("message", ""));
       outcome.from_cache = true;

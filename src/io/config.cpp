@@ -230,8 +230,10 @@ Protocol read_protocol(const Section& s) {
 }
 
 SizeDistribution read_particles(const Section& s) {
-  s.only({"distribution", "radius_m", "mass_fraction", "min_radius_m", "max_radius_m", "classes"});
+  s.only({"distribution", "radius_m", "mass_fraction", "min_radius_m", "max_radius_m", "classes", "clump_aspect_ratio"});
   SizeDistribution d;
+  // 3-sphere clumps (see SizeDistribution); at 3 and above the outer spheres part.
+  d.clump_aspect_ratio = s.in_range("clump_aspect_ratio", 1.0, 2.9, 1.0);
   const std::string kind = s.text("distribution");
   if (kind == "discrete") {
     d.radius_m = s.numbers("radius_m");

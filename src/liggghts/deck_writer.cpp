@@ -16,6 +16,7 @@ constexpr double kPi = std::numbers::pi;
 // The side wall's STL-free primitive cylinder and base plane are used (the notes measured
 // them 1.7x faster than a mesh); only the piston is a mesh, because it must move.
 constexpr int kPistonSegments = 48;
+constexpr double kPerturbationStep_m = 1e-7;  // a perturbation replicate's higher piston start
 
 bool is_prime(std::uint64_t n) {
   if (n < 2) return false;
@@ -203,43 +204,77 @@ std::string vtk_dump_commands(long every_steps) {
   return d;
 }
 
-DeckFiles write_fill_deck(const Scenario& s) {
+namespace {
+
+struct FillGeometry {
+  bool clumps = false, by_mass = false;
+  double r_max = 0;  // of a grain's bounding sphere (a clump's: alpha member radii)
+  double insertion_radius = 0, insertion_bottom = 0, insertion_top = 0;
+  double insertion_fraction = 0;
+  double box_top() const { return insertion_top + 2 * r_max; }
+};
+
+FillGeometry fill_geometry(const Scenario& s) {
+  FillGeometry g;
   const double radius = s.apparatus.diameter_m / 2;
-  const double r_max = s.sizes.max_radius_m();
-  const double area = kPi * radius * radius;
+  g.clumps = s.sizes.clumps();
+  g.by_mass = s.sample_mass_kg > 0;
+  if (g.clumps && !g.by_mass)
+    throw ConfigError("clumps (particles.clump_aspect_ratio > 1) need the fill mass (sample_mass_kg): levelling the "
+                      "bed would cut clumps apart");
+  g.r_max = s.sizes.clump_aspect_ratio * s.sizes.member_radius_factor() * s.sizes.max_radius_m();
   // Insert enough solid for a dense random packing (solid fraction ~0.62) 15 % above the
   // fill height, so that levelling trims a full layer; or exactly the known fill mass.
-  const bool by_mass = s.sample_mass_kg > 0;
-  const double solid_volume = by_mass ? s.sample_mass_kg / s.fill_material.particle.density_kg_m3
-                                      : 0.62 * area * s.apparatus.fill_height_m * 1.15;
-  const double insertion_radius = radius - r_max;
-  constexpr double kInsertionSolidFraction = 0.30;  // random sequential insertion stays well below ~0.38
-  const double insertion_bottom = r_max;
-  const double insertion_top = std::max(s.numerics.fill.insertion_height_m,
-                                        insertion_bottom + solid_volume / (kInsertionSolidFraction * kPi *
-                                                                          insertion_radius * insertion_radius));
-  const double box_top = insertion_top + 2 * r_max;
+  const double area = kPi * radius * radius;
+  const double solid_volume = g.by_mass ? s.sample_mass_kg / s.fill_material.particle.density_kg_m3
+                                        : 0.62 * area * s.apparatus.fill_height_m * 1.15;
+  g.insertion_radius = radius - g.r_max;
+  // Random sequential insertion stays well below ~0.38; clumps, whose bounding spheres hold
+  // less solid, insert at 0.30 / alpha.
+  g.insertion_fraction = 0.30 / s.sizes.clump_aspect_ratio;
+  g.insertion_bottom = g.r_max;
+  g.insertion_top = std::max(s.numerics.fill.insertion_height_m,
+                             g.insertion_bottom + solid_volume / (g.insertion_fraction * kPi * g.insertion_radius *
+                                                                  g.insertion_radius));
+  return g;
+}
+
+// The fill: insert, fall, settle; levelled to the fill height unless the fill mass is known.
+// Clumps (3-sphere rigid bodies, fix multisphere) are inserted by mass only: levelling would
+// cut bodies apart.
+std::string fill_commands(const Scenario& s) {
+  const FillGeometry g = fill_geometry(s);
+  const bool clumps = g.clumps, by_mass = g.by_mass;
   const double dt = fill_timestep_s(s);
 
-  std::string d = preamble(s, box_top, true);
-  d += material_block(s.fill_material, dt);
+  std::string d = material_block(s.fill_material, dt);
   d += walls_block(s);
-  for (std::size_t k = 0; k < s.sizes.radius_m.size(); ++k)
-    d += fmt::format("fix pts{} all particletemplate/sphere {} atom_type 1 density constant {} radius constant {}\n", k,
-                     prime_seed(s.packing_seed, static_cast<int>(k) + 1), n(s.fill_material.particle.density_kg_m3),
-                     n(s.sizes.radius_m[k]));
+  const double member = s.sizes.member_radius_factor();
+  for (std::size_t k = 0; k < s.sizes.radius_m.size(); ++k) {
+    const std::uint64_t seed = prime_seed(s.packing_seed, static_cast<int>(k) + 1);
+    if (clumps) {
+      const double r = member * s.sizes.radius_m[k], c = (s.sizes.clump_aspect_ratio - 1) * r;
+      d += fmt::format("fix pts{} all particletemplate/multisphere {} atom_type 1 density constant {} nspheres 3 "
+                       "ntry 100000 spheres 0.0 0.0 {} {} 0.0 0.0 0.0 {} 0.0 0.0 {} {} type {}\n",
+                       k, seed, n(s.fill_material.particle.density_kg_m3), n(-c), n(r), n(r), n(c), n(r), k + 1);
+    } else {
+      d += fmt::format("fix pts{} all particletemplate/sphere {} atom_type 1 density constant {} radius constant {}\n", k,
+                       seed, n(s.fill_material.particle.density_kg_m3), n(s.sizes.radius_m[k]));
+    }
+  }
   d += fmt::format("fix pdd all particledistribution/discrete {} {}", prime_seed(s.packing_seed, 50), s.sizes.radius_m.size());
   for (std::size_t k = 0; k < s.sizes.radius_m.size(); ++k) d += fmt::format(" pts{} {}", k, n(s.sizes.mass_fraction[k]));
   d += "\n";
-  d += fmt::format("region insreg cylinder z 0.0 0.0 {} {} {} units box\n", n(insertion_radius), n(insertion_bottom),
-                   n(insertion_top));
+  d += fmt::format("region insreg cylinder z 0.0 0.0 {} {} {} units box\n", n(g.insertion_radius), n(g.insertion_bottom),
+                   n(g.insertion_top));
   const std::string amount = by_mass ? fmt::format("mass_in_region {}", n(s.sample_mass_kg))
-                                     : fmt::format("volumefraction_region {}", n(kInsertionSolidFraction));
+                                     : fmt::format("volumefraction_region {}", n(g.insertion_fraction));
   d += fmt::format(
       "fix ins all insert/pack seed {} distributiontemplate pdd maxattempt 2000 insert_every once overlapcheck yes "
       "all_in yes vel constant 0.0 0.0 0.0 region insreg {}\n",
       prime_seed(s.packing_seed, 60), amount);
-  d += "fix integr all nve/sphere\n";
+  // PUBLIC LIGGGHTS runs fix multisphere serially only (its shipped example says so).
+  d += clumps ? "fix integr all multisphere\n" : "fix integr all nve/sphere\n";
   d += computes_block();
   d += "variable stage equal 0\n";
   d += "variable t equal step*dt\n";
@@ -248,7 +283,7 @@ DeckFiles write_fill_deck(const Scenario& s) {
   d += "run 1\n";
   d += "unfix ins\n";
   // Fall, then settle until the kinetic energy per grain drops below the threshold.
-  const double fall_s = std::sqrt(2 * insertion_top / 9.81);
+  const double fall_s = std::sqrt(2 * g.insertion_top / 9.81);
   d += fmt::format("run {}\n", steps_for(fall_s + s.numerics.fill.insertion_time_s, dt));
   const double ke_limit = s.numerics.fill.kinetic_energy_settled_j_per_particle;
   const long chunk = steps_for(0.01, dt);
@@ -260,6 +295,15 @@ DeckFiles write_fill_deck(const Scenario& s) {
     d += "delete_atoms region above\n";
     d += run_until("settle2", chunk, max_chunks, "${ke} < ${kelim}");
   }
+  return d;
+}
+
+}  // namespace
+
+DeckFiles write_fill_deck(const Scenario& s) {
+  if (s.sizes.clumps()) throw ConfigError("clump scenarios fill and compress in one deck (write_clump_deck)");
+  std::string d = preamble(s, fill_geometry(s).box_top(), true);
+  d += fill_commands(s);
   d += fmt::format("dump pk all custom 1 {} id type x y z radius mass\n", kPackingDump);
   d += "dump_modify pk format \"%d %d %.17g %.17g %.17g %.17g %.17g\"\n";
   d += "run 0\n";
@@ -268,27 +312,13 @@ DeckFiles write_fill_deck(const Scenario& s) {
   return {{kDeckName, d}};
 }
 
-DeckFiles write_compression_deck(const Scenario& s, const Packing& packing) {
-  const double radius = s.apparatus.diameter_m / 2;
+namespace {
+
+// Everything after the grains exist: the scenario's material, walls, piston, output, a short
+// re-settle, then preload, load to the target force, and unload. piston_start is a number,
+// or a deck variable for a bed whose top the deck itself computes.
+std::string compression_commands(const Scenario& s, const std::string& piston_start, double bed_top_m, bool clumps) {
   const double dt = timestep_s(s);
-  const double bed_top = packing.top_m();
-  constexpr double kPerturbationStep_m = 1e-7;
-  const double piston_start = bed_top + 0.5 * s.sizes.min_radius_m() + kPerturbationStep_m * s.perturbation;
-  const double box_top = std::max(piston_start, s.apparatus.height_m) + 4 * s.sizes.max_radius_m();
-  const double half = radius + 2 * s.sizes.max_radius_m();
-
-  std::string data = "graincal packing (generated)\n\n";
-  data += fmt::format("{} atoms\n2 atom types\n\n", packing.spheres.size());
-  data += fmt::format("{} {} xlo xhi\n{} {} ylo yhi\n{} {} zlo zhi\n\nAtoms\n\n", n(-half), n(half), n(-half), n(half),
-                      n(-2 * s.sizes.max_radius_m()), n(box_top));
-  for (std::size_t k = 0; k < packing.spheres.size(); ++k) {
-    const auto& p = packing.spheres[k];
-    // atom_style granular: id type diameter density x y z. The grain density is the
-    // scenario's, so that a fill with another material's density is not carried over.
-    data += fmt::format("{} 1 {} {} {} {} {}\n", k + 1, n(2 * p.radius_m), n(s.material.particle.density_kg_m3),
-                        n(p.x_m), n(p.y_m), n(p.z_m));
-  }
-
   const double v_preload = s.protocol.preload_speed_m_s * s.numerics.preload_speedup;
   const double v_load = s.protocol.loading_speed_m_s * s.numerics.piston_speedup;
   const double v_unload = s.protocol.unloading_speed_m_s * s.numerics.piston_speedup;
@@ -296,23 +326,35 @@ DeckFiles write_compression_deck(const Scenario& s, const Packing& packing) {
   // Check the force every ~10 um of piston travel: the branch is cut at the target later,
   // so the overshoot only has to be small against the stroke.
   const auto check_steps = [&](double speed) { return std::max(1L, std::lround(10e-6 / (speed * dt))); };
-  const double max_stroke = 0.8 * bed_top;  // beyond this the target is unreachable: stop
+  const double max_stroke = 0.8 * bed_top_m;  // beyond this the target is unreachable: stop
   const auto max_checks = [&](double speed) {
     return std::max(1L, std::lround(max_stroke / (speed * dt * static_cast<double>(check_steps(speed)))));
   };
 
-  std::string d = preamble(s, box_top, false);
+  std::string d;
   const double lambda_p = s.contact_plasticity_ratio;
-  d += material_block(s.material, dt, lambda_p, kEepaReferenceOverlapRatio * s.sizes.mean_radius_m());
-  d += walls_block(s, lambda_p);
-  d += fmt::format("fix pmesh all mesh/surface/stress file piston.stl type 2 move 0.0 0.0 {}\n", n(piston_start));
+  std::string materials = material_block(s.material, dt, lambda_p, kEepaReferenceOverlapRatio * s.sizes.mean_radius_m());
+  if (clumps) {
+    // The fill's walls and gravity stay: LIGGGHTS 3.8 crashes (SIGSEGV in
+    // FixWallGran::settings) when a wall/gran fix is redefined, so the walls keep the fill's
+    // contact model, and clumps cannot take plastic contacts.
+    if (lambda_p > 0) throw ConfigError("clumps with contact plasticity are not supported: LIGGGHTS cannot redefine the walls");
+    materials = std::regex_replace(materials, std::regex("fix gravi [^\n]*\n"), "");
+    d += materials;
+  } else {
+    d += materials;
+    d += walls_block(s, lambda_p);
+  }
+  d += fmt::format("fix pmesh all mesh/surface/stress file piston.stl type 2 move 0.0 0.0 {}\n", piston_start);
   d += fmt::format("fix piston all wall/gran {} mesh n_meshes 1 meshes pmesh\n", contact_model(lambda_p));
-  d += "fix integr all nve/sphere\n";
-  d += computes_block();
+  if (!clumps) {  // a clump deck keeps the fill's fix multisphere and diagnostics
+    d += "fix integr all nve/sphere\n";
+    d += computes_block();
+  }
   d += "variable stage equal 1\n";
   d += "variable t equal step*dt\n";
   // The reference point starts at the origin of the mesh file and moves with the piston.
-  d += fmt::format("variable zp equal {}+f_pmesh[9]\n", n(piston_start));
+  d += fmt::format("variable zp equal {}+f_pmesh[9]\n", piston_start);
   d += "variable fp equal f_pmesh[3]\n";
   d += fmt::format(
       "fix out all print {} \"${{t}} ${{stage}} ${{zp}} ${{fp}} ${{fb}} ${{fwz}} ${{fwr}} ${{ke}} ${{bt}}\" "
@@ -341,14 +383,61 @@ DeckFiles write_compression_deck(const Scenario& s, const Packing& packing) {
   d += stage(3, -v_load, "load", fmt::format("${{fp}} >= {}", n(s.protocol.target_force_n)), v_load);
   d += fmt::format("if \"${{fp}} < {}\" then \"print 'GRAINCAL_ERROR target force not reached'\" \"quit\"\n",
                    n(s.protocol.target_force_n));
-  d += fmt::format("dump peak all custom 1 {} id type x y z radius mass\n", kPeakDump);
-  d += "dump_modify peak format \"%d %d %.17g %.17g %.17g %.17g %.17g\"\n";
+  if (clumps) {  // mol: the body of each member sphere, so that its own members are no contacts
+    d += fmt::format("dump peak all custom 1 {} id type mol x y z radius mass\n", kPeakDump);
+    d += "dump_modify peak format \"%d %d %d %.17g %.17g %.17g %.17g %.17g\"\n";
+  } else {
+    d += fmt::format("dump peak all custom 1 {} id type x y z radius mass\n", kPeakDump);
+    d += "dump_modify peak format \"%d %d %.17g %.17g %.17g %.17g %.17g\"\n";
+  }
   d += "run 0\n";
   d += "undump peak\n";
   d += fmt::format("print \"GRAINCAL_PEAK_PISTON_Z ${{zp}}\"\n");
   d += stage(4, v_unload, "unload", fmt::format("${{fp}} <= {}", n(s.protocol.end_force_n)), v_unload);
   d += "print \"GRAINCAL_COMPRESSION_DONE\"\n";
+  return d;
+}
+
+}  // namespace
+
+DeckFiles write_compression_deck(const Scenario& s, const Packing& packing) {
+  const double radius = s.apparatus.diameter_m / 2;
+  const double bed_top = packing.top_m();
+  const double piston_start = bed_top + 0.5 * s.sizes.min_radius_m() + kPerturbationStep_m * s.perturbation;
+  const double box_top = std::max(piston_start, s.apparatus.height_m) + 4 * s.sizes.max_radius_m();
+  const double half = radius + 2 * s.sizes.max_radius_m();
+
+  std::string data = "graincal packing (generated)\n\n";
+  data += fmt::format("{} atoms\n2 atom types\n\n", packing.spheres.size());
+  data += fmt::format("{} {} xlo xhi\n{} {} ylo yhi\n{} {} zlo zhi\n\nAtoms\n\n", n(-half), n(half), n(-half), n(half),
+                      n(-2 * s.sizes.max_radius_m()), n(box_top));
+  for (std::size_t k = 0; k < packing.spheres.size(); ++k) {
+    const auto& p = packing.spheres[k];
+    // atom_style granular: id type diameter density x y z. The grain density is the
+    // scenario's, so that a fill with another material's density is not carried over.
+    data += fmt::format("{} 1 {} {} {} {} {}\n", k + 1, n(2 * p.radius_m), n(s.material.particle.density_kg_m3),
+                        n(p.x_m), n(p.y_m), n(p.z_m));
+  }
+
+  std::string d = preamble(s, box_top, false);
+  d += compression_commands(s, n(piston_start), bed_top, false);
   return {{kDeckName, d}, {"packing.data", data}, {"piston.stl", piston_stl(0.998 * radius)}};
+}
+
+DeckFiles write_clump_deck(const Scenario& s) {
+  if (!s.sizes.clumps()) throw ConfigError("write_clump_deck: the scenario has spheres (clump_aspect_ratio 1)");
+  const FillGeometry g = fill_geometry(s);
+  const double box_top = std::max(g.box_top(), s.apparatus.height_m + 4 * g.r_max);
+  std::string d = preamble(s, box_top, true);
+  d += fill_commands(s);
+  // The compression decks of spheres re-read the packing; here the bodies stay in memory.
+  // The piston starts half a smallest member radius above the settled bed, as there.
+  d += "unfix out\n";
+  d += fmt::format("variable pstart equal ${{bt}}+{}\n",
+                   n(0.5 * s.sizes.min_contact_radius_m() + kPerturbationStep_m * s.perturbation));
+  d += "print \"GRAINCAL_BED_TOP ${bt}\"\n";
+  d += compression_commands(s, "${pstart}", s.apparatus.height_m, true);
+  return {{kDeckName, d}, {"piston.stl", piston_stl(0.998 * s.apparatus.diameter_m / 2)}};
 }
 
 }  // namespace graincal::liggghts

@@ -31,6 +31,14 @@ DeckFiles write_fill_deck(const Scenario& scenario);
 // numerics.vtk_output also kVtkDir/particles_<step>.vtp frames (XML PolyData) (dump custom/vtk).
 DeckFiles write_compression_deck(const Scenario& scenario, const Packing& packing);
 
+// A scenario of clumps (sizes.clump_aspect_ratio > 1) in one deck: fill by mass with rigid
+// 3-sphere bodies (fix multisphere, serial only in PUBLIC LIGGGHTS), then the compression of
+// write_compression_deck. No packing is cached: bodies do not survive a dump round trip. The
+// log carries a GRAINCAL_BED_TOP line; the peak dump names each member's body (mol) and
+// carries the body's mass. (Group functions such as mass(all) are refused next to fix
+// multisphere.)
+DeckFiles write_clump_deck(const Scenario& scenario);
+
 // ParaView frames every `every_steps`: kVtkDir/particles_<step>.vtp (XML PolyData) with id,
 // type, radius, v, omega, f and c_coord (compute contact/atom: particle neighbours only).
 std::string vtk_dump_commands(long every_steps);

@@ -11,6 +11,7 @@
 
 #include <fmt/format.h>
 
+#include "core/text_file.hpp"
 #include "core/hash.hpp"
 #include "core/scenario_json.hpp"
 #include "liggghts/deck_writer.hpp"
@@ -23,13 +24,6 @@ namespace {
 
 // Bump when the decks change in a way their text does not show (none so far).
 constexpr const char* kDeckFormat = "graincal-deck-1";
-
-std::string read_text(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream buffer;
-  buffer << in.rdbuf();
-  return buffer.str();
-}
 
 void write_files(const fs::path& dir, const DeckFiles& files) {
   fs::create_directories(dir);
@@ -58,7 +52,7 @@ std::string LiggghtsEngine::version() const {
     fs::create_directories(tmp);
     ProcessSpec spec{{options_.executable, "-h"}, tmp, tmp / "out.txt", 30, {}};
     run_process(spec);
-    version_ = parse_version(read_text(tmp / "out.txt"));
+    version_ = parse_version(read_text_file(tmp / "out.txt"));
     fs::remove_all(tmp);
   }
   return version_;
@@ -67,8 +61,8 @@ std::string LiggghtsEngine::version() const {
 std::string LiggghtsEngine::fingerprint(const Scenario& scenario) const {
   // The compression deck follows from the scenario and the packing, and the packing from
   // the fill deck; hashing the fill deck and the whole scenario covers both.
-  return std::string(kDeckFormat) + "\n" + version() + "\n" + write_fill_deck(scenario).at(kDeckName) + "\n" +
-         to_json(scenario).dump();
+  const DeckFiles first = scenario.sizes.clumps() ? write_clump_deck(scenario) : write_fill_deck(scenario);
+  return std::string(kDeckFormat) + "\n" + version() + "\n" + first.at(kDeckName) + "\n" + to_json(scenario).dump();
 }
 
 namespace {
@@ -90,7 +84,7 @@ ProcessSpec liggghts_process(const LiggghtsOptions& options, const fs::path& dir
 // Turns a finished process into a failure, if it was one.
 std::optional<Failure> check_run(const ProcessOutcome& outcome, const fs::path& dir, const std::string& done_marker,
                                  double limit_s) {
-  const std::string log = read_text(dir / kLogFile) + "\n" + read_text(dir / "screen.txt");
+  const std::string log = read_text_file(dir / kLogFile) + "\n" + read_text_file(dir / "screen.txt");
   if (outcome.timed_out)
     return Failure{Failure::Kind::timeout, fmt::format("LIGGGHTS did not finish within {:.0f} s in {}", limit_s, dir.string())};
   if (outcome.failed_to_start)
@@ -122,7 +116,7 @@ Expected<fs::path> LiggghtsEngine::fill(const Scenario& scenario, const Progress
   const auto tick = [&](double elapsed) {
     if (!progress) return;
     Progress p{"fill", 0, 0, 0, 0, elapsed};
-    if (auto t = last_series_time(read_text(dir / "fill_progress.txt"))) p.simulated_time_s = *t;
+    if (auto t = last_series_time(read_text_file(dir / "fill_progress.txt"))) p.simulated_time_s = *t;
     progress(p);
   };
   const ProcessOutcome outcome = run_process(liggghts_process(options_, dir, limit), tick);
@@ -133,19 +127,28 @@ Expected<fs::path> LiggghtsEngine::fill(const Scenario& scenario, const Progress
 
 Expected<SimulationResult> LiggghtsEngine::run(const Scenario& s, const fs::path& work_dir,
                                                const ProgressFn& progress) const {
-  auto fill_dir = fill(s, progress);
-  if (!fill_dir) return tl::unexpected(fill_dir.error());
-  auto packing = parse_dump(read_text(*fill_dir / kPackingDump), (*fill_dir / kPackingDump).string());
-  if (!packing) return tl::unexpected(packing.error());
-
-  const DeckFiles deck = write_compression_deck(s, *packing);
+  Packing packing;
+  DeckFiles deck;
+  if (s.sizes.clumps()) {
+    if (options_.mpi_ranks > 1)
+      return tl::unexpected(Failure{Failure::Kind::engine_error,
+                                    "clumps need a serial LIGGGHTS run: PUBLIC LIGGGHTS runs fix multisphere on one rank"});
+    deck = write_clump_deck(s);
+  } else {
+    auto fill_dir = fill(s, progress);
+    if (!fill_dir) return tl::unexpected(fill_dir.error());
+    auto read = parse_dump(read_text_file(*fill_dir / kPackingDump), (*fill_dir / kPackingDump).string());
+    if (!read) return tl::unexpected(read.error());
+    packing = std::move(*read);
+    deck = write_compression_deck(s, packing);
+  }
   write_files(work_dir, deck);
   std::ofstream(work_dir / "scenario.json") << to_json(s).dump(2) << "\n";
   const double limit = s.numerics.wall_time_limit_s;
   const auto tick = [&](double elapsed) {
     if (!progress) return;
     Progress p{"compress", 0, 0, 0, 0, elapsed};
-    const std::string text = read_text(work_dir / kSeriesFile);
+    const std::string text = read_text_file(work_dir / kSeriesFile);
     const auto end = text.find_last_not_of("\n ");
     if (end != std::string::npos) {
       std::istringstream row(text.substr(text.rfind('\n', end) + 1));
@@ -163,27 +166,39 @@ Expected<SimulationResult> LiggghtsEngine::run(const Scenario& s, const fs::path
   const ProcessOutcome outcome = run_process(liggghts_process(options_, work_dir, limit), tick);
   if (auto failure = check_run(outcome, work_dir, "GRAINCAL_COMPRESSION_DONE", limit)) return tl::unexpected(*failure);
 
-  auto series = parse_series(read_text(work_dir / kSeriesFile), (work_dir / kSeriesFile).string());
+  auto series = parse_series(read_text_file(work_dir / kSeriesFile), (work_dir / kSeriesFile).string());
   if (!series) return tl::unexpected(series.error());
-  auto peak = parse_dump(read_text(work_dir / kPeakDump), (work_dir / kPeakDump).string());
+  auto peak = parse_dump(read_text_file(work_dir / kPeakDump), (work_dir / kPeakDump).string());
   if (!peak) return tl::unexpected(peak.error());
 
   SimulationResult result;
   result.series = std::move(*series);
-  result.particle_count = packing->spheres.size();
-  result.particle_mass_kg = packing->solid_volume_m3() * s.material.particle.density_kg_m3;
   const double radius = s.apparatus.diameter_m / 2;
-  // Levelled beds are cut at the fill height; a bed of known mass ends at its top grain.
-  const double bed_height = s.sample_mass_kg > 0 ? packing->top_m() : s.apparatus.fill_height_m;
-  result.bed_height_after_fill_m = bed_height;
-  result.fill_porosity = 1 - packing->solid_volume_m3() / (std::numbers::pi * radius * radius * bed_height);
+  const std::string log_text = read_text_file(work_dir / kLogFile);
+  if (s.sizes.clumps()) {
+    // The deck printed the settled bed's top; the peak dump gives each member its body and
+    // the body's mass (read back as mass / member volume: the parser's density).
+    const auto bed_top = logged_number(log_text, "GRAINCAL_BED_TOP");
+    if (!bed_top)
+      return tl::unexpected(Failure{Failure::Kind::parse, "the clump deck's log lacks GRAINCAL_BED_TOP in " + work_dir.string()});
+    std::map<long, double> body_mass_kg;
+    for (const auto& m : peak->spheres)
+      body_mass_kg[m.body_id] = m.density_kg_m3 * 4.0 / 3.0 * std::numbers::pi * m.radius_m * m.radius_m * m.radius_m;
+    result.particle_count = body_mass_kg.size();
+    result.particle_mass_kg = 0;
+    for (const auto& [body, mass] : body_mass_kg) result.particle_mass_kg += mass;
+    result.bed_height_after_fill_m = *bed_top;
+  } else {
+    result.particle_count = packing.spheres.size();
+    result.particle_mass_kg = packing.solid_volume_m3() * s.material.particle.density_kg_m3;
+    // Levelled beds are cut at the fill height; a bed of known mass ends at its top grain.
+    result.bed_height_after_fill_m = s.sample_mass_kg > 0 ? packing.top_m() : s.apparatus.fill_height_m;
+  }
+  const double solid_volume = result.particle_mass_kg / s.material.particle.density_kg_m3;
+  result.fill_porosity = 1 - solid_volume / (std::numbers::pi * radius * radius * result.bed_height_after_fill_m);
   // Overlaps at peak load, where they are largest.
   double peak_piston_z = 0;
-  {
-    const std::string log = read_text(work_dir / kLogFile);
-    const auto pos = log.rfind("\nGRAINCAL_PEAK_PISTON_Z ");
-    if (pos != std::string::npos) peak_piston_z = std::stod(log.substr(pos + 24));
-  }
+  if (const auto z = logged_number(log_text, "GRAINCAL_PEAK_PISTON_Z")) peak_piston_z = *z;
   const OverlapStats overlaps = overlap_stats(*peak, radius, peak_piston_z);
   result.max_overlap_ratio = overlaps.max_ratio;
   result.mean_overlap_ratio = overlaps.mean_ratio;

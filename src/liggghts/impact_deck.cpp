@@ -10,6 +10,7 @@
 
 #include <fmt/format.h>
 
+#include "core/text_file.hpp"
 #include "liggghts/output_parser.hpp"
 #include "native/pair_coefficients.hpp"
 #include "runner/process.hpp"
@@ -42,13 +43,6 @@ std::string set_atom(int id, const native::ImpactSphere& s) {
                      n(2 * s.radius_m), n(s.material.density_kg_m3), n(s.velocity_m_s.x), n(s.velocity_m_s.y),
                      n(s.velocity_m_s.z), n(s.angular_velocity_rad_s.x), n(s.angular_velocity_rad_s.y),
                      n(s.angular_velocity_rad_s.z));
-}
-
-std::string read_text(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream buffer;
-  buffer << in.rdbuf();
-  return buffer.str();
 }
 
 struct Frame {
@@ -219,7 +213,7 @@ Expected<native::ImpactResult> run_impact(const native::ImpactCase& c, const fs:
   fs::remove(dir / kImpactDump);
   ProcessSpec spec{{executable, "-in", kDeckName, "-log", kLogFile}, dir, dir / "screen.txt", 120, {}};
   const ProcessOutcome outcome = run_process(spec);
-  const std::string log = read_text(dir / kLogFile) + "\n" + read_text(dir / "screen.txt");
+  const std::string log = read_text_file(dir / kLogFile) + "\n" + read_text_file(dir / "screen.txt");
   if (outcome.failed_to_start) return fail(Failure::Kind::crashed, "could not start " + executable);
   if (outcome.timed_out) return fail(Failure::Kind::timeout, "LIGGGHTS impact deck timed out in " + dir.string());
   if (auto failure = classify_log(log)) {
@@ -229,7 +223,7 @@ Expected<native::ImpactResult> run_impact(const native::ImpactCase& c, const fs:
   if (outcome.exit_code != 0 || !has_line_starting(log, "GRAINCAL_IMPACT_DONE"))
     return fail(Failure::Kind::crashed,
                 fmt::format("LIGGGHTS impact deck ended with code {} before its end in {}", outcome.exit_code, dir.string()));
-  return parse_impact_dump(read_text(dir / kImpactDump), c, deck, (dir / kImpactDump).string());
+  return parse_impact_dump(read_text_file(dir / kImpactDump), c, deck, (dir / kImpactDump).string());
 }
 
 }  // namespace graincal::liggghts

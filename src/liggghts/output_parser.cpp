@@ -49,7 +49,7 @@ Expected<Packing> parse_dump(const std::string& text, const std::string& source_
     return -1;
   };
   const int cx = column("x"), cy = column("y"), cz = column("z"), cr = column("radius"), cm = column("mass"),
-            cd = column("density");
+            cd = column("density"), cmol = column("mol");
   if (cx < 0 || cy < 0 || cz < 0 || cr < 0 || (cm < 0 && cd < 0))
     return fail(Failure::Kind::parse, source_name + ": dump lacks one of the columns x y z radius mass");
   Packing packing;
@@ -65,6 +65,12 @@ Expected<Packing> parse_dump(const std::string& text, const std::string& source_
       if (!to_double(words[idx[c]], v[c]) || !std::isfinite(v[c]))
         return fail(Failure::Kind::nan, fmt::format("{}:{}: '{}' is not a finite number", source_name, k + 1, words[idx[c]]));
     Sphere s{v[0], v[1], v[2], v[3], 0};
+    if (cmol >= 0) {
+      double body = 0;
+      if (!to_double(words[static_cast<std::size_t>(cmol)], body) || body < 0)
+        return fail(Failure::Kind::parse, fmt::format("{}:{}: mol '{}' is not a body id", source_name, k + 1, words[static_cast<std::size_t>(cmol)]));
+      s.body_id = static_cast<long>(body);
+    }
     s.density_kg_m3 = cm >= 0 ? v[4] / (4.0 / 3.0 * std::numbers::pi * v[3] * v[3] * v[3]) : v[4];
     packing.spheres.push_back(s);
   }
@@ -126,6 +132,18 @@ bool has_line_starting(const std::string& text, const std::string& marker) {
   for (std::string line; std::getline(in, line);)
     if (line.rfind(marker, 0) == 0) return true;
   return false;
+}
+
+std::optional<double> logged_number(const std::string& text, const std::string& key) {
+  std::optional<double> out;
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);) {
+    if (line.rfind(key + " ", 0) != 0) continue;
+    const auto words = split_ws(line.substr(key.size() + 1));
+    double v = 0;
+    if (words.size() == 1 && to_double(words.front(), v) && std::isfinite(v)) out = v;
+  }
+  return out;
 }
 
 std::string parse_version(const std::string& log_text) {

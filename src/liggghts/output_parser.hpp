@@ -21,6 +21,9 @@ std::optional<Failure> classify_log(const std::string& log_text);
 
 // True when a line of `text` starts with `marker` (a deck's print output, not its echo).
 bool has_line_starting(const std::string& text, const std::string& marker);
+// The number after "KEY " on the last line that starts so (the deck's print lines); none if
+// no such line holds a finite number.
+std::optional<double> logged_number(const std::string& text, const std::string& key);
 
 // The banner's version, e.g. "LIGGGHTS-PUBLIC 3.8.0".
 std::string parse_version(const std::string& log_text);

@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 
 #include "core/hash.hpp"
+#include "core/text_file.hpp"
 #include "core/version.hpp"
 #include "core/scenario_json.hpp"
 #include "fit/calibration.hpp"
@@ -14,13 +15,6 @@
 namespace graincal {
 namespace fs = std::filesystem;
 namespace {
-
-std::string read_text(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream buffer;
-  buffer << in.rdbuf();
-  return buffer.str();
-}
 
 std::string safe_name(const std::string& name) {
   std::string out;
@@ -71,7 +65,7 @@ nlohmann::json to_json(const CalibrationJob& job, const CalibrationResult& r) {
   nlohmann::json measurements = nlohmann::json::array();
   for (const auto& t : job.tests)
     measurements.push_back({{"test", t.name}, {"file", t.measurement_path.string()}, {"synthetic", t.measured_is_synthetic},
-                            {"sha_fnv1a64", hash_hex(read_text(t.measurement_path))}});
+                            {"sha_fnv1a64", hash_hex(read_text_file(t.measurement_path))}});
   std::string engine_version = r.best.replicates.empty() || r.best.replicates.front().empty()
                                    ? "unknown"
                                    : r.best.replicates.front().front().engine_version;
@@ -96,7 +90,7 @@ nlohmann::json to_json(const CalibrationJob& job, const CalibrationResult& r) {
             {"engine", job.engine},
             {"engine_version", engine_version},
             {"job_file", job.source_path.string()},
-            {"job_file_fnv1a64", hash_hex(read_text(job.source_path))},
+            {"job_file_fnv1a64", hash_hex(read_text_file(job.source_path))},
             {"measurements", measurements},
             {"best_simulation_keys", r.best.simulation_keys},
             {"finished_unix_time", static_cast<long>(std::time(nullptr))}}}};

@@ -35,18 +35,27 @@ CalibrationJob ci_job(const std::string& engine) {
   return job;
 }
 
+// The per-fit budget from GRAINCAL_SELFCHECK_EVALUATIONS (default 8) and the planted cases
+// from GRAINCAL_SELFCHECK_EFFECTS=a,b (default `effects`; empty: every supported effect).
+EngineSelfCheckSettings settings_from_environment(std::vector<std::string> effects) {
+  EngineSelfCheckSettings s;
+  const char* evals = std::getenv("GRAINCAL_SELFCHECK_EVALUATIONS");
+  s.diagnosis = dem_diagnosis_settings(evals ? std::atoi(evals) : 8);
+  s.effects = std::move(effects);
+  if (const char* e = std::getenv("GRAINCAL_SELFCHECK_EFFECTS")) {
+    s.effects.clear();
+    std::stringstream list(e);
+    for (std::string item; std::getline(list, item, ',');) s.effects.push_back(item);
+  }
+  return s;
+}
+
 void run(const std::string& engine_name) {
   const CalibrationJob job = ci_job(engine_name);
   const auto engine = make_engine(job.engine, 1, job.run_dir);
   ProgressBoard board(std::cerr);
   Evaluator evaluator(*engine, job.run_dir, job.parallel_runs, &board);
-  EngineSelfCheckSettings s;
-  const char* evals = std::getenv("GRAINCAL_SELFCHECK_EVALUATIONS");
-  s.diagnosis = dem_diagnosis_settings(evals ? std::atoi(evals) : 8);
-  if (const char* e = std::getenv("GRAINCAL_SELFCHECK_EFFECTS")) {
-    std::stringstream list(e);
-    for (std::string item; std::getline(list, item, ',');) s.effects.push_back(item);
-  }
+  EngineSelfCheckSettings s = settings_from_environment({});
   s.command = "graincal_long_tests --gtest_filter=EngineSelfCheck." + engine_name;
   const auto r = run_engine_self_check(job, evaluator, {{"shear_modulus_pa", 11e6}, {"static_friction", 0.6}}, s,
                                        job.run_dir / "selfcheck");
@@ -93,4 +102,40 @@ TEST(EngineSelfCheck, NativeCiScaleComplianceIsRankedFirst) {
   EXPECT_GT(c.gap_reduction, 0.2) << c.verdict;
   const auto csv = read_instron_csv(job.run_dir / "selfcheck" / "machine_compliance" / "d40.csv");
   EXPECT_TRUE(csv.synthetic);  // labelled, with the command that made it
+}
+
+// The issue's LIGGGHTS self-check: effects 1 (contact plasticity), 2 (particle-wall friction),
+// 3 (3-sphere clumps) and 5 (machine compliance), plus the null case, in the 60 mm recovery
+// cylinder (about 230 grains; 98 grains in the 40 mm one scatter by +-13 % in displacement
+// from a 0.1 um perturbation alone). The bed is filled by mass (clumps cannot be levelled).
+// Lab and model share packing seed 1, as the CI recovery does: the self-check tests whether
+// the diagnosis names a planted effect, not whether one curve can beat packing noise.
+// Planted values are sized so that each effect moves this bed's curve by more than the
+// chaos between perturbed runs (~1 %): compliance 1e-6 m/N is 0.22 mm at 225 N, ~8 % of the
+// peak displacement. GRAINCAL_SELFCHECK_EFFECTS and GRAINCAL_SELFCHECK_EVALUATIONS as above.
+TEST(EngineSelfCheck, LiggghtsIssueEffects) {
+  CalibrationJob job = ci_job("liggghts");
+  job.name = "selfcheck-liggghts-60mm";
+  job.packing_seeds = {1};
+  job.run_dir = std::filesystem::temp_directory_path() / "graincal_long_selfcheck_liggghts_60mm";
+  job.tests.front().name = "d60";
+  job.tests.front().scenario = load_scenario_file(std::string(GRAINCAL_TEST_DATA) + "/ci_recovery/scenario.toml");
+  job.tests.front().scenario.sample_mass_kg = 0.05;
+  const auto engine = make_engine(job.engine, 1, job.run_dir);
+  ProgressBoard board(std::cerr);
+  Evaluator evaluator(*engine, job.run_dir, job.parallel_runs, &board);
+  EngineSelfCheckSettings s =
+      settings_from_environment({"contact_plasticity", "wall_friction", "particle_shape", "machine_compliance"});
+  s.synthetic_seed = 1;
+  s.planted_values = {{"compliance", 1e-6}};
+  s.command = "graincal_long_tests --gtest_filter=EngineSelfCheck.LiggghtsIssueEffects";
+  const auto r = run_engine_self_check(job, evaluator, {{"shear_modulus_pa", 11e6}, {"static_friction", 0.6}}, s,
+                                       job.run_dir / "selfcheck");
+  std::cout << r.confusion_table() << "\n" << r.summary_table() << "\n"
+            << evaluator.simulations_run() << " simulations, " << evaluator.cache_hits() << " from cache\n";
+  EXPECT_EQ(r.correct(), r.cases.size());
+  for (const auto& c : r.cases)
+    if (c.planted != "none") {
+      EXPECT_GE(c.gap_reduction, 0.7) << c.planted << ": " << c.verdict;
+    }
 }

@@ -10,6 +10,7 @@
 #include <regex>
 #include <sstream>
 
+#include "core/text_file.hpp"
 #include "evaluate/engines.hpp"
 #include "fit/calibration.hpp"
 #include "fit/synthetic.hpp"
@@ -20,13 +21,6 @@ using namespace graincal;
 namespace fs = std::filesystem;
 
 namespace {
-
-std::string read(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream b;
-  b << in.rdbuf();
-  return b.str();
-}
 
 struct Recovery {
   CalibrationResult result;
@@ -54,7 +48,7 @@ Recovery recover(const std::string& job_template, const std::string& scenario_fi
                      {"Command", "tests/long/test_recovery_liggghts.cpp (" + name + ")"},
                      {"Parameters", "G=" + std::to_string(g_truth) + " mu_s=" + std::to_string(mu_truth) +
                                         " seed=" + std::to_string(truth_seed)}});
-  std::string text = read(job_template);
+  std::string text = read_text_file(job_template);
   text = std::regex_replace(text, std::regex("material = \"[^\"]*\""),
                             "material = \"" + std::string(GRAINCAL_SOURCE_DIR) + "/data/materials/sunflower.toml\"");
   text = std::regex_replace(text, std::regex("measurement = \"[^\"]*\""), "measurement = \"truth.csv\"");

@@ -108,7 +108,18 @@ TEST(EngineEffects, PlasticityAndUnknownEffects) {
   Scenario s = base_scenario();
   apply_effects(s, {{"plasticity_ratio", 0.35}}, {"contact_plasticity"});
   EXPECT_DOUBLE_EQ(s.contact_plasticity_ratio, 0.35);
-  EXPECT_THROW(apply_effects(s, {{"aspect_ratio", 1.6}}, {"particle_shape"}), ConfigError);
+  // Clumps fill by mass: a levelled scenario is refused with the reason.
+  try {
+    apply_effects(s, {{"aspect_ratio", 1.6}}, {"particle_shape"});
+    ADD_FAILURE() << "no error for clumps without a fill mass";
+  } catch (const ConfigError& e) {
+    EXPECT_STREQ(e.what(), "particle_shape: clumps need the fill mass of every test (sample_mass_kg)");
+  }
+  Scenario massed = base_scenario();
+  massed.sample_mass_kg = 0.02;
+  apply_effects(massed, {{"aspect_ratio", 1.6}}, {"particle_shape"});
+  EXPECT_DOUBLE_EQ(massed.sizes.clump_aspect_ratio, 1.6);
+  EXPECT_THROW(apply_effects(s, {}, {"no_such_effect"}), ConfigError);
 }
 
 TEST(EngineDeck, ElasticDecksAndCacheKeysDoNotMentionPlasticity) {
@@ -187,11 +198,12 @@ TEST(EngineDiagnosisModel, ImplementsWhatTheEngineCanDo) {
   const EngineDiagnosisModel mn(job, en), ml(job, el);
   EXPECT_FALSE(mn.implements("contact_plasticity"));
   EXPECT_TRUE(ml.implements("contact_plasticity"));
+  EXPECT_FALSE(mn.implements("particle_shape"));  // the native kernel has spheres only
+  EXPECT_TRUE(ml.implements("particle_shape"));
   for (const auto* m : {&mn, &ml}) {
     EXPECT_TRUE(m->implements("wall_friction"));
     EXPECT_TRUE(m->implements("polydispersity"));
     EXPECT_TRUE(m->implements("packing_density"));
-    EXPECT_FALSE(m->implements("particle_shape"));
   }
   const auto params = ml.baseline_parameters();
   ASSERT_EQ(params.size(), 2u);

@@ -12,6 +12,7 @@
 #include <sstream>
 
 #include "evaluate/engines.hpp"
+#include "core/text_file.hpp"
 #include "evaluate/evaluator.hpp"
 #include "fit/sensitivity_study.hpp"
 #include "fit/synthetic.hpp"
@@ -31,13 +32,6 @@ const fs::path& work_dir() {
     return d;
   }();
   return dir;
-}
-
-std::string read_text(const fs::path& path) {
-  std::ifstream in(path);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
 }
 
 // The measured curve: the CI scenario at its material's values, packing seed 101, clean.
@@ -61,7 +55,7 @@ const fs::path& truth_csv() {
 // random fill cannot place every grain of this scenario with seed 1 ("native fill: cannot
 // place a particle"), while 2-5 and 101 fill (measured with `calib run --engine native`).
 CalibrationJob make_job(const std::string& name, const std::string& seeds, const std::string& free_and_sensitivity) {
-  std::string scenario = read_text(fs::path(GRAINCAL_TEST_DATA) / "ci_scale" / "scenario.toml");
+  std::string scenario = read_text_file(fs::path(GRAINCAL_TEST_DATA) / "ci_scale" / "scenario.toml");
   const std::string material_line = "material = \"../../../data/materials/sunflower.toml\"";
   scenario.replace(scenario.find(material_line), material_line.size(),
                    std::string("material = \"") + GRAINCAL_SOURCE_DIR + "/data/materials/sunflower.toml\"");
@@ -143,14 +137,14 @@ TEST(SensitivityNative, ReferenceFillIsIndependentOfShearModulus) {
 TEST(SensitivityNative, MorrisOutputsSplitPackingFromCompression) {
   const fs::path out = work_dir() / "morris_out";
   write_sensitivity_outputs(morris_run().report, out);
-  const std::string compression = read_text(out / "morris_compression.csv");
-  const std::string packing = read_text(out / "morris_packing.csv");
+  const std::string compression = read_text_file(out / "morris_compression.csv");
+  const std::string packing = read_text_file(out / "morris_packing.csv");
   EXPECT_EQ(compression.rfind("parameter,observable,mu,mu_star,sigma\n", 0), 0u);
   EXPECT_NE(compression.find("shear_modulus_pa,secant_modulus_pa,"), std::string::npos);
   EXPECT_EQ(compression.find("porosity"), std::string::npos);
   EXPECT_NE(packing.find("static_friction,porosity,0,0,0"), std::string::npos);
   EXPECT_EQ(packing.find("secant"), std::string::npos);
-  const auto j = nlohmann::json::parse(read_text(out / "sensitivity.json"));
+  const auto j = nlohmann::json::parse(read_text_file(out / "sensitivity.json"));
   EXPECT_EQ(j["packing_varies_with_parameters"], false);
   EXPECT_TRUE(j.contains("compression") && j.contains("packing"));
 }
@@ -178,7 +172,7 @@ TEST(SensitivityNative, SobolTotalIndexOfShearModulusDominatesWithIntervals) {
   }
   const fs::path out = work_dir() / "sobol_out";
   write_sensitivity_outputs(r, out);
-  EXPECT_EQ(read_text(out / "sobol_compression.csv")
+  EXPECT_EQ(read_text_file(out / "sobol_compression.csv")
                 .rfind("parameter,observable,first_order,first_order_low,first_order_high,total,total_low,total_high\n", 0),
             0u);
   std::cout << "[ timing ] Sobol, 32 points x 1 seed: " << t.seconds << " s\n";
