@@ -203,6 +203,9 @@ FitResult fit_model(const DiagnosisModel& model, const TestSet& measured, const 
     // Least squares on sqrt(weight) * residual: its sum of squares is the scalar objective
     // below, and LM's large batched difference steps average DEM noise (least_squares.hpp).
     const BatchResiduals residuals = [&](const std::vector<std::vector<double>>& points) {
+      std::vector<ParamValues> batch;
+      for (const auto& u : points) batch.push_back(values_at(result.free_parameters, u));
+      prefetch_with_effects(model, batch, effects);  // a DEM model runs the batch in parallel
       std::vector<std::vector<double>> out;
       for (const auto& u : points) {
         std::vector<double> v;

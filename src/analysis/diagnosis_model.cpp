@@ -9,17 +9,36 @@ bool supports(const DiagnosisModel& model, const Effect& effect) {
   return static_cast<bool>(effect.exact_transform) || model.implements(effect.name);
 }
 
-TestSet predict_with_effects(const DiagnosisModel& model, const ParamValues& values,
-                             const std::vector<std::string>& effect_names) {
+namespace {
+
+// Splits effects into the model's and the exact transforms; an effect that is neither is an error.
+std::vector<std::string> model_effects(const DiagnosisModel& model, const std::vector<std::string>& effect_names,
+                                       std::vector<const Effect*>* exact) {
   std::vector<std::string> engine_effects;
-  std::vector<const Effect*> exact;
   for (const auto& name : effect_names) {
     const Effect& effect = find_effect(name);
-    if (effect.exact_transform) exact.push_back(&effect);
-    else if (model.implements(name)) engine_effects.push_back(name);
-    else throw ConfigError("model '" + model.name() + "' does not implement effect '" + name + "'");
+    if (effect.exact_transform) {
+      if (exact) exact->push_back(&effect);
+    } else if (model.implements(name)) {
+      engine_effects.push_back(name);
+    } else {
+      throw ConfigError("model '" + model.name() + "' does not implement effect '" + name + "'");
+    }
   }
-  TestSet tests = model.predict(values, engine_effects);
+  return engine_effects;
+}
+
+}  // namespace
+
+void prefetch_with_effects(const DiagnosisModel& model, const std::vector<ParamValues>& values,
+                           const std::vector<std::string>& effect_names) {
+  model.prefetch(values, model_effects(model, effect_names, nullptr));
+}
+
+TestSet predict_with_effects(const DiagnosisModel& model, const ParamValues& values,
+                             const std::vector<std::string>& effect_names) {
+  std::vector<const Effect*> exact;
+  TestSet tests = model.predict(values, model_effects(model, effect_names, &exact));
   for (const Effect* effect : exact)
     for (auto& test : tests) effect->exact_transform(test, values);
   return tests;

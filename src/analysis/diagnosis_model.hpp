@@ -24,6 +24,9 @@ class DiagnosisModel {
   // `values` holds the baseline parameters and the parameters of `active_effects` (only
   // effects this model implements are passed).
   virtual TestSet predict(const ParamValues& values, const std::vector<std::string>& active_effects) const = 0;
+  // Optional: start the simulations of several later predict() calls at once (a DEM model
+  // runs them in parallel and caches them); the default does nothing.
+  virtual void prefetch(const std::vector<ParamValues>& /*values*/, const std::vector<std::string>& /*active_effects*/) const {}
 };
 
 // Whether the diagnosis can try the effect with this model (exact, or implemented).
@@ -33,5 +36,8 @@ bool supports(const DiagnosisModel& model, const Effect& effect);
 // (Effect::exact_transform) are applied to its output.
 TestSet predict_with_effects(const DiagnosisModel& model, const ParamValues& values,
                              const std::vector<std::string>& effect_names);
+// model.prefetch for the model-implemented effects among effect_names.
+void prefetch_with_effects(const DiagnosisModel& model, const std::vector<ParamValues>& values,
+                           const std::vector<std::string>& effect_names);
 
 }  // namespace graincal::diagnosis

@@ -217,6 +217,21 @@ std::vector<std::vector<Scenario>> EngineDiagnosisModel::scenarios(const ParamVa
   return out;
 }
 
+void EngineDiagnosisModel::prefetch(const std::vector<ParamValues>& values,
+                                    const std::vector<std::string>& effects) const {
+  // The scenarios FitProblem::evaluate will ask for: every test x seed x perturbation.
+  std::vector<Scenario> batch;
+  for (const auto& v : values)
+    for (const auto& row : scenarios(v, effects))
+      for (const Scenario& s : row)
+        for (int r = 0; r < s.numerics.perturbation_replicates; ++r) {
+          Scenario replicate = s;
+          replicate.perturbation = static_cast<std::uint32_t>(r);
+          batch.push_back(std::move(replicate));
+        }
+  evaluator_.run_all(batch);  // failures are reported again, from the cache, by predict
+}
+
 TestSet EngineDiagnosisModel::predict(const ParamValues& values, const std::vector<std::string>& effects) const {
   ++predictions_;
   FitProblem problem(job_, evaluator_, [&](Scenario& s) { apply_effects(s, values, effects); });

@@ -62,6 +62,8 @@ class EngineDiagnosisModel final : public DiagnosisModel {
   ParamValues nominal() const override;
   bool implements(const std::string& effect_name) const override;
   TestSet predict(const ParamValues& values, const std::vector<std::string>& active_effects) const override;
+  // Runs every replicate of these predictions in one parallel batch (then cached).
+  void prefetch(const std::vector<ParamValues>& values, const std::vector<std::string>& active_effects) const override;
 
   // The replicate scenarios a prediction runs ([test][seed]), for tests and reports.
   std::vector<std::vector<Scenario>> scenarios(const ParamValues& values,

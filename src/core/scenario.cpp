@@ -39,13 +39,23 @@ double SizeDistribution::member_radius_factor() const {
   return std::cbrt(4.0 / 3.0 * std::numbers::pi / clump_volume_factor(clump_aspect_ratio));
 }
 
+namespace {
+
+// A neighbour can touch all three members of a near-spherical clump at once: three contacts in
+// parallel on one body, sqrt(3) times the contact frequency. Measured: a bed of
+// aspect-ratio-1.12 clumps at 0.25 T_R of the member radius exploded while unloading
+// (kinetic energy 147 J, lost atoms).
+double clump_contact_factor(const SizeDistribution& sizes) { return sizes.clumps() ? 1 / std::sqrt(3.0) : 1.0; }
+
+}  // namespace
+
 double timestep_s(const Scenario& scenario) {
-  return scenario.numerics.timestep_rayleigh_fraction *
+  return scenario.numerics.timestep_rayleigh_fraction * clump_contact_factor(scenario.sizes) *
          rayleigh_time_s(scenario.material.particle, scenario.sizes.min_contact_radius_m());
 }
 
 double fill_timestep_s(const Scenario& scenario) {
-  return scenario.numerics.timestep_rayleigh_fraction *
+  return scenario.numerics.timestep_rayleigh_fraction * clump_contact_factor(scenario.sizes) *
          rayleigh_time_s(scenario.fill_material.particle, scenario.sizes.min_contact_radius_m());
 }
 

@@ -203,7 +203,7 @@ Expected<SimulationResult> LiggghtsEngine::run(const Scenario& s, const fs::path
   result.max_overlap_ratio = overlaps.max_ratio;
   result.mean_overlap_ratio = overlaps.mean_ratio;
   result.timestep_s = timestep_s(s);
-  result.rayleigh_time_s = rayleigh_time_s(s.material.particle, s.sizes.min_radius_m());
+  result.rayleigh_time_s = rayleigh_time_s(s.material.particle, s.sizes.min_contact_radius_m());
   result.steps = result.series.time_s.empty() ? 0 : result.series.time_s.back() / result.timestep_s;
   result.wall_time_s = outcome.wall_time_s;
   result.engine = name();

@@ -100,8 +100,10 @@ TEST(LiggghtsClumps, FillByMassCompressAndCloseTheForceBalance) {
     pos += key.size();
   }
   EXPECT_EQ(found, s.sizes.radius_m.size());
-  // The contacts see the member spheres: the time step is 0.25 of their Rayleigh time.
-  EXPECT_NEAR(r->timestep_s, 0.25 * rayleigh_time_s(s.material.particle, s.sizes.min_contact_radius_m()), 1e-15);
+  // The contacts see the member spheres, up to three of one body at once: the time step is
+  // 0.25 / sqrt(3) of their Rayleigh time.
+  EXPECT_NEAR(r->timestep_s, 0.25 / std::sqrt(3.0) * rayleigh_time_s(s.material.particle, s.sizes.min_contact_radius_m()),
+              1e-15);
   EXPECT_LT(s.sizes.min_contact_radius_m(), 0.85 * s.sizes.min_radius_m());
   double peak = 0;
   for (double f : r->series.piston_force_n) peak = std::max(peak, f);
