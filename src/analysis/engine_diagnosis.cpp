@@ -96,6 +96,11 @@ SelfCheckResult run_engine_self_check(const CalibrationJob& job, Evaluator& eval
                          {"Engine", outcome.result->engine + " " + outcome.result->engine_version}});
       const InstronData data = read_instron_csv(csv);
       lab.tests[t].measurement_path = csv;
+      // A bed of known mass ends where it settles: the lab measures that height (strains and
+      // bulk density are taken against it), not the apparatus's nominal fill height. Unset,
+      // the null case on a 60 mm LIGGGHTS bed flagged peak strain at -3.7 bands.
+      if (s.sample_mass_kg > 0 && outcome.result->bed_height_after_fill_m > 0)
+        lab.tests[t].scenario.apparatus.fill_height_m = outcome.result->bed_height_after_fill_m;
       lab.tests[t].measured = data.curve;
       lab.tests[t].measured_is_synthetic = data.synthetic;
     }

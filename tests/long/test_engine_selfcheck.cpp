@@ -121,6 +121,7 @@ TEST(EngineSelfCheck, LiggghtsIssueEffects) {
   job.tests.front().name = "d60";
   job.tests.front().scenario = load_scenario_file(std::string(GRAINCAL_TEST_DATA) + "/ci_recovery/scenario.toml");
   job.tests.front().scenario.sample_mass_kg = 0.05;
+  job.tests.front().scenario.numerics.perturbation_replicates = 2;  // half the recovery's 4: ~200 runs a case
   const auto engine = make_engine(job.engine, 1, job.run_dir);
   ProgressBoard board(std::cerr);
   Evaluator evaluator(*engine, job.run_dir, job.parallel_runs, &board);

@@ -1,6 +1,6 @@
 // Parameter recovery on LIGGGHTS (label long: minutes).
 //  - CI scale: truth and fit share packing seed 1 (checks the machinery).
-//  - Full size (100 mm): truth on seed 101, fit on seeds 1-3 (what real data are).
+//  - Full size (100 mm): truth on seeds 101-103 (three lab fills), fit on seeds 1-3 (what real data are).
 // Both assert the issue's tolerances and print what they measured.
 #include <gtest/gtest.h>
 
@@ -27,31 +27,42 @@ struct Recovery {
   CalibrationJob job;
 };
 
-// Writes the truth (synthetic, labelled) next to a copy of the job, then fits.
-Recovery recover(const std::string& job_template, const std::string& scenario_file, std::uint32_t truth_seed,
-                 double g_truth, double mu_truth, const std::string& name) {
+// Writes one synthetic, labelled truth curve per truth seed (a lab's replicate fills) next to
+// a copy of the job, whose [[test]] becomes one test per curve, then fits.
+Recovery recover(const std::string& job_template, const std::string& scenario_file,
+                 const std::vector<std::uint32_t>& truth_seeds, double g_truth, double mu_truth, const std::string& name) {
   const fs::path dir = fs::temp_directory_path() / ("graincal-long-" + name);
   fs::create_directories(dir);
-  Scenario truth = load_scenario_file(scenario_file);
-  truth.material.particle.shear_modulus_pa = g_truth;
-  truth.material.particle_particle.static_friction = mu_truth;
-  truth.packing_seed = truth_seed;
   const auto engine = make_engine("liggghts", 1, dir);
-  std::ostringstream sink;
   ProgressBoard board(std::cerr, 30);
-  Evaluator truth_eval(*engine, dir / "truth", 1, &board);
-  auto outcome = truth_eval.run_all({truth}).front();
-  EXPECT_TRUE(outcome.result);
-  const Curve noisy = add_instron_noise(laboratory_curve(*outcome.result, truth), InstronNoise{}, 7);
-  write_instron_csv(dir / "truth.csv", noisy,
-                    {{"Synthetic", "yes"},
-                     {"Command", "tests/long/test_recovery_liggghts.cpp (" + name + ")"},
-                     {"Parameters", "G=" + std::to_string(g_truth) + " mu_s=" + std::to_string(mu_truth) +
-                                        " seed=" + std::to_string(truth_seed)}});
+  Evaluator truth_eval(*engine, dir / "truth", 2, &board);
+  std::vector<Scenario> truths;
+  for (std::uint32_t seed : truth_seeds) {
+    Scenario truth = load_scenario_file(scenario_file);
+    truth.material.particle.shear_modulus_pa = g_truth;
+    truth.material.particle_particle.static_friction = mu_truth;
+    truth.packing_seed = seed;
+    truths.push_back(truth);
+  }
+  const auto outcomes = truth_eval.run_all(truths);
+  std::string tests;
+  for (std::size_t k = 0; k < truths.size(); ++k) {
+    EXPECT_TRUE(outcomes[k].result);
+    if (!outcomes[k].result) continue;
+    const std::uint32_t seed = truth_seeds[k];
+    const Curve noisy = add_instron_noise(laboratory_curve(*outcomes[k].result, truths[k]), InstronNoise{}, 7 + seed);
+    const std::string csv = "truth_" + std::to_string(seed) + ".csv";
+    write_instron_csv(dir / csv, noisy,
+                      {{"Synthetic", "yes"},
+                       {"Command", "tests/long/test_recovery_liggghts.cpp (" + name + ")"},
+                       {"Parameters", "G=" + std::to_string(g_truth) + " mu_s=" + std::to_string(mu_truth) +
+                                          " seed=" + std::to_string(seed) + " noise seed=" + std::to_string(7 + seed)}});
+    tests += "[[test]]\nname = \"seed" + std::to_string(seed) + "\"\nmeasurement = \"" + csv + "\"\n\n";
+  }
   std::string text = read_text_file(job_template);
   text = std::regex_replace(text, std::regex("material = \"[^\"]*\""),
                             "material = \"" + std::string(GRAINCAL_SOURCE_DIR) + "/data/materials/sunflower.toml\"");
-  text = std::regex_replace(text, std::regex("measurement = \"[^\"]*\""), "measurement = \"truth.csv\"");
+  text = std::regex_replace(text, std::regex("\\[\\[test\\]\\]\nname = \"[^\"]*\"\nmeasurement = \"[^\"]*\"\n\n?"), tests);
   text = std::regex_replace(text, std::regex("run_dir = \"[^\"]*\"\n"), "");
   std::ofstream(dir / "job.toml") << text;
   Recovery r;
@@ -72,15 +83,18 @@ Recovery recover(const std::string& job_template, const std::string& scenario_fi
 
 TEST(RecoveryLiggghts, CiScaleSharedSeed) {
   const std::string data = GRAINCAL_TEST_DATA;
-  const Recovery r = recover(data + "/ci_recovery/job.toml", data + "/ci_recovery/scenario.toml", 1, 11e6, 0.5, "ci");
+  const Recovery r = recover(data + "/ci_recovery/job.toml", data + "/ci_recovery/scenario.toml", {1}, 11e6, 0.5, "ci");
   EXPECT_NEAR(r.result.parameters[0].value / 11e6, 1.0, 0.05);
   EXPECT_NEAR(r.result.parameters[1].value, 0.5, 0.05);
 }
 
 TEST(RecoveryLiggghts, FullSizeUnseenSeeds) {
   const std::string src = GRAINCAL_SOURCE_DIR;
-  const Recovery r = recover(src + "/tests/data/full_size/job.toml", src + "/data/examples/sunflower/scenario.toml", 101,
-                             11e6, 0.6, "full");
+  // Three replicate fills of the "lab" (seeds 101-103; the fit uses 1-3): one curve carries
+  // packing noise worth about +-0.1 in mu_s at this size (the residual strain scatters by
+  // ~15 % over fills, and lowering mu_s by 0.2 raises it by ~37 %; LIGGGHTS notes).
+  const Recovery r = recover(src + "/tests/data/full_size/job.toml", src + "/data/examples/sunflower/scenario.toml",
+                             {101, 102, 103}, 11e6, 0.6, "full");
   const auto& g = r.result.parameters[0];
   const auto& mu = r.result.parameters[1];
   EXPECT_NEAR(g.value / 11e6, 1.0, 0.10);
