@@ -85,7 +85,7 @@ void register_crosscheck(CLI::App& app) {
   cmd->add_flag("--skip-oedometer", o->skip_oedometer, "skip both oedometer comparisons");
   cmd->add_flag("--skip-independent", o->skip_independent, "skip the independent-fill comparison");
   cmd->callback([o] {
-    try {
+    run_command([&] {
       const fs::path work = fs::absolute(o->work);
       fs::create_directories(work);
       std::vector<Row> rows;
@@ -138,13 +138,7 @@ void register_crosscheck(CLI::App& app) {
                                "value and bound)\n",
                                failed, rows.size());
       set_exit_code(failed ? 1 : 0);
-    } catch (const ConfigError& e) {
-      std::cerr << "error: " << e.what() << "\n";
-      set_exit_code(2);
-    } catch (const std::exception& e) {
-      std::cerr << "error: " << e.what() << "\n";
-      set_exit_code(2);
-    }
+    }, 2);
   });
 }
 

@@ -43,7 +43,7 @@ void register_diagnose(CLI::App& app) {
   cmd->add_option("--effects", options->effects, "self-check only these effects")->delimiter(',');
   cmd->add_flag("--no-null", options->no_null, "self-check without the null case");
   cmd->callback([options] {
-    try {
+    run_command([&] {
       const auto start = std::chrono::steady_clock::now();
       CalibrationJob job = load_job_file(options->job_file);
       if (!options->engine.empty()) job.engine = options->engine;
@@ -129,10 +129,7 @@ void register_diagnose(CLI::App& app) {
       std::cout << d.verdict << "\n\n" << diagnosis::candidate_table_markdown(d) << budget_md
                 << fmt::format("report in {}\n", files.markdown.string());
       set_exit_code(0);
-    } catch (const ConfigError& e) {
-      std::cerr << "error: " << e.what() << "\n";
-      set_exit_code(2);
-    }
+    });
   });
 }
 

@@ -24,7 +24,7 @@ void register_fit(CLI::App& app) {
   cmd->add_option("--parallel", options->parallel, "simulations at once (default: the job's parallel_runs)");
   cmd->add_option("--max-evaluations", options->max_evaluations, "override the optimizer's evaluation budget");
   cmd->callback([options] {
-    try {
+    run_command([&] {
       CalibrationJob job = load_job_file(options->job_file);
       if (!options->engine.empty()) job.engine = options->engine;
       if (options->parallel > 0) job.parallel_runs = options->parallel;
@@ -47,10 +47,7 @@ void register_fit(CLI::App& app) {
           for (const auto& w : c.warnings) std::cout << fmt::format("  warning ({}): {}\n", job.tests[t].name, w);
       std::cout << fmt::format("results in {}\n", out.string());
       set_exit_code(result.best.failed ? 1 : 0);
-    } catch (const ConfigError& e) {
-      std::cerr << "error: " << e.what() << "\n";
-      set_exit_code(2);
-    }
+    });
   });
 }
 

@@ -29,7 +29,7 @@ void register_run(CLI::App& app) {
   cmd->add_option("--mpi", options->mpi_ranks, "MPI ranks for LIGGGHTS");
   cmd->add_option("--work", options->work, "run folder (cached)");
   cmd->callback([options] {
-    try {
+    run_command([&] {
       Scenario s = load_scenario_file(options->scenario_file);
       s.packing_seed = options->seed;
       const auto engine = make_engine(options->engine, options->mpi_ranks, options->work);
@@ -51,10 +51,7 @@ void register_run(CLI::App& app) {
       j["particle_steps_per_s"] = r.wall_time_s > 0 ? r.steps * static_cast<double>(r.particle_count) / r.wall_time_s : 0;
       j["folder"] = evaluator.folder_of(outcome.key).string();
       std::cout << j.dump(2) << "\n";
-    } catch (const ConfigError& e) {
-      std::cerr << "error: " << e.what() << "\n";
-      set_exit_code(2);
-    }
+    });
   });
 }
 

@@ -53,7 +53,7 @@ void register_sensitivity(CLI::App& app) {
   cmd->add_option("--out", options->out_dir, "where the tables and plots go (default: <run_dir>/sensitivity)");
   cmd->add_option("--parallel", options->parallel, "simulations at once (default: the job's parallel_runs)");
   cmd->callback([options] {
-    try {
+    run_command([&] {
       CalibrationJob job = load_job_file(options->job_file);
       if (!job.sensitivity) throw ConfigError(options->job_file + ": no [sensitivity] section");
       if (!options->engine.empty()) job.engine = options->engine;
@@ -73,13 +73,7 @@ void register_sensitivity(CLI::App& app) {
       if (report.method == "profile") print_identifiability(report);
       std::cout << fmt::format("results in {}\n", out.string());
       set_exit_code(0);
-    } catch (const ConfigError& e) {
-      std::cerr << "error: " << e.what() << "\n";
-      set_exit_code(2);
-    } catch (const std::exception& e) {
-      std::cerr << "error: " << e.what() << "\n";
-      set_exit_code(1);
-    }
+    }, 1);
   });
 }
 

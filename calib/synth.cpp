@@ -44,7 +44,7 @@ void register_synth(CLI::App& app) {
                   "average this many perturbation replicates of the packing (the expected curve, not one chaotic run)");
   cmd->add_option("--work", options->work, "run folder (cached)");
   cmd->callback([options] {
-    try {
+    run_command([&] {
       Scenario s = load_scenario_file(options->scenario_file);
       std::vector<std::string> set_text;
       for (const auto& assignment : options->sets) {
@@ -114,10 +114,7 @@ void register_synth(CLI::App& app) {
       std::cout << fmt::format("wrote {} ({} samples, {} grains, porosity {:.3f}, max overlap {:.1f} % of radius)\n",
                                options->out, curve.size(), r.particle_count, r.fill_porosity, 100 * r.max_overlap_ratio);
       for (const auto& w : checks.warnings) std::cout << "  warning: " << w << "\n";
-    } catch (const ConfigError& e) {
-      std::cerr << "error: " << e.what() << "\n";
-      set_exit_code(2);
-    }
+    });
   });
 }
 

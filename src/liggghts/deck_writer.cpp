@@ -100,9 +100,9 @@ std::string material_block(const MaterialSet& m, double timestep, double plastic
   out += fmt::format("pair_style gran {}\n", contact_model(plasticity_ratio));
   out += "pair_coeff * *\n";
   out += fmt::format("timestep {}\n", n(timestep));
-  out += "fix gravi all gravity 9.81 vector 0.0 0.0 -1.0\n";
   return out;
 }
+
 
 std::string walls_block(const Scenario& s, double plasticity_ratio = 0) {
   const std::string model = contact_model(plasticity_ratio);
@@ -111,6 +111,10 @@ std::string walls_block(const Scenario& s, double plasticity_ratio = 0) {
   out += fmt::format("fix side all wall/gran {} primitive type 2 zcylinder {} 0.0 0.0 store_force yes\n", model,
                      n(s.apparatus.diameter_m / 2));
   return out;
+}
+// Gravity and the two primitive walls, defined once per deck (clump decks keep the fill's).
+std::string gravity_and_walls(const Scenario& s, double plasticity_ratio = 0) {
+  return "fix gravi all gravity 9.81 vector 0.0 0.0 -1.0\n" + walls_block(s, plasticity_ratio);
 }
 
 // Diagnostics common to both stages.
@@ -248,7 +252,7 @@ std::string fill_commands(const Scenario& s) {
   const double dt = fill_timestep_s(s);
 
   std::string d = material_block(s.fill_material, dt);
-  d += walls_block(s);
+  d += gravity_and_walls(s);
   const double member = s.sizes.member_radius_factor();
   for (std::size_t k = 0; k < s.sizes.radius_m.size(); ++k) {
     const std::uint64_t seed = prime_seed(s.packing_seed, static_cast<int>(k) + 1);
@@ -333,17 +337,14 @@ std::string compression_commands(const Scenario& s, const std::string& piston_st
 
   std::string d;
   const double lambda_p = s.contact_plasticity_ratio;
-  std::string materials = material_block(s.material, dt, lambda_p, kEepaReferenceOverlapRatio * s.sizes.mean_radius_m());
+  d += material_block(s.material, dt, lambda_p, kEepaReferenceOverlapRatio * s.sizes.mean_radius_m());
   if (clumps) {
     // The fill's walls and gravity stay: LIGGGHTS 3.8 crashes (SIGSEGV in
     // FixWallGran::settings) when a wall/gran fix is redefined, so the walls keep the fill's
     // contact model, and clumps cannot take plastic contacts.
     if (lambda_p > 0) throw ConfigError("clumps with contact plasticity are not supported: LIGGGHTS cannot redefine the walls");
-    materials = std::regex_replace(materials, std::regex("fix gravi [^\n]*\n"), "");
-    d += materials;
   } else {
-    d += materials;
-    d += walls_block(s, lambda_p);
+    d += gravity_and_walls(s, lambda_p);
   }
   d += fmt::format("fix pmesh all mesh/surface/stress file piston.stl type 2 move 0.0 0.0 {}\n", piston_start);
   d += fmt::format("fix piston all wall/gran {} mesh n_meshes 1 meshes pmesh\n", contact_model(lambda_p));

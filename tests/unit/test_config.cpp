@@ -15,22 +15,23 @@ namespace {
 
 const std::string kDir = std::string(GRAINCAL_TEST_DATA) + "/config/";
 
-std::string job_error(const std::string& name) {
+// The ConfigError text that loading the data file gives, or "no error".
+template <class Load>
+std::string error_of(Load load, const std::string& name) {
   try {
-    load_job_file(kDir + name);
+    load(kDir + name);
   } catch (const ConfigError& e) {
     return e.what();
   }
   return "no error";
 }
 
+std::string job_error(const std::string& name) {
+  return error_of([](const std::string& f) { load_job_file(f); }, name);
+}
+
 std::string material_error(const std::string& name) {
-  try {
-    load_material_file(kDir + name);
-  } catch (const ConfigError& e) {
-    return e.what();
-  }
-  return "no error";
+  return error_of([](const std::string& f) { load_material_file(f); }, name);
 }
 
 }  // namespace
