@@ -37,9 +37,15 @@ Evaluator::Evaluator(const Engine& engine, fs::path run_dir, int parallel_runs, 
 
 std::string Evaluator::key_of(const Scenario& scenario) const { return hash_hex(engine_.fingerprint(scenario)); }
 
+std::mutex& Evaluator::key_lock(const std::string& key) {
+  std::lock_guard guard(key_locks_mutex_);
+  return key_locks_[key];
+}
+
 SimulationOutcome Evaluator::run_one(const Scenario& scenario) {
   SimulationOutcome outcome{key_of(scenario), fail(Failure::Kind::io, "not run"), false};
   const fs::path dir = folder_of(outcome.key);
+  std::lock_guard guard(key_lock(outcome.key));
   if (fs::exists(dir / "result.json")) {
     try {
       outcome.result = simulation_result_from_json(nlohmann::json::parse(read_text_file(dir / "result.json")));

@@ -4,6 +4,9 @@
 // killed job resumes without redoing any of them. Runs up to N simulations at once.
 #include <atomic>
 #include <filesystem>
+#include <map>
+#include <mutex>
+#include <string>
 #include <vector>
 
 #include "core/engine.hpp"
@@ -34,6 +37,12 @@ class Evaluator {
   int parallel_runs_;
   ProgressBoard* board_;
   std::atomic<int> simulations_run_{0}, cache_hits_{0};
+  // One lock per cache key: a batch may hold the same scenario twice (a clamped difference
+  // step, a repeated point); the second waits and reads the cache instead of running the
+  // same deck in the same folder at once (which once garbled a series file).
+  std::mutex key_locks_mutex_;
+  std::map<std::string, std::mutex> key_locks_;
+  std::mutex& key_lock(const std::string& key);
 };
 
 }  // namespace graincal

@@ -23,7 +23,10 @@ void polish(OptimizationResult& result, const std::vector<std::pair<std::vector<
   if (!settings.polish || result.best_unit_x.empty()) return;
   const std::vector<double> xb = result.best_unit_x;
   const std::size_t k = xb.size();
-  const double radius = 1.5 * settings.initial_difference_step;
+  // Near: within the finest difference steps, where a linear model of the residuals holds;
+  // the first, coarse steps (a factor 1.3 in G on a log range) would bend it (the curve goes
+  // as G^(-2/3)) and did bias G by 4 % at CI scale.
+  const double radius = 3 * settings.min_difference_step;
   const auto near = [&] {
     std::vector<const std::pair<std::vector<double>, std::vector<double>>*> out;
     for (const auto& e : seen) {
@@ -93,7 +96,12 @@ OptimizationResult minimize_least_squares(const BatchResiduals& residuals, const
     }
     return out;
   };
-  const auto budget_left = [&] { return settings.max_evaluations - static_cast<int>(result.history.size()); };
+  // The polish's regression point is kept out of the iterations' budget: without it a fit
+  // that spends every evaluation ends on its noisiest estimate, the single best run.
+  const int polish_reserve = settings.polish ? 1 : 0;
+  const auto budget_left = [&] {
+    return settings.max_evaluations - polish_reserve - static_cast<int>(result.history.size());
+  };
 
   std::vector<double> x = start_unit_x;
   for (auto& v : x) v = std::clamp(v, 0.0, 1.0);

@@ -1,10 +1,12 @@
 #pragma once
 // An analytic stand-in engine for tests of the fit machinery (no DEM): a Hertzian bed,
 // displacement d = a (F / G)^(2/3) (1 + b (0.6 - mu_s)) on loading, elastic recovery
-// e (1 + mu_s) of the Hertzian part on unloading. It counts its runs and can be told to fail.
+// e (1 + mu_s) of the Hertzian part on unloading. It counts its runs, can be told to fail, and to take its time.
 #include <atomic>
+#include <chrono>
 #include <cmath>
 #include <functional>
+#include <thread>
 
 #include "core/engine.hpp"
 #include "core/scenario_json.hpp"
@@ -15,6 +17,7 @@ class AnalyticEngine final : public Engine {
  public:
   std::function<bool(const Scenario&)> fails_when;  // optional
   mutable std::atomic<int> runs{0};
+  std::chrono::milliseconds run_time{0};  // a run takes this long (to provoke races)
 
   std::string name() const override { return "analytic"; }
   std::string version() const override { return "analytic-1"; }
@@ -22,6 +25,7 @@ class AnalyticEngine final : public Engine {
 
   Expected<SimulationResult> run(const Scenario& s, const std::filesystem::path&, const ProgressFn&) const override {
     ++runs;
+    std::this_thread::sleep_for(run_time);
     if (fails_when && fails_when(s)) return fail(Failure::Kind::lost_atoms, "ERROR: Lost atoms (analytic stand-in)");
     const double g = s.material.particle.shear_modulus_pa, mu = s.material.particle_particle.static_friction;
     const auto hertz = [&](double f) { return 0.05 * std::pow(f / g, 2.0 / 3.0) * (1 + 0.8 * (0.6 - mu)); };

@@ -65,20 +65,37 @@ TEST(FitPipeline, SecondRunResumesFromTheCacheWithoutRerunningAnySimulation) {
   job.optimizer.max_evaluations = 8;  // "killed" after 8 evaluations
   Quiet q;
   fakes::AnalyticEngine first;
+  int first_path = 0;  // the first run's optimizer evaluations before its closing regression point
   {
     Evaluator evaluator(first, dir, 2, &q.board);
-    calibrate(job, evaluator, q.board);
+    const CalibrationResult r = calibrate(job, evaluator, q.board);
+    first_path = r.optimization.evaluations - (r.optimization.polished ? 1 : 0);
   }
   const int first_runs = first.runs;
-  EXPECT_GT(first_runs, 0);
+  EXPECT_GE(first_path, 5);  // start, two differences, two damped trials
   job.optimizer.max_evaluations = 20;  // the resumed job goes further
   fakes::AnalyticEngine second;
   Evaluator evaluator(second, dir, 2, &q.board);
   const CalibrationResult r = calibrate(job, evaluator, q.board);
-  // The optimizer replays the same path: the first 8 evaluations come from the cache.
-  EXPECT_GE(r.cache_hits, 8);
+  // The optimizer replays the same path: the first run's evaluations come from the cache.
+  EXPECT_GE(r.cache_hits, first_path);
+  EXPECT_GT(first_runs, 0);
   EXPECT_EQ(second.runs + r.cache_hits, static_cast<int>(r.history.size()));
   EXPECT_LT(second.runs, static_cast<int>(r.history.size()));
+}
+
+TEST(FitPipeline, OneBatchHoldingAScenarioTwiceRunsItOnce) {
+  const fs::path dir = fs::temp_directory_path() / "graincal-test-duplicate";
+  fs::remove_all(dir);
+  const CalibrationJob job = analytic_job(dir, 11e6, 0.5);
+  fakes::AnalyticEngine engine;
+  engine.run_time = std::chrono::milliseconds(300);  // both workers would be inside run() at once
+  Evaluator evaluator(engine, dir, 2);
+  const Scenario s = job.tests[0].scenario;
+  const auto outcomes = evaluator.run_all({s, s});
+  EXPECT_EQ(engine.runs, 1);
+  ASSERT_TRUE(outcomes[0].result && outcomes[1].result);
+  EXPECT_NE(outcomes[0].from_cache, outcomes[1].from_cache);
 }
 
 TEST(FitPipeline, FailedRunsAreReportedAndTheCalibrationGoesOn) {
