@@ -198,6 +198,36 @@ FitResult fit_model(const DiagnosisModel& model, const TestSet& measured, const 
     const auto it = start.find(spec.name);
     start_unit.push_back(to_unit(spec, it != start.end() ? it->second : spec.absent));
   }
+  int scan_evaluations = 0;
+  if (settings.packing_effect_scan_points > 0)
+    for (const auto& name : effects) {
+      const Effect& effect = find_effect(name);
+      if (!effect.changes_packing || effect.parameters.empty() || start.count(effect.parameters.front().name)) continue;
+      const auto p = static_cast<std::size_t>(
+          std::find_if(result.free_parameters.begin(), result.free_parameters.end(),
+                       [&](const ParamSpec& spec) { return spec.name == effect.parameters.front().name; }) -
+          result.free_parameters.begin());
+      if (p == result.free_parameters.size()) continue;
+      const int n = settings.packing_effect_scan_points;
+      std::vector<std::vector<double>> grid;
+      std::vector<ParamValues> batch;
+      for (int i = 1; i <= n; ++i) {
+        auto u = start_unit;
+        u[p] = (i - 0.5) / n;
+        grid.push_back(u);
+        batch.push_back(values_at(result.free_parameters, u));
+      }
+      prefetch_with_effects(model, batch, effects);
+      double best = std::numeric_limits<double>::infinity();
+      for (std::size_t g = 0; g < grid.size(); ++g) {
+        const double f = weighted_sum_of_squares(residuals_at(model, measured, effects, batch[g], settings.segments), keep);
+        if (f < best) {
+          best = f;
+          start_unit[p] = grid[g][p];
+        }
+      }
+      scan_evaluations += n;
+    }
   OptimizationResult opt;
   if (settings.optimizer.algorithm == "lm") {
     // Least squares on sqrt(weight) * residual: its sum of squares is the scalar objective
@@ -231,7 +261,7 @@ FitResult fit_model(const DiagnosisModel& model, const TestSet& measured, const 
   result.unit_x = opt.best_unit_x;
   result.values = values_at(result.free_parameters, result.unit_x);
   result.objective = opt.best_objective;
-  result.evaluations = opt.evaluations;
+  result.evaluations = opt.evaluations + scan_evaluations;
   result.residuals = residuals_at(model, measured, effects, result.values, settings.segments);
   return result;
 }

@@ -132,12 +132,13 @@ LocalIdentifiability local_identifiability(FitProblem& problem, const Evaluation
   // Jacobian of the residuals by central differences on the same packing seeds.
   const ParameterSpace& space = problem.space();
   const std::size_t k = space.size();
+  const double h = problem.job().optimizer.jacobian_step;
   std::vector<std::vector<double>> points;
   std::vector<double> steps(k);
   for (std::size_t p = 0; p < k; ++p) {
     auto plus = best.unit_x, minus = best.unit_x;
-    plus[p] = std::min(1.0, plus[p] + kJacobianStep);
-    minus[p] = std::max(0.0, minus[p] - kJacobianStep);
+    plus[p] = std::min(1.0, plus[p] + h);
+    minus[p] = std::max(0.0, minus[p] - h);
     steps[p] = plus[p] - minus[p];
     points.push_back(plus);
     points.push_back(minus);

@@ -76,9 +76,8 @@ struct CalibrationResult {
 };
 
 // Local identifiability at an evaluated point: a central-difference Jacobian of the residuals
-// (step kJacobianStep on the unit box, the same packing seeds) and the residual covariance
-// from the seed scatter, through analyse_identifiability.
-inline constexpr double kJacobianStep = 0.03;  // unit box; large enough to rise above the contact-network noise
+// (step [optimizer] jacobian_step on the unit box, the same packing seeds) and the residual
+// covariance from the seed scatter, through analyse_identifiability.
 
 struct LocalIdentifiability {
   bool jacobian_ok = false;

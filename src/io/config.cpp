@@ -502,7 +502,7 @@ CalibrationJob load_job_file(const fs::path& path) {
   }
   if (auto o = root.sub("optimizer")) {
     o->only({"algorithm", "max_evaluations", "relative_x_tolerance", "relative_f_tolerance", "initial_step",
-             "random_seed"});
+             "random_seed", "jacobian_step"});
     job.optimizer.algorithm = o->text("algorithm", "lm");
     const std::set<std::string> algorithms{"lm", "bobyqa", "neldermead", "sbplx", "cobyla", "crs2", "isres", "direct"};
     if (!algorithms.count(job.optimizer.algorithm))
@@ -513,6 +513,7 @@ CalibrationJob load_job_file(const fs::path& path) {
     job.optimizer.relative_f_tolerance = o->positive("relative_f_tolerance", 1e-4);
     job.optimizer.initial_step = o->in_range("initial_step", 1e-4, 0.5, 0.15);
     job.optimizer.random_seed = static_cast<unsigned>(o->in_range("random_seed", 0, 1e9, 1));
+    job.optimizer.jacobian_step = o->in_range("jacobian_step", 1e-3, 0.25, 0.03);
   }
   if (auto o = root.sub("sensitivity")) job.sensitivity = read_sensitivity(*o, job.free);
   return job;

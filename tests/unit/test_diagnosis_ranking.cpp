@@ -131,3 +131,43 @@ TEST(DiagnosisRanking, HoldoutCanBeSwitchedOffForSlowEngines) {
   EXPECT_TRUE(std::isnan(d.best_candidate()->heldout_reduction));
   EXPECT_EQ(d.verdict.find("held-out"), std::string::npos) << d.verdict;
 }
+
+namespace {
+// Records the aspect ratio of every prediction with particle_shape active.
+class RecordingOedometer final : public DiagnosisModel {
+ public:
+  explicit RecordingOedometer(const FakeOedometer& inner) : inner_(inner) {}
+  std::string name() const override { return "recording"; }
+  std::vector<ParamSpec> baseline_parameters() const override { return inner_.baseline_parameters(); }
+  ParamValues nominal() const override { return inner_.nominal(); }
+  bool implements(const std::string& e) const override { return inner_.implements(e); }
+  TestSet predict(const ParamValues& v, const std::vector<std::string>& active) const override {
+    if (std::find(active.begin(), active.end(), "particle_shape") != active.end())
+      aspect_ratios.push_back(v.at("aspect_ratio"));
+    return inner_.predict(v, active);
+  }
+  mutable std::vector<double> aspect_ratios;
+
+ private:
+  const FakeOedometer& inner_;
+};
+}  // namespace
+
+TEST(DiagnosisRanking, APackingChangingEffectStartsFromTheBestOfAScan) {
+  const FakeOedometer fake(FakeOedometer::default_tests());
+  const TestSet measured = synthetic_measurement(
+      fake, with_examples(FakeOedometer::reference_truth(), {"particle_shape"}), {"particle_shape"}, 5);
+  const RecordingOedometer model(fake);
+  DiagnosisSettings s;
+  s.packing_effect_scan_points = 4;
+  const FitResult fit = fit_model(model, measured, {"particle_shape"}, FakeOedometer::reference_truth(),
+                                  [](const ResidualEntry&) { return true; }, s);
+  // The scan: (i - 1/2) / 4 of the unit range [1, 2.5], before any optimizer step.
+  ASSERT_GE(model.aspect_ratios.size(), 5u);
+  const std::vector<double> grid{1.1875, 1.5625, 1.9375, 2.3125};
+  for (std::size_t i = 0; i < grid.size(); ++i) EXPECT_NEAR(model.aspect_ratios[i], grid[i], 1e-12);
+  // The optimizer's first point is the grid value nearest the planted 1.6, not the sphere.
+  EXPECT_NEAR(model.aspect_ratios[4], 1.5625, 1e-12);
+  EXPECT_NEAR(fit.values.at("aspect_ratio"), 1.6, 0.05);
+  EXPECT_EQ(fit.evaluations, static_cast<int>(model.aspect_ratios.size()) - 1);  // the final residuals re-predict
+}

@@ -43,6 +43,9 @@ struct Effect {
   // Set for effects that are exact and engine-independent: they transform predicted curves
   // (and re-derive the curve observables). Empty: the DiagnosisModel must implement them.
   std::function<void(TestCurves&, const ParamValues&)> exact_transform;
+  // true when every value of the (first) parameter means a new fill: the misfit then jumps
+  // between any two values, and a refit starts from a scan instead (DiagnosisSettings).
+  bool changes_packing = false;
 
   // Can this effect move `feature` in the direction `needed`? Two-sided effects (absent
   // value inside the bounds) move their features either way.

@@ -15,6 +15,7 @@ Effect particle_shape_effect() {
                  {observable::peak_strain, Direction::lowers},
                  {observable::residual_strain, Direction::raises},
                  {observable::unloading_modulus, Direction::raises}};
+  e.changes_packing = true;
   return e;
 }
 

@@ -16,6 +16,7 @@ Effect polydispersity_effect() {
                  {segment::early_loading, Direction::lowers},
                  {segment::late_loading, Direction::lowers},
                  {observable::peak_strain, Direction::lowers}};
+  e.changes_packing = true;
   return e;
 }
 
