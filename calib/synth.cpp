@@ -9,6 +9,7 @@
 #include "core/job.hpp"
 #include "core/scenario_json.hpp"
 #include "core/version.hpp"
+#include "core/wall_pressure.hpp"
 #include "evaluate/checks.hpp"
 #include "evaluate/engines.hpp"
 #include "evaluate/evaluator.hpp"
@@ -70,6 +71,7 @@ void register_synth(CLI::App& app) {
         runs.back().perturbation = static_cast<std::uint32_t>(k);
       }
       std::vector<Curve> curves;
+      double lateral_ratio = 0;  // mean over the runs
       SimulationResult r;
       for (auto& outcome : evaluator.run_all(runs)) {
         if (!outcome.result) {
@@ -79,6 +81,7 @@ void register_synth(CLI::App& app) {
         }
         r = *outcome.result;
         curves.push_back(laboratory_curve(r, s));
+        lateral_ratio += lateral_pressure_ratio_loading(r.series, s.apparatus) / static_cast<double>(runs.size());
       }
       Curve curve = average_laboratory_curves(curves, s);
       const InstronNoise noise;
@@ -108,6 +111,8 @@ void register_synth(CLI::App& app) {
           {"Grains", std::to_string(r.particle_count)},
           {"Sample mass (g)", fmt::format("{:.3f}", r.particle_mass_kg * 1e3)},
           {"Fill porosity", fmt::format("{:.4f}", r.fill_porosity)},
+          // What an instrumented side wall would read ([[test]] lateral_pressure_ratio).
+          {"Lateral pressure ratio K (loading above half the target, noise-free)", fmt::format("{:.4f}", lateral_ratio)},
           {"graincal commit", graincal_git_commit()},
       };
       write_instron_csv(options->out, curve, header);

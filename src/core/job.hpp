@@ -32,6 +32,9 @@ struct TestCase {
   Curve measured;
   bool measured_is_synthetic = false;
   Scenario scenario;
+  // Lateral pressure ratio K measured on an instrumented side wall over the loading above
+  // half the target force (core/wall_pressure.hpp); 0: not measured.
+  double measured_lateral_pressure_ratio = 0;
 };
 
 struct ObjectiveSettings {
@@ -40,6 +43,9 @@ struct ObjectiveSettings {
   double unloading_weight = 1.0;
   // The grid starts this far above the preload force so that seating noise stays out.
   double loading_start_fraction = 0.1;  // of (target - preload); curves are aligned there
+  // Weight of a measured lateral pressure ratio: its residual is sqrt(w) (K_sim - K) / K,
+  // against a branch's sqrt(w / n) (d_sim - d) / d_peak per grid point.
+  double lateral_pressure_ratio_weight = 1.0;
 };
 
 struct OptimizerSettings {

@@ -1,5 +1,6 @@
 #include "fit/calibration.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <ctime>
@@ -116,15 +117,31 @@ Eigen::MatrixXd residual_covariance(const Evaluation& best) {
       for (Eigen::Index i = 0; i < n; ++i) dev(i, static_cast<Eigen::Index>(s)) = reps[s][i] - r0[i];
     sigma = dev * dev.transpose() / static_cast<double>(reps.size() - 1) * (1.0 + 1.0 / static_cast<double>(reps.size()));
   }
+  // The floor is taken over the curve points; a scalar residual (a measured K) has a scale
+  // of its own and gets its own floor: its seed variance or its misfit, whichever is larger.
+  const auto& scalars = best.detail.scalar_residuals;
+  const auto is_scalar = [&](Eigen::Index i) {
+    return std::find(scalars.begin(), scalars.end(), static_cast<std::size_t>(i)) != scalars.end();
+  };
+  std::vector<double> curve;
+  double seed_variance = 0;
+  for (Eigen::Index i = 0; i < n; ++i)
+    if (!is_scalar(i)) {
+      curve.push_back(r0[i]);
+      seed_variance += sigma(i, i);
+    }
   double mean_square = 0;
-  for (double v : r0) mean_square += v * v;
-  mean_square /= std::max<double>(1, static_cast<double>(n));
-  const double rho = lag1_autocorrelation(r0);
+  for (double v : curve) mean_square += v * v;
+  mean_square /= std::max<double>(1, static_cast<double>(curve.size()));
+  seed_variance /= std::max<double>(1, static_cast<double>(curve.size()));
+  const double rho = lag1_autocorrelation(curve);
   const double inflation = (1 + rho) / (1 - rho);
   // With few seeds S has low rank (one direction for two seeds) while the measured packing
   // may deviate in any other: the floor is at least the mean per-point seed variance.
-  const double seed_variance = n > 0 ? sigma.diagonal().mean() : 0.0;
-  sigma.diagonal().array() += std::max(std::max(mean_square, seed_variance) * inflation, 1e-12);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const double floor = is_scalar(i) ? std::max(sigma(i, i), r0[i] * r0[i]) : std::max(mean_square, seed_variance) * inflation;
+    sigma(i, i) += std::max(floor, 1e-12);
+  }
   return sigma;
 }
 

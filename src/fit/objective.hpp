@@ -42,6 +42,9 @@ struct TestComparison {
   double scale_m = 0;  // measured peak displacement: the normaliser
   BranchComparison loading, unloading;
   std::size_t replicates = 0;
+  // Where the test measured it: K measured, and the replicates' mean and scatter.
+  double measured_lateral_pressure_ratio = 0;
+  double simulated_lateral_pressure_ratio = 0, lateral_pressure_ratio_scatter = 0;
 };
 
 struct ObjectiveValue {
@@ -50,6 +53,7 @@ struct ObjectiveValue {
   double seed_scatter_nrmse = 0;  // the same measure for the seed-to-seed scatter
   std::vector<double> residuals;  // mean-curve residuals, weighted: value = sum of squares
   std::vector<std::vector<double>> replicate_residuals;  // [seed] the same for each replicate
+  std::vector<std::size_t> scalar_residuals;  // indices of residuals that are not curve points (K)
   std::vector<TestComparison> tests;
 };
 

@@ -90,7 +90,8 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{"job_target_below_preload.toml", ":12: field 'protocol.target_force_n': must exceed preload_force_n"},
         BadCase{"job_missing_section.toml", ":1: field 'particles': missing section"},
         BadCase{"job_fraction_count.toml", ":19: field 'particles.mass_fraction': needs one entry per radius"},
-        BadCase{"job_clump_aspect.toml", ":20: field 'particles.clump_aspect_ratio': must be in [1, 2.9], got 3.5"}));
+        BadCase{"job_clump_aspect.toml", ":20: field 'particles.clump_aspect_ratio': must be in [1, 2.9], got 3.5"},
+        BadCase{"job_lateral_ratio.toml", ":24: field 'test[0].lateral_pressure_ratio': must be in [0.01, 2], got 3.2"}));
 
 TEST(Config, BadMeasurementInAJobReportsTheCsvLine) {
   const std::string message = job_error("job_bad_measurement.toml");

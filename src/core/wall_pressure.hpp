@@ -1,0 +1,16 @@
+#pragma once
+// The lateral pressure ratio K of an oedometer test, as a lab with an instrumented side wall
+// measures it (EN 1991-4:2006 Annex C: the ratio of horizontal to vertical stress in a
+// laterally constrained sample under vertical load).
+#include "core/result.hpp"
+#include "core/scenario.hpp"
+
+namespace graincal {
+
+// K over the virgin loading from `from_fraction` of the peak piston force to the peak:
+// sum of sigma_h / sum of sigma_v over those rows (a force-weighted mean, steadier than one
+// row), with sigma_h = F_radial / (pi D h), h the piston height (the bed top while loading),
+// and sigma_v = F_piston / (pi D^2 / 4). NaN when no loading row qualifies.
+double lateral_pressure_ratio_loading(const TimeSeries& series, const Oedometer& apparatus, double from_fraction = 0.5);
+
+}  // namespace graincal

@@ -1,0 +1,66 @@
+// The lateral pressure ratio K (core/wall_pressure.hpp) and its residual in the objective.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "analytic_engine.hpp"
+#include "core/wall_pressure.hpp"
+#include "fit/objective.hpp"
+#include "fit/synthetic.hpp"
+
+using namespace graincal;
+
+namespace {
+
+// Rows of a loading whose side wall carries sigma_h = k sigma_v at bed height h.
+void add_row(TimeSeries& t, Stage stage, double force_n, double h, double k, const Oedometer& a) {
+  const double sigma_v = force_n / (std::numbers::pi * a.diameter_m * a.diameter_m / 4);
+  t.time_s.push_back(static_cast<double>(t.size()));
+  t.stage.push_back(static_cast<int>(stage));
+  t.piston_z_m.push_back(h);
+  t.piston_force_n.push_back(force_n);
+  t.base_force_n.push_back(force_n);
+  t.wall_vertical_force_n.push_back(0);
+  t.wall_radial_force_n.push_back(k * sigma_v * std::numbers::pi * a.diameter_m * h);
+  t.kinetic_energy_j.push_back(0);
+  t.bed_height_m.push_back(h);
+}
+
+}  // namespace
+
+TEST(WallPressure, RatioOverTheUpperHalfOfTheLoading) {
+  Oedometer a;
+  a.diameter_m = 0.1;
+  TimeSeries t;
+  // Seating and the lower half carry other ratios, which must not count; so must unloading.
+  add_row(t, Stage::preload, 100, 0.040, 0.9, a);
+  add_row(t, Stage::loading, 300, 0.039, 0.9, a);
+  for (double f : {400.0, 500.0, 600.0, 785.0}) add_row(t, Stage::loading, f, 0.0385 - f * 1e-6, 0.42, a);
+  add_row(t, Stage::unloading, 500, 0.038, 0.7, a);
+  // Every counted row has K = 0.42, so the force-weighted mean is 0.42 to rounding.
+  EXPECT_NEAR(lateral_pressure_ratio_loading(t, a), 0.42, 1e-12);
+  EXPECT_TRUE(std::isnan(lateral_pressure_ratio_loading(TimeSeries{}, a)));
+}
+
+TEST(WallPressure, AMeasuredRatioAddsOneRelativeResidual) {
+  fakes::AnalyticEngine engine;
+  TestCase test;
+  test.name = "d100";
+  test.scenario.apparatus = {0.1, 0.08, 0.04};
+  test.scenario.material.particle.shear_modulus_pa = 11e6;
+  test.scenario.material.particle_particle.static_friction = 0.5;
+  const SimulationResult r = *engine.run(test.scenario, {}, {});
+  test.measured = laboratory_curve(r, test.scenario);
+  ObjectiveSettings settings;
+  const ObjectiveValue without = evaluate_objective({test}, {{r}}, settings);
+  const double k_sim = lateral_pressure_ratio_loading(r.series, test.scenario.apparatus);
+  test.measured_lateral_pressure_ratio = 0.8 * k_sim;  // the model reads 25 % high
+  settings.lateral_pressure_ratio_weight = 4.0;
+  const ObjectiveValue with = evaluate_objective({test}, {{r}}, settings);
+  ASSERT_EQ(with.residuals.size(), without.residuals.size() + 1);
+  // sqrt(w) (K_sim - K) / K = 2 * 0.25.
+  EXPECT_NEAR(with.residuals.back(), 0.5, 1e-12);
+  EXPECT_NEAR(with.value - without.value, 0.25, 1e-12);
+  EXPECT_NEAR(with.tests.front().simulated_lateral_pressure_ratio, k_sim, 1e-15);
+}
