@@ -74,7 +74,7 @@ SelfCheckResult run_engine_self_check(const CalibrationJob& job, Evaluator& eval
     std::string lab_failure;  // a case whose lab cannot be simulated is reported, not fatal
     for (std::size_t t = 0; t < job.tests.size(); ++t) {
       Scenario s = scen[t].front();
-      s.packing_seed = settings.synthetic_seed + (settings.same_seed_every_test ? 0u : static_cast<std::uint32_t>(t));
+      s.packing_seed = settings.synthetic_seed + static_cast<std::uint32_t>(t);
       auto outcome = evaluator.run_all({s}).front();
       if (!outcome.result) {
         lab_failure = fmt::format("the synthetic lab run of test {} failed: {}", job.tests[t].name,

@@ -27,9 +27,6 @@ struct EngineSelfCheckSettings {
   std::vector<std::string> effects;  // empty: every effect the model supports
   bool include_null = true;
   std::uint32_t synthetic_seed = 9001;  // packing seed of the synthetic lab (+ test index); not a fit seed
-  // true: every test's lab fill uses synthetic_seed itself (a self-check that shares the
-  // model's packing seed in every test); false: synthetic_seed + test index.
-  bool same_seed_every_test = false;
   std::uint32_t noise_seed = 7;         // + case index
   std::string command;                  // the command line, written into every synthetic CSV
   // Planted values instead of the effects' examples (which are sized for the 100 mm, 785 N

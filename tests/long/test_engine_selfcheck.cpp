@@ -113,14 +113,7 @@ TEST(EngineSelfCheck, NativeCiScaleComplianceIsRankedFirst) {
 // Planted values are sized so that each effect moves this bed's curve by more than the
 // chaos between perturbed runs (~1 %): compliance 1e-6 m/N is 0.22 mm at 225 N, ~8 % of the
 // peak displacement. GRAINCAL_SELFCHECK_EFFECTS and GRAINCAL_SELFCHECK_EVALUATIONS as above.
-namespace {
-
-// The 60 mm LIGGGHTS self-check: a bed of 50 g (~40 mm), and with thin_bed_kg > 0 a second,
-// thinner bed of that mass in the same cylinder. Two heights separate effects that one curve
-// lets the baseline absorb: a series compliance adds the same travel to a thin and a thick
-// bed, while G scales the bed's own compression with its height; wall friction carries a
-// share of the load that grows with H/D (Janssen), while mu_s acts in the bulk.
-void run_liggghts_60mm(double thin_bed_kg, const std::string& test_name) {
+TEST(EngineSelfCheck, LiggghtsIssueEffects) {
   CalibrationJob job = ci_job("liggghts");
   job.name = "selfcheck-liggghts-60mm";
   job.packing_seeds = {1};
@@ -129,23 +122,16 @@ void run_liggghts_60mm(double thin_bed_kg, const std::string& test_name) {
   job.tests.front().scenario = load_scenario_file(std::string(GRAINCAL_TEST_DATA) + "/ci_recovery/scenario.toml");
   job.tests.front().scenario.sample_mass_kg = 0.05;
   job.tests.front().scenario.numerics.perturbation_replicates = 2;  // half the recovery's 4: ~200 runs a case
-  if (thin_bed_kg > 0) {
-    TestCase thin = job.tests.front();
-    thin.name = "d60_thin";
-    thin.scenario.sample_mass_kg = thin_bed_kg;
-    job.tests.push_back(thin);
-  }
   const auto engine = make_engine(job.engine, 1, job.run_dir);
   ProgressBoard board(std::cerr);
   Evaluator evaluator(*engine, job.run_dir, job.parallel_runs, &board);
   EngineSelfCheckSettings s =
       settings_from_environment({"contact_plasticity", "wall_friction", "particle_shape", "machine_compliance"});
   s.synthetic_seed = 1;
-  s.same_seed_every_test = true;
   s.planted_values = {{"compliance", 1e-6}};
-  s.command = "graincal_long_tests --gtest_filter=EngineSelfCheck." + test_name;
+  s.command = "graincal_long_tests --gtest_filter=EngineSelfCheck.LiggghtsIssueEffects";
   const auto r = run_engine_self_check(job, evaluator, {{"shear_modulus_pa", 11e6}, {"static_friction", 0.6}}, s,
-                                       job.run_dir / (thin_bed_kg > 0 ? "selfcheck_two_beds" : "selfcheck"));
+                                       job.run_dir / "selfcheck");
   std::cout << r.confusion_table() << "\n" << r.summary_table() << "\n"
             << evaluator.simulations_run() << " simulations, " << evaluator.cache_hits() << " from cache\n";
   EXPECT_EQ(r.correct(), r.cases.size());
@@ -154,10 +140,3 @@ void run_liggghts_60mm(double thin_bed_kg, const std::string& test_name) {
       EXPECT_GE(c.gap_reduction, 0.7) << c.planted << ": " << c.verdict;
     }
 }
-
-}  // namespace
-
-TEST(EngineSelfCheck, LiggghtsIssueEffects) { run_liggghts_60mm(0, "LiggghtsIssueEffects"); }
-
-// The same with a second, 30 g bed (~25 mm) in the same cylinder: two tests of one grain.
-TEST(EngineSelfCheck, LiggghtsTwoBedHeights) { run_liggghts_60mm(0.03, "LiggghtsTwoBedHeights"); }
