@@ -209,8 +209,10 @@ FitResult fit_model(const DiagnosisModel& model, const TestSet& measured, const 
           result.free_parameters.begin());
       if (p == result.free_parameters.size()) continue;
       const int n = settings.packing_effect_scan_points;
-      std::vector<std::vector<double>> grid;
-      std::vector<ParamValues> batch;
+      // The start itself (the absent value: the baseline optimum) competes too, so that a
+      // refit never ends above the baseline (the null case's shape refit did, by 146 %).
+      std::vector<std::vector<double>> grid{start_unit};
+      std::vector<ParamValues> batch{values_at(result.free_parameters, start_unit)};
       for (int i = 1; i <= n; ++i) {
         auto u = start_unit;
         u[p] = (i - 0.5) / n;

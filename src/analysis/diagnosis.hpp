@@ -43,9 +43,9 @@ struct DiagnosisSettings {
   double jacobian_step = 1e-4;       // finite-difference step on the unit box
   // A refit with an effect that changes the packing (particle shape, polydispersity) starts
   // its parameter at the best of this many evenly spaced values, (i - 1/2) / n of the unit
-  // range, the baseline parameters held: from the absent value (spheres) a difference step
-  // compares two unrelated packings and LM stalled there (0 % gap reduction, LIGGGHTS
-  // self-check). 0: start at the absent value.
+  // range, and the absent value, the baseline parameters held: from the absent value
+  // (spheres) a difference step compares two unrelated packings and LM stalled there (0 %
+  // gap reduction, LIGGGHTS self-check). 0: start at the absent value.
   int packing_effect_scan_points = 0;
 };
 

@@ -162,12 +162,27 @@ TEST(DiagnosisRanking, APackingChangingEffectStartsFromTheBestOfAScan) {
   s.packing_effect_scan_points = 4;
   const FitResult fit = fit_model(model, measured, {"particle_shape"}, FakeOedometer::reference_truth(),
                                   [](const ResidualEntry&) { return true; }, s);
-  // The scan: (i - 1/2) / 4 of the unit range [1, 2.5], before any optimizer step.
-  ASSERT_GE(model.aspect_ratios.size(), 5u);
-  const std::vector<double> grid{1.1875, 1.5625, 1.9375, 2.3125};
+  // The scan: the sphere (the start), then (i - 1/2) / 4 of the unit range [1, 2.5], before
+  // any optimizer step.
+  ASSERT_GE(model.aspect_ratios.size(), 6u);
+  const std::vector<double> grid{1.0, 1.1875, 1.5625, 1.9375, 2.3125};
   for (std::size_t i = 0; i < grid.size(); ++i) EXPECT_NEAR(model.aspect_ratios[i], grid[i], 1e-12);
   // The optimizer's first point is the grid value nearest the planted 1.6, not the sphere.
-  EXPECT_NEAR(model.aspect_ratios[4], 1.5625, 1e-12);
+  EXPECT_NEAR(model.aspect_ratios[5], 1.5625, 1e-12);
   EXPECT_NEAR(fit.values.at("aspect_ratio"), 1.6, 0.05);
-  EXPECT_EQ(fit.evaluations, static_cast<int>(model.aspect_ratios.size()) - 1);  // the final residuals re-predict
+  EXPECT_EQ(fit.evaluations, static_cast<int>(model.aspect_ratios.size()) - 2);  // the sphere is the start  // the final residuals re-predict
+}
+
+TEST(DiagnosisRanking, AScannedRefitNeverEndsAboveTheBaseline) {
+  // No shape in the "lab": every clump scores worse than the sphere, which the scan must keep.
+  const FakeOedometer fake(FakeOedometer::default_tests());
+  const TestSet measured = synthetic_measurement(fake, FakeOedometer::reference_truth(), {}, 5);
+  const RecordingOedometer model(fake);
+  DiagnosisSettings s;
+  s.packing_effect_scan_points = 4;
+  const std::function<bool(const ResidualEntry&)> all = [](const ResidualEntry&) { return true; };
+  const FitResult baseline = fit_model(model, measured, {}, FakeOedometer::reference_truth(), all, s);
+  const FitResult shape = fit_model(model, measured, {"particle_shape"}, baseline.values, all, s);
+  EXPECT_NEAR(model.aspect_ratios.at(5), 1.0, 1e-12);  // the optimizer starts at the sphere
+  EXPECT_LE(shape.objective, baseline.objective * (1 + 1e-12));
 }
