@@ -41,20 +41,12 @@ std::size_t peak_row(const TimeSeries& series) {
 
 }  // namespace
 
-double cross_section_area_m2(const Oedometer& apparatus) {
-  return std::numbers::pi * apparatus.diameter_m * apparatus.diameter_m / 4;
-}
-
 double vertical_stress_pa(double force_n, const Oedometer& apparatus) {
   return force_n / cross_section_area_m2(apparatus);
 }
 
 double engineering_strain(double displacement_m, const Oedometer& apparatus) {
   return displacement_m / apparatus.fill_height_m;
-}
-
-double lateral_pressure_pa(double wall_radial_force_n, double bed_height_m, const Oedometer& apparatus) {
-  return wall_radial_force_n / (std::numbers::pi * apparatus.diameter_m * bed_height_m);
 }
 
 std::size_t peak_force_index(const std::vector<double>& force_n) {

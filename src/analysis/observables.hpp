@@ -13,15 +13,14 @@
 #include "core/curve.hpp"
 #include "core/result.hpp"
 #include "core/scenario.hpp"
+#include "core/wall_pressure.hpp"
 
 namespace graincal {
 
 // ---- Geometry and conversions --------------------------------------------------------------
-double cross_section_area_m2(const Oedometer& apparatus);                   // pi D^2 / 4
 double vertical_stress_pa(double force_n, const Oedometer& apparatus);      // F / A
 double engineering_strain(double displacement_m, const Oedometer& apparatus);  // d / H_fill
-// Mean radial pressure on the side wall in contact with a bed of height h: F_r / (pi D h).
-double lateral_pressure_pa(double wall_radial_force_n, double bed_height_m, const Oedometer& apparatus);
+// cross_section_area_m2 and lateral_pressure_pa: core/wall_pressure.hpp.
 
 // Index of the (first) largest force.
 std::size_t peak_force_index(const std::vector<double>& force_n);

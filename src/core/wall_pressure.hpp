@@ -7,6 +7,10 @@
 
 namespace graincal {
 
+double cross_section_area_m2(const Oedometer& apparatus);  // pi D^2 / 4
+// Mean radial pressure on the side wall in contact with a bed of height h: F_r / (pi D h).
+double lateral_pressure_pa(double wall_radial_force_n, double bed_height_m, const Oedometer& apparatus);
+
 // K over the virgin loading from `from_fraction` of the peak piston force to the peak:
 // sum of sigma_h / sum of sigma_v over those rows (a force-weighted mean, steadier than one
 // row), with sigma_h = F_radial / (pi D h), h the piston height (the bed top while loading),
