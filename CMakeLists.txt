@@ -33,6 +33,21 @@ execute_process(COMMAND git rev-parse --short=12 HEAD
 if(NOT GRAINCAL_GIT_COMMIT)
   set(GRAINCAL_GIT_COMMIT "unknown")
 endif()
+# Re-run this step when HEAD moves, so provenance never names a stale commit.
+execute_process(COMMAND git rev-parse --git-path HEAD
+  WORKING_DIRECTORY ${CMAKE_SOURCE_DIR} OUTPUT_VARIABLE GRAINCAL_GIT_HEAD_FILE
+  OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+execute_process(COMMAND git symbolic-ref -q HEAD
+  WORKING_DIRECTORY ${CMAKE_SOURCE_DIR} OUTPUT_VARIABLE GRAINCAL_GIT_BRANCH_REF
+  OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+foreach(git_file IN ITEMS "${GRAINCAL_GIT_HEAD_FILE}" ".git/${GRAINCAL_GIT_BRANCH_REF}" ".git/packed-refs")
+  if(git_file AND NOT IS_ABSOLUTE "${git_file}")
+    set(git_file "${CMAKE_SOURCE_DIR}/${git_file}")
+  endif()
+  if(git_file AND EXISTS "${git_file}" AND NOT IS_DIRECTORY "${git_file}")
+    set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS "${git_file}")
+  endif()
+endforeach()
 
 # All logic lives in the library; new files under src/ join it without editing this file.
 file(GLOB_RECURSE GRAINCAL_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/*.cpp)

@@ -74,6 +74,13 @@ double crossing(double g0, double c0, double g1, double c1, double threshold) {
 IdentifiabilityResult analyse_identifiability(const Eigen::MatrixXd& jacobian,
                                               const Eigen::MatrixXd& residual_covariance,
                                               const IdentifiabilitySettings& settings) {
+  return analyse_identifiability(jacobian, {}, residual_covariance, settings);
+}
+
+IdentifiabilityResult analyse_identifiability(const Eigen::MatrixXd& jacobian,
+                                              const std::vector<Eigen::MatrixXd>& replicate_jacobians,
+                                              const Eigen::MatrixXd& residual_covariance,
+                                              const IdentifiabilitySettings& settings) {
   const Eigen::Index n = jacobian.rows(), k = jacobian.cols();
   if (k == 0 || n == 0) throw std::invalid_argument("identifiability: empty Jacobian");
   if (residual_covariance.rows() != n || residual_covariance.cols() != n)
@@ -88,9 +95,29 @@ IdentifiabilityResult analyse_identifiability(const Eigen::MatrixXd& jacobian,
   r.covariance_rank = sigma.rank;
   // Fisher information of Gaussian residuals with covariance Sigma (e.g. Bard 1974,
   // Nonlinear Parameter Estimation, sec. 7-5): F = J^T Sigma^-1 J.
-  r.fisher = jacobian.transpose() * sigma.pseudo_inverse() * jacobian;
+  const Eigen::MatrixXd sigma_inverse = sigma.pseudo_inverse();
+  const Eigen::MatrixXd raw_fisher = jacobian.transpose() * sigma_inverse * jacobian;
+  r.fisher_noise = Eigen::MatrixXd::Zero(k, k);
+  const auto m = static_cast<double>(replicate_jacobians.size());
+  if (replicate_jacobians.size() > 1) {
+    for (const auto& js : replicate_jacobians) {
+      if (js.rows() != n || js.cols() != k)
+        throw std::invalid_argument(fmt::format("identifiability: each replicate Jacobian must be {} x {}", n, k));
+      const Eigen::MatrixXd d = js - jacobian;
+      r.fisher_noise += d.transpose() * sigma_inverse * d / (m * (m - 1));
+    }
+    r.fisher_noise = 0.5 * (r.fisher_noise + r.fisher_noise.transpose());
+  }
+  // Each column's difference comes from runs of its own, so the noise parts of two columns
+  // are independent and N is diagonal in expectation: shrink each column of J by
+  // sqrt(1 - N_pp / raw_pp), which leaves the diagonal of F unbiased and F positive
+  // semi-definite, and sends a column that is all noise to exactly zero (a null direction
+  // along that parameter alone, not mixed into the others).
+  Eigen::VectorXd shrink = Eigen::VectorXd::Ones(k);
+  for (Eigen::Index p = 0; p < k; ++p)
+    if (raw_fisher(p, p) > 0) shrink(p) = std::sqrt(std::max(0.0, 1.0 - r.fisher_noise(p, p) / raw_fisher(p, p)));
+  r.fisher = shrink.asDiagonal() * raw_fisher * shrink.asDiagonal();
   r.fisher = 0.5 * (r.fisher + r.fisher.transpose());
-
   const SymmetricEigen f(r.fisher, settings.relative_eigenvalue_cutoff);
   r.eigenvalues = f.values;
   r.eigenvectors = f.vectors;
@@ -128,6 +155,7 @@ IdentifiabilityResult analyse_identifiability(const Eigen::MatrixXd& jacobian,
   for (Eigen::Index i = 0; i < k; ++i) {
     ParameterIdentifiability p;
     p.half_width_95 = z_95 * r.standard_error(i);
+    if (raw_fisher(i, i) > 0) p.difference_noise_share = std::min(1.0, r.fisher_noise(i, i) / raw_fisher(i, i));
     p.wide_interval = p.half_width_95 > settings.max_half_width_fraction * range[static_cast<std::size_t>(i)];
     for (Eigen::Index j = 0; j < k; ++j)
       if (r.weak_directions[static_cast<std::size_t>(j)] &&
@@ -140,6 +168,9 @@ IdentifiabilityResult analyse_identifiability(const Eigen::MatrixXd& jacobian,
     if (p.weak_direction)
       p.reason += fmt::format("{}dominates a poorly determined eigen-direction of the Fisher information",
                               p.reason.empty() ? "" : "; ");
+    if (!p.identifiable && p.difference_noise_share > 0.5)
+      p.reason += fmt::format("; {:.0f}% of its finite-difference response is packing noise",
+                              100 * p.difference_noise_share);
     r.parameters.push_back(std::move(p));
   }
   return r;
@@ -156,6 +187,11 @@ ProfileLikelihood profile_likelihood(const ScalarObjective& chi2_of_unit_x,
                                      std::vector<double> grid, const InnerOptimizer& inner) {
   if (param_index >= best_unit_x.size()) throw std::invalid_argument("profile_likelihood: no such parameter");
   if (grid.empty()) throw std::invalid_argument("profile_likelihood: empty grid");
+  // The best point is a profile point too: without it a coarse grid that straddles a sharp
+  // optimum puts the interval around the best grid value, which may exclude the optimum.
+  const double best_value = best_unit_x[param_index];
+  if (std::none_of(grid.begin(), grid.end(), [&](double g) { return std::abs(g - best_value) < 1e-9; }))
+    grid.push_back(best_value);
   std::sort(grid.begin(), grid.end());
 
   ProfileLikelihood p;
@@ -246,12 +282,14 @@ nlohmann::json as_json(const IdentifiabilityResult& result, const std::vector<st
                             {"weak_direction", p.weak_direction},
                             {"standard_error", result.standard_error(static_cast<Eigen::Index>(i))},
                             {"half_width_95", p.half_width_95},
+                            {"difference_noise_share", p.difference_noise_share},
                             {"reason", p.reason}};
     if (!p.identifiable)
       if (const auto test = suggest_extra_test(name)) entry["suggested_test"] = *test;
     parameters.push_back(entry);
   }
   return {{"fisher", rows_of(result.fisher)},
+          {"fisher_difference_noise", rows_of(result.fisher_noise)},
           {"eigenvalues", values_of(result.eigenvalues)},
           {"eigenvectors", rows_of(result.eigenvectors)},
           {"condition_number", result.condition_number},

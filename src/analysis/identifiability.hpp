@@ -32,11 +32,15 @@ struct ParameterIdentifiability {
   bool wide_interval = false;       // 1.96 se > max_half_width_fraction * range
   bool weak_direction = false;      // dominates a weak eigen-direction of F
   double half_width_95 = 0;         // 1.96 se (infinite when in the null space of F)
+  // Share of the raw diagonal J^T Sigma^+ J that the replicate Jacobians attribute to noise
+  // in the difference quotient (0 when no replicate Jacobians were given).
+  double difference_noise_share = 0;
   std::string reason;               // empty when identifiable
 };
 
 struct IdentifiabilityResult {
-  Eigen::MatrixXd fisher;           // F = J^T Sigma^+ J, k x k
+  Eigen::MatrixXd fisher;           // F = J^T Sigma^+ J (columns shrunk for difference noise), k x k
+  Eigen::MatrixXd fisher_noise;     // the difference noise removed from F (zero without replicates)
   Eigen::VectorXd eigenvalues;      // of F, ascending
   Eigen::MatrixXd eigenvectors;     // columns, matching eigenvalues
   double condition_number = 0;      // largest / smallest eigenvalue; inf if singular
@@ -54,6 +58,16 @@ struct IdentifiabilityResult {
 // dropped, so a rank-deficient Sigma (fewer seeds than residuals) is allowed: residual
 // directions without observed scatter carry no information.
 IdentifiabilityResult analyse_identifiability(const Eigen::MatrixXd& jacobian,
+                                              const Eigen::MatrixXd& residual_covariance,
+                                              const IdentifiabilitySettings& settings = {});
+// With replicate Jacobians J_s (one per common packing seed or perturbation, mean J): on a
+// chaotic bed a difference quotient carries noise of its own, and E[J^T S J] = J_true^T S J_true
+// + N with N = sum_s (J_s - J)^T S (J_s - J) / (m (m - 1)), S = Sigma^+ (the variance of a mean
+// of m samples). Each column is shrunk so that the diagonal of F loses N_pp (see the .cpp);
+// without the correction a parameter that only scrambles the packing looks pinned by a step
+// small against its range.
+IdentifiabilityResult analyse_identifiability(const Eigen::MatrixXd& jacobian,
+                                              const std::vector<Eigen::MatrixXd>& replicate_jacobians,
                                               const Eigen::MatrixXd& residual_covariance,
                                               const IdentifiabilitySettings& settings = {});
 // The same with a diagonal Sigma given as the residual variances.

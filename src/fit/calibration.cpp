@@ -177,14 +177,36 @@ LocalIdentifiability local_identifiability(FitProblem& problem, const Evaluation
     for (Eigen::Index i = 0; i < n; ++i)
       out.jacobian(i, static_cast<Eigen::Index>(p)) = (plus.detail.residuals[i] - minus.detail.residuals[i]) / steps[p];
   }
+  // One Jacobian per common packing replicate, so that the noise in the difference
+  // quotient can be told from the response (analyse_identifiability); only when every
+  // replicate ran at every point, else the replicates no longer pair up.
+  const std::size_t replicates = best.detail.replicate_residuals.size();
+  const auto complete = [&](const Evaluation& e) {
+    if (e.failed || e.detail.replicate_residuals.size() != replicates) return false;
+    return std::all_of(e.detail.replicate_residuals.begin(), e.detail.replicate_residuals.end(),
+                       [&](const auto& r) { return r.size() == r0.size(); });
+  };
+  if (out.jacobian_ok && replicates > 1 && std::all_of(out.evaluations.begin(), out.evaluations.end(), complete)) {
+    for (std::size_t s = 0; s < replicates; ++s) {
+      Eigen::MatrixXd js(n, static_cast<Eigen::Index>(k));
+      for (std::size_t p = 0; p < k; ++p)
+        for (Eigen::Index i = 0; i < n; ++i)
+          js(i, static_cast<Eigen::Index>(p)) = (out.evaluations[2 * p].detail.replicate_residuals[s][i] -
+                                                 out.evaluations[2 * p + 1].detail.replicate_residuals[s][i]) /
+                                                steps[p];
+      out.replicate_jacobians.push_back(std::move(js));
+    }
+  }
   std::vector<std::string> names;
   for (const auto& p : space.parameters()) names.push_back(p.name);
   if (out.jacobian_ok) {
     out.residual_covariance = residual_covariance(best);
-    out.result = analyse_identifiability(out.jacobian, out.residual_covariance, IdentifiabilitySettings{});
+    out.result = analyse_identifiability(out.jacobian, out.replicate_jacobians, out.residual_covariance,
+                                         IdentifiabilitySettings{});
     out.json = as_json(out.result, names);
   }
   out.json["jacobian_complete"] = out.jacobian_ok;
+  out.json["replicate_jacobians"] = out.replicate_jacobians.size();
   out.json["residual_lag1_autocorrelation"] = best.failed ? 0.0 : lag1_autocorrelation(r0);
   return out;
 }

@@ -82,6 +82,7 @@ struct CalibrationResult {
 struct LocalIdentifiability {
   bool jacobian_ok = false;
   Eigen::MatrixXd jacobian;             // residuals x parameters, per unit-box range
+  std::vector<Eigen::MatrixXd> replicate_jacobians;  // one per packing replicate (empty if < 2)
   Eigen::MatrixXd residual_covariance;  // Sigma (empty when the Jacobian failed)
   IdentifiabilityResult result;         // valid when jacobian_ok
   nlohmann::json json;

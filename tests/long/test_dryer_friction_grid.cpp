@@ -3,6 +3,8 @@
 // Janssen's silo theory on the base/piston force ratio.
 #include <gtest/gtest.h>
 
+#include "../common/study.hpp"
+
 #include <cmath>
 #include <filesystem>
 #include <sstream>
@@ -15,14 +17,9 @@ using namespace graincal;
 namespace fs = std::filesystem;
 
 TEST(DryerFrictionGrid, BaseShareFollowsJanssen) {
-  CalibrationJob job = load_job_file(fs::path(GRAINCAL_SOURCE_DIR) / "data/examples/sweep/dryer_friction_grid.toml");
-  job.run_dir = fs::temp_directory_path() / "graincal_dryer_grid";
-  job.parallel_runs = 1;
-  const auto engine = make_engine(job.engine, job.mpi_ranks, job.run_dir);
-  Evaluator evaluator(*engine, job.run_dir, job.parallel_runs);
-  std::ostringstream quiet;
-  ProgressBoard board(quiet);
-  const SensitivityReport r = run_sensitivity(job, evaluator, board);
+  const CalibrationJob job = load_job_file(fs::path(GRAINCAL_SOURCE_DIR) / "data/examples/sweep/dryer_friction_grid.toml");
+  const SensitivityReport r = study_test::run_example_study("data/examples/sweep/dryer_friction_grid.toml",
+                                                            "graincal_dryer_grid", /*parallel_runs=*/1);
   ASSERT_TRUE(r.grid.has_value());
   ASSERT_EQ(r.points.size(), 27u);
   std::size_t ratio = 0, k_col = 0;

@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <random>
 
 #include <nlohmann/json.hpp>
 
@@ -141,11 +142,81 @@ TEST(ProfileLikelihood, ReoptimisedProfileGivesTheMarginalInterval) {
 TEST(ProfileLikelihood, FlatParameterHasNoClosedInterval) {
   const ScalarObjective chi2 = [](const std::vector<double>& u) { return std::pow((u[0] - 0.5) / 0.1, 2); };
   const ProfileLikelihood p = profile_likelihood(chi2, {0.5, 0.3}, 1, {1.0, 0.0, 0.5});
-  EXPECT_EQ(p.grid, (std::vector<double>{0.0, 0.5, 1.0}));  // sorted
+  EXPECT_EQ(p.grid, (std::vector<double>{0.0, 0.3, 0.5, 1.0}));  // sorted, with the best point's value
   EXPECT_FALSE(p.lower_found);
   EXPECT_FALSE(p.upper_found);
   EXPECT_DOUBLE_EQ(p.lower, 0.0);
   EXPECT_DOUBLE_EQ(p.upper, 1.0);
+}
+
+TEST(ProfileLikelihood, AnOptimumBetweenCoarseGridPointsStaysInsideItsInterval) {
+  // chi2 = ((u - 0.6) / 0.01)^2 on the 5-point grid of a sensitivity run: every grid value is
+  // far outside the 95 % region (chi2 >= 100), so only the best point itself is inside.
+  const ScalarObjective chi2 = [](const std::vector<double>& u) { return std::pow((u[0] - 0.6) / 0.01, 2); };
+  const ProfileLikelihood p = profile_likelihood(chi2, {0.6}, 0, {0.0, 0.25, 0.5, 0.75, 1.0});
+  EXPECT_TRUE(p.lower_found && p.upper_found);
+  EXPECT_LT(p.lower, 0.6);
+  EXPECT_GT(p.lower, 0.5);
+  EXPECT_GT(p.upper, 0.6);
+  EXPECT_LT(p.upper, 0.75);
+}
+
+namespace {
+
+// Replicate Jacobians of 50 residuals (Sigma = 0.1^2 I): column 0 a real response of 1 per
+// residual, column 1 no response at all, only noise N(0, 0.5^2) per replicate, as a
+// parameter that merely scrambles a chaotic packing gives.
+std::vector<Eigen::MatrixXd> noisy_replicate_jacobians(std::mt19937& rng, int replicates) {
+  std::normal_distribution<double> noise(0.0, 0.5);
+  std::vector<Eigen::MatrixXd> out;
+  for (int s = 0; s < replicates; ++s) {
+    Eigen::MatrixXd j(50, 2);
+    for (int i = 0; i < 50; ++i) {
+      j(i, 0) = 1.0 + noise(rng);
+      j(i, 1) = noise(rng);
+    }
+    out.push_back(j);
+  }
+  return out;
+}
+
+Eigen::MatrixXd mean_of(const std::vector<Eigen::MatrixXd>& js) {
+  Eigen::MatrixXd m = Eigen::MatrixXd::Zero(js.front().rows(), js.front().cols());
+  for (const auto& j : js) m += j / static_cast<double>(js.size());
+  return m;
+}
+
+}  // namespace
+
+TEST(Identifiability, DifferenceNoiseIsRemovedFromTheFisherInformation) {
+  // E[noise part of J^T S J] for column 1: 50 residuals * 100 (1/sigma^2) * 0.25 / 8 = 156.25.
+  // One estimate has a relative sd of sqrt(2 / (7 * 50)) = 0.076; the mean of 400 estimates
+  // 0.0038, so 2 % is five standard deviations.
+  std::mt19937 rng(20261215);
+  const Eigen::MatrixXd sigma = 0.01 * Eigen::MatrixXd::Identity(50, 50);
+  double mean_noise = 0;
+  for (int trial = 0; trial < 400; ++trial) {
+    const auto js = noisy_replicate_jacobians(rng, 8);
+    mean_noise += analyse_identifiability(mean_of(js), js, sigma).fisher_noise(1, 1) / 400;
+  }
+  EXPECT_NEAR(mean_noise / 156.25, 1.0, 0.02);
+}
+
+TEST(Identifiability, AParameterThatOnlyScramblesThePackingIsFlagged) {
+  std::mt19937 rng(7);
+  const Eigen::MatrixXd sigma = 0.01 * Eigen::MatrixXd::Identity(50, 50);
+  const auto js = noisy_replicate_jacobians(rng, 8);
+  const Eigen::MatrixXd j = mean_of(js);
+  // Raw J^T S J gives column 1 about 156 of information: a 95 % half-width of 0.16 of its
+  // range, pinned, though the parameter moves nothing.
+  const IdentifiabilityResult raw = analyse_identifiability(j, sigma);
+  EXPECT_TRUE(raw.parameters[1].identifiable);
+  const IdentifiabilityResult corrected = analyse_identifiability(j, js, sigma);
+  EXPECT_TRUE(corrected.parameters[0].identifiable);  // 5000 of information, noise 156
+  EXPECT_FALSE(corrected.parameters[1].identifiable);
+  EXPECT_GT(corrected.parameters[1].difference_noise_share, 0.5);
+  EXPECT_NE(corrected.parameters[1].reason.find("packing noise"), std::string::npos);
+  EXPECT_THROW(analyse_identifiability(j, {js[0], Eigen::MatrixXd(3, 2)}, sigma), std::invalid_argument);
 }
 
 TEST(SuggestExtraTest, NamesTheTestThatPinsEachParameter) {
