@@ -71,7 +71,7 @@ void register_synth(CLI::App& app) {
         runs.back().perturbation = static_cast<std::uint32_t>(k);
       }
       std::vector<Curve> curves;
-      double lateral_ratio = 0;  // mean over the runs
+      double lateral_ratio = 0, base_ratio = 0;  // means over the runs
       SimulationResult r;
       for (auto& outcome : evaluator.run_all(runs)) {
         if (!outcome.result) {
@@ -82,6 +82,7 @@ void register_synth(CLI::App& app) {
         r = *outcome.result;
         curves.push_back(laboratory_curve(r, s));
         lateral_ratio += lateral_pressure_ratio_loading(r.series, s.apparatus) / static_cast<double>(runs.size());
+        base_ratio += base_to_piston_ratio_loading(r.series) / static_cast<double>(runs.size());
       }
       Curve curve = average_laboratory_curves(curves, s);
       const InstronNoise noise;
@@ -113,6 +114,8 @@ void register_synth(CLI::App& app) {
           {"Fill porosity", fmt::format("{:.4f}", r.fill_porosity)},
           // What an instrumented side wall would read ([[test]] lateral_pressure_ratio).
           {"Lateral pressure ratio K (loading above half the target, noise-free)", fmt::format("{:.4f}", lateral_ratio)},
+          // What a load cell under the base would read ([[test]] base_to_piston_ratio).
+          {"Base-to-piston force ratio (loading above half the target, noise-free)", fmt::format("{:.4f}", base_ratio)},
           {"graincal commit", graincal_git_commit()},
       };
       write_instron_csv(options->out, curve, header);

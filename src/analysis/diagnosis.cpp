@@ -293,7 +293,9 @@ DiagnosisResult diagnose(const DiagnosisModel& model, const TestSet& measured, c
   d.model_name = model.name();
   d.segments = settings.segments;
   if (settings.refit_baseline) {
-    d.baseline = fit_model(model, measured, {}, baseline_start, kAll, settings);
+    DiagnosisSettings baseline_settings = settings;
+    if (settings.baseline_max_evaluations > 0) baseline_settings.optimizer.max_evaluations = settings.baseline_max_evaluations;
+    d.baseline = fit_model(model, measured, {}, baseline_start, kAll, baseline_settings);
   } else {
     d.baseline.free_parameters = model.baseline_parameters();
     d.baseline.values = baseline_start;
@@ -301,24 +303,33 @@ DiagnosisResult diagnose(const DiagnosisModel& model, const TestSet& measured, c
     d.baseline.residuals = residuals_at(model, measured, {}, baseline_start, settings.segments);
     d.baseline.objective = weighted_sum_of_squares(d.baseline.residuals, kAll);
   }
-  d.before = locate_gap(d.baseline.residuals, settings.segments);
-  d.gap_before = rms_gap(d.baseline.residuals, kAll);
-  d.where_text = describe_where(d.before);
+  d.baseline_fit_objective = d.baseline.objective;
+  const auto locate_baseline_gap = [&] {
+    d.before = locate_gap(d.baseline.residuals, settings.segments);
+    d.gap_before = rms_gap(d.baseline.residuals, kAll);
+    d.where_text = describe_where(d.before);
+  };
+  locate_baseline_gap();
+  const char* const null_text =
+      "no structured gap beyond packing noise: no segment or observable exceeds the seed-scatter band "
+      "and no runs test is significant";
   if (d.null_verdict() && !settings.fit_candidates_without_gap) {
-    d.verdict = "no structured gap beyond packing noise: no segment or observable exceeds the seed-scatter band "
-                "and no runs test is significant";
+    d.verdict = null_text;
     return d;
   }
 
   // Which: every registered effect the model supports, unless its signature rules it out.
-  const double excess_before = excess_gap(d.baseline.residuals);
+  double excess_before = excess_gap(d.baseline.residuals);
+  const auto score = [&](Candidate& c) {
+    c.gap_after = rms_gap(c.fit.residuals, kAll);
+    c.reduction = reduction(d.gap_before, c.gap_after);
+    c.excess_reduction = reduction(excess_before, excess_gap(c.fit.residuals));
+  };
   auto fit_candidate = [&](Candidate& c) {
     c.fit = fit_model(model, measured, c.effects, d.baseline.values, kAll, settings);
     c.fitted = true;
     c.k = c.fit.free_parameters.size();
-    c.gap_after = rms_gap(c.fit.residuals, kAll);
-    c.reduction = reduction(d.gap_before, c.gap_after);
-    c.excess_reduction = reduction(excess_before, excess_gap(c.fit.residuals));
+    score(c);
     for (const auto& f : locate_gap(c.fit.residuals, settings.segments).pooled) c.feature_z_rms[f.feature] = f.z_rms;
   };
   std::vector<Candidate> fitted, skipped;
@@ -334,6 +345,38 @@ DiagnosisResult diagnose(const DiagnosisModel& model, const TestSet& measured, c
     }
     fit_candidate(c);
     fitted.push_back(std::move(c));
+  }
+  if (settings.project_candidates_on_baseline && settings.refit_baseline && !fitted.empty()) {
+    std::vector<ParamValues> projections;
+    for (const auto& c : fitted) {
+      ParamValues v;
+      for (const auto& spec : d.baseline.free_parameters) v[spec.name] = c.fit.values.at(spec.name);
+      projections.push_back(std::move(v));
+    }
+    prefetch_with_effects(model, projections, {});
+    for (std::size_t i = 0; i < fitted.size(); ++i) {
+      auto r = residuals_at(model, measured, {}, projections[i], settings.segments);
+      const double f = weighted_sum_of_squares(r, kAll);
+      if (!(f < d.baseline.objective)) continue;
+      d.baseline.values = projections[i];
+      d.baseline.unit_x.clear();
+      for (const auto& spec : d.baseline.free_parameters) d.baseline.unit_x.push_back(to_unit(spec, projections[i].at(spec.name)));
+      d.baseline.residuals = std::move(r);
+      d.baseline.objective = f;
+      d.baseline.evaluations += 1;
+      d.baseline_projected_from = fitted[i].label;
+    }
+    if (!d.baseline_projected_from.empty()) {
+      locate_baseline_gap();
+      excess_before = excess_gap(d.baseline.residuals);
+      for (auto& c : fitted) score(c);
+      if (d.null_verdict() && !settings.fit_candidates_without_gap) {
+        d.candidates = std::move(fitted);
+        d.verdict = fmt::format("{} (at the baseline parameters of the {} refit, which beat the baseline fit)", null_text,
+                                d.baseline_projected_from);
+        return d;
+      }
+    }
   }
   const auto by_objective = [](const Candidate& a, const Candidate& b) { return a.fit.objective < b.fit.objective; };
   std::sort(fitted.begin(), fitted.end(), by_objective);

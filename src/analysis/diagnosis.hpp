@@ -47,6 +47,15 @@ struct DiagnosisSettings {
   // (spheres) a difference step compares two unrelated packings and LM stalled there (0 %
   // gap reduction, LIGGGHTS self-check). 0: start at the absent value.
   int packing_effect_scan_points = 0;
+  // The baseline refit's budget (0: the optimizer's): a baseline left above its optimum
+  // credits every candidate with the baseline's own unfinished descent.
+  int baseline_max_evaluations = 0;
+  // After the single candidates, the baseline model is evaluated at each candidate's
+  // baseline parameters (its effect dropped; one prediction each). If one scores below the
+  // baseline fit, that point becomes the baseline and every gap is measured from it: in the
+  // LIGGGHTS shape case a 12-evaluation baseline stopped at G = 23 MPa, and machine
+  // compliance "closed 76 %" with its compliance at 0 and G at 16 MPa.
+  bool project_candidates_on_baseline = false;
 };
 
 struct FitResult {
@@ -100,6 +109,10 @@ struct DiagnosisResult {
   WhereAnalysis after;                // residuals of the best candidate
   std::string where_text;
   std::string verdict;
+  // The candidate whose baseline parameters replaced the baseline fit (see
+  // DiagnosisSettings::project_candidates_on_baseline), and the baseline fit's own objective.
+  std::string baseline_projected_from;
+  double baseline_fit_objective = 0;
   bool null_verdict() const { return !before.structured_gap; }
   const Candidate* best_candidate() const { return best ? &candidates[*best] : nullptr; }
 };

@@ -37,6 +37,12 @@ nlohmann::json where_json(const WhereAnalysis& w) {
   return j;
 }
 
+std::string describe_values(const ParamValues& v) {
+  std::string out;
+  for (const auto& [name, value] : v) out += fmt::format("{}{} = {:.4g}", out.empty() ? "" : ", ", name, value);
+  return out;
+}
+
 nlohmann::json values_json(const ParamValues& v) {
   nlohmann::json j = nlohmann::json::object();
   for (const auto& [name, value] : v) j[name] = number(value);
@@ -147,7 +153,9 @@ nlohmann::json to_json(const DiagnosisResult& d) {
                    {"where", d.where_text},
                    {"null_verdict", d.null_verdict()},
                    {"baseline", {{"values", values_json(d.baseline.values)}, {"objective", number(d.baseline.objective)},
-                                 {"aicc", number(d.baseline_aicc)}, {"bic", number(d.baseline_bic)}}},
+                                 {"aicc", number(d.baseline_aicc)}, {"bic", number(d.baseline_bic)},
+                                 {"fit_objective", number(d.baseline_fit_objective)},
+                                 {"projected_from", d.baseline_projected_from}}},
                    {"gap_before", number(d.gap_before)},
                    {"heldout_before", number(d.heldout_before)},
                    {"holdout", d.holdout_description},
@@ -203,6 +211,11 @@ std::string report_markdown(const DiagnosisResult& d, const ReportSettings& sett
       "p < {:.2g}, or its runs test p < {:.2g} (family alpha {:g}, Bonferroni-split).\n\n",
       d.gap_before, 100 * d.before.curve_rms, 100 * d.before.observable_rms, d.before.band_level, d.before.runs_level,
       d.segments.family_alpha);
+  if (!d.baseline_projected_from.empty())
+    md += fmt::format(
+        "The baseline is the {} refit's baseline parameters with its effect dropped ({}), which scored {:.3g} "
+        "against the baseline fit's {:.3g}: the gaps are measured from the better of the two.\n\n",
+        d.baseline_projected_from, describe_values(d.baseline.values), d.baseline.objective, d.baseline_fit_objective);
   md += feature_table(d.before, best ? &d.after : nullptr);
   md += "\nPer test (all curve points):\n\n| test | rms | z_rms | runs p |\n|---|---|---|---|\n";
   for (const auto& t : d.before.by_test)

@@ -8,6 +8,7 @@
 #include "analysis/diagnosis_report.hpp"
 #include "analysis/effects/registry.hpp"
 #include "core/error.hpp"
+#include "core/wall_pressure.hpp"
 #include "fit/synthetic.hpp"
 #include "io/instron.hpp"
 
@@ -30,6 +31,8 @@ DiagnosisSettings dem_diagnosis_settings(int evaluations) {
   // one is fitted.
   s.prune_by_signature = false;
   s.packing_effect_scan_points = 4;
+  s.baseline_max_evaluations = 2 * evaluations;
+  s.project_candidates_on_baseline = true;
   return s;
 }
 
@@ -95,13 +98,26 @@ SelfCheckResult run_engine_self_check(const CalibrationJob& job, Evaluator& eval
                          {"Packing seed", std::to_string(s.packing_seed)},
                          {"Noise seed", std::to_string(noise_seed)},
                          {"Engine", outcome.result->engine + " " + outcome.result->engine_version}});
+      if (settings.measure_wall_forces) {
+        lab.tests[t].measured_lateral_pressure_ratio = lateral_pressure_ratio_loading(outcome.result->series, s.apparatus);
+        lab.tests[t].measured_base_to_piston_ratio = base_to_piston_ratio_loading(outcome.result->series);
+        std::ofstream(case_dir / (job.tests[t].name + ".wall.txt"))
+            << fmt::format("# SYNTHETIC: what the lab's wall and base load cells read (noise-free), with {}\n"
+                           "lateral_pressure_ratio = {:.6g}\nbase_to_piston_ratio = {:.6g}\n",
+                           c.planted, lab.tests[t].measured_lateral_pressure_ratio,
+                           lab.tests[t].measured_base_to_piston_ratio);
+      }
       const InstronData data = read_instron_csv(csv);
       lab.tests[t].measurement_path = csv;
       // A bed of known mass ends where it settles: the lab measures that height (strains and
       // bulk density are taken against it), not the apparatus's nominal fill height. Unset,
       // the null case on a 60 mm LIGGGHTS bed flagged peak strain at -3.7 bands.
-      if (s.sample_mass_kg > 0 && outcome.result->bed_height_after_fill_m > 0)
+      if (s.sample_mass_kg > 0 && outcome.result->bed_height_after_fill_m > 0) {
         lab.tests[t].scenario.apparatus.fill_height_m = outcome.result->bed_height_after_fill_m;
+        // The lab weighs what it filled (whole grains, not the nominal mass).
+        lab.tests[t].measured_bulk_density_kg_m3 =
+            outcome.result->particle_mass_kg / (cross_section_area_m2(s.apparatus) * outcome.result->bed_height_after_fill_m);
+      }
       lab.tests[t].measured = data.curve;
       lab.tests[t].measured_is_synthetic = data.synthetic;
     }

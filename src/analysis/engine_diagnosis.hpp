@@ -33,6 +33,10 @@ struct EngineSelfCheckSettings {
   // test: 4e-7 m/N of compliance is 1.7 % of the CI-scale peak displacement, inside the
   // packing noise).
   ParamValues planted_values;
+  // The synthetic lab also reads K on an instrumented side wall and the base/piston force
+  // ratio on a base load cell (noise-free, as `calib synth` writes them), and the diagnosis
+  // compares them; off: the piston curve only.
+  bool measure_wall_forces = false;
 };
 
 // For each planted effect (at its example value, on top of `truth`), makes a synthetic

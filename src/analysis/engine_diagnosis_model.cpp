@@ -7,6 +7,7 @@
 #include <fmt/format.h>
 
 #include "core/error.hpp"
+#include "core/wall_pressure.hpp"
 #include "fit/calibration.hpp"
 #include "fit/objective.hpp"
 
@@ -68,21 +69,14 @@ TestCurves curves_of(const std::string& name, const Curve& curve, const Scenario
   return t;
 }
 
-// Force-balance observables at peak load and the bulk density of the fill.
+// Wall and base readings over the upper loading, and the bulk density of the fill.
 void add_simulation_observables(TestCurves& t, const SimulationResult& r, const Scenario& s) {
-  const auto& ts = r.series;
-  std::size_t peak = 0;
-  for (std::size_t k = 0; k < ts.size(); ++k)
-    if (ts.stage[k] == static_cast<int>(Stage::loading) && ts.piston_force_n[k] > ts.piston_force_n[peak]) peak = k;
-  if (ts.size() > 0 && ts.piston_force_n[peak] > 0) {
-    t.observables[observable::base_piston_ratio] = ts.base_force_n[peak] / ts.piston_force_n[peak];
-    // K = sigma_h / sigma_v: radial wall force over the wetted wall area, over the mean of
-    // the piston and base stresses.
-    const double h = ts.bed_height_m[peak] > 0 ? ts.bed_height_m[peak] : t.bed_height_m;
-    const double sigma_h = ts.wall_radial_force_n[peak] / (std::numbers::pi * s.apparatus.diameter_m * h);
-    const double sigma_v = 0.5 * (ts.piston_force_n[peak] + ts.base_force_n[peak]) / t.piston_area_m2;
-    if (sigma_v > 0) t.observables[observable::lateral_stress_ratio] = sigma_h / sigma_v;
-  }
+  // As the lab's instrumented wall and base load cell read them ([[test]]
+  // lateral_pressure_ratio, base_to_piston_ratio): one definition for lab and model.
+  const double k = lateral_pressure_ratio_loading(r.series, s.apparatus);
+  const double base = base_to_piston_ratio_loading(r.series);
+  if (std::isfinite(k)) t.observables[observable::lateral_stress_ratio] = k;
+  if (std::isfinite(base)) t.observables[observable::base_piston_ratio] = base;
   if (t.bed_height_m > 0) t.observables[observable::bulk_density] = r.particle_mass_kg / (t.piston_area_m2 * t.bed_height_m);
 }
 
@@ -154,8 +148,20 @@ void apply_effects(Scenario& s, const ParamValues& values, const std::vector<std
 
 TestSet measured_test_set(const CalibrationJob& job, const EngineModelSettings& settings) {
   TestSet out;
-  for (const auto& test : job.tests)
+  for (const auto& test : job.tests) {
     out.push_back(curves_of(test.name, test.measured, test.scenario, test.scenario.apparatus.fill_height_m, settings));
+    // Wall readings where the lab measured them; their band is then the model's seed scatter.
+    if (test.measured_lateral_pressure_ratio > 0)
+      out.back().observables[observable::lateral_stress_ratio] = test.measured_lateral_pressure_ratio;
+    if (test.measured_base_to_piston_ratio > 0)
+      out.back().observables[observable::base_piston_ratio] = test.measured_base_to_piston_ratio;
+    // A weighed sample in a bed of measured height: its bulk density.
+    if (test.measured_bulk_density_kg_m3 > 0)
+      out.back().observables[observable::bulk_density] = test.measured_bulk_density_kg_m3;
+    else if (test.scenario.sample_mass_kg > 0 && out.back().bed_height_m > 0)
+      out.back().observables[observable::bulk_density] =
+          test.scenario.sample_mass_kg / (out.back().piston_area_m2 * out.back().bed_height_m);
+  }
   return out;
 }
 
@@ -303,9 +309,12 @@ TestSet EngineDiagnosisModel::predict(const ParamValues& values, const std::vect
       // One seed: the residual strain (and the hysteresis it sets) scattered by ~15 % over
       // three fills in the notes, the rest by ~1.5 %.
       const bool residual_like = obs == observable::residual_strain || obs == observable::hysteresis_area;
-      mean.observable_scatter[obs] = count >= 2 ? std::sqrt(ss / static_cast<double>(count - 1))
-                                                : (residual_like ? 10.0 : 1.0) * settings_.single_seed_band_fraction *
-                                                      std::abs(mean.observables[obs]);
+      // Two or three replicates can agree by chance (a sample sd below a tenth of the true
+      // one has odds of ~8 % for two): then the single-seed fraction is the floor.
+      const double single_band = settings_.single_seed_band_fraction * std::abs(mean.observables[obs]);
+      mean.observable_scatter[obs] = count >= 2 ? std::max(std::sqrt(ss / static_cast<double>(count - 1)),
+                                                           count < 4 ? single_band : 0.0)
+                                                : (residual_like ? 10.0 : 1.0) * single_band;
       (void)unused;
     }
     out.push_back(std::move(mean));

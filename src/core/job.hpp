@@ -35,6 +35,11 @@ struct TestCase {
   // Lateral pressure ratio K measured on an instrumented side wall over the loading above
   // half the target force (core/wall_pressure.hpp); 0: not measured.
   double measured_lateral_pressure_ratio = 0;
+  // Base load cell over piston force over the same loading rows; 0: not measured.
+  double measured_base_to_piston_ratio = 0;
+  // Bulk density of the filled sample; 0: sample_mass_kg / (pi D^2 / 4 fill_height_m) where
+  // the test gives its mass, else not measured.
+  double measured_bulk_density_kg_m3 = 0;
 };
 
 struct ObjectiveSettings {
@@ -46,6 +51,7 @@ struct ObjectiveSettings {
   // Weight of a measured lateral pressure ratio: its residual is sqrt(w) (K_sim - K) / K,
   // against a branch's sqrt(w / n) (d_sim - d) / d_peak per grid point.
   double lateral_pressure_ratio_weight = 1.0;
+  double base_to_piston_ratio_weight = 1.0;  // the same for a measured base/piston ratio
 };
 
 struct OptimizerSettings {

@@ -17,4 +17,9 @@ double lateral_pressure_pa(double wall_radial_force_n, double bed_height_m, cons
 // and sigma_v = F_piston / (pi D^2 / 4). NaN when no loading row qualifies.
 double lateral_pressure_ratio_loading(const TimeSeries& series, const Oedometer& apparatus, double from_fraction = 0.5);
 
+// The share of the piston force that reaches a load cell under the base over the same rows:
+// sum F_base / sum F_piston (Janssen 1895: exp(-4 mu_w K H / D) with fully mobilised wall
+// friction mu_w). NaN when no loading row qualifies.
+double base_to_piston_ratio_loading(const TimeSeries& series, double from_fraction = 0.5);
+
 }  // namespace graincal

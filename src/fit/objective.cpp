@@ -166,28 +166,31 @@ ObjectiveValue evaluate_objective(const std::vector<TestCase>& tests,
     };
     add_branch(cmp.loading, settings.loading_weight);
     add_branch(cmp.unloading, settings.unloading_weight);
-    if (test.measured_lateral_pressure_ratio > 0 && settings.lateral_pressure_ratio_weight > 0) {
-      // One relative residual for the measured K, like a branch of weight w.
-      const double k_meas = test.measured_lateral_pressure_ratio;
-      const double w = std::sqrt(settings.lateral_pressure_ratio_weight);
-      std::vector<double> k_reps;
+    // One relative residual per measured scalar, like a branch of weight w.
+    const auto add_scalar = [&](const char* name, double measured_value, double weight, auto simulated_of) {
+      if (!(measured_value > 0) || weight <= 0) return;
+      const double w = std::sqrt(weight);
+      std::vector<double> reps;
       for (const auto& result : replicates[t]) {
-        const double k = lateral_pressure_ratio_loading(result.series, test.scenario.apparatus);
-        k_reps.push_back(std::isfinite(k) ? k : 0.0);  // no loading rows: as far off as K can be
+        const double v = simulated_of(result);
+        reps.push_back(std::isfinite(v) ? v : 0.0);  // no loading rows: as far off as it can be
       }
       double mean = 0, ss = 0;
-      for (double k : k_reps) mean += k / static_cast<double>(k_reps.size());
-      for (double k : k_reps) ss += (k - mean) * (k - mean);
-      const double scatter = k_reps.size() > 1 ? std::sqrt(ss / static_cast<double>(k_reps.size() - 1)) : 0.0;
-      cmp.measured_lateral_pressure_ratio = k_meas;
-      cmp.simulated_lateral_pressure_ratio = mean;
-      cmp.lateral_pressure_ratio_scatter = scatter;
+      for (double v : reps) mean += v / static_cast<double>(reps.size());
+      for (double v : reps) ss += (v - mean) * (v - mean);
+      const double scatter = reps.size() > 1 ? std::sqrt(ss / static_cast<double>(reps.size() - 1)) : 0.0;
+      cmp.scalars.push_back({name, measured_value, mean, scatter});
       out.scalar_residuals.push_back(out.residuals.size());
-      out.residuals.push_back(w * (mean - k_meas) / k_meas);
-      for (std::size_t s = 0; s < seeds; ++s) out.replicate_residuals[s].push_back(w * (k_reps[s] - k_meas) / k_meas);
-      scatter_sum += std::pow(w * scatter / k_meas, 2);
-      total_weight += settings.lateral_pressure_ratio_weight;
-    }
+      out.residuals.push_back(w * (mean - measured_value) / measured_value);
+      for (std::size_t s = 0; s < seeds; ++s)
+        out.replicate_residuals[s].push_back(w * (reps[s] - measured_value) / measured_value);
+      scatter_sum += std::pow(w * scatter / measured_value, 2);
+      total_weight += weight;
+    };
+    add_scalar("lateral_pressure_ratio", test.measured_lateral_pressure_ratio, settings.lateral_pressure_ratio_weight,
+               [&](const SimulationResult& r) { return lateral_pressure_ratio_loading(r.series, test.scenario.apparatus); });
+    add_scalar("base_to_piston_ratio", test.measured_base_to_piston_ratio, settings.base_to_piston_ratio_weight,
+               [&](const SimulationResult& r) { return base_to_piston_ratio_loading(r.series); });
     out.tests.push_back(std::move(cmp));
   }
   for (double r : out.residuals) out.value += r * r;

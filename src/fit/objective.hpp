@@ -37,14 +37,19 @@ struct BranchComparison {
   std::vector<double> mean_m, scatter_m;         // mean and standard deviation over seeds
 };
 
+struct ScalarComparison {
+  std::string name;  // lateral_pressure_ratio | base_to_piston_ratio ([[test]] keys)
+  double measured = 0;
+  double simulated = 0, scatter = 0;  // the replicates' mean and standard deviation
+};
+
 struct TestComparison {
   std::string test;
   double scale_m = 0;  // measured peak displacement: the normaliser
   BranchComparison loading, unloading;
   std::size_t replicates = 0;
-  // Where the test measured it: K measured, and the replicates' mean and scatter.
-  double measured_lateral_pressure_ratio = 0;
-  double simulated_lateral_pressure_ratio = 0, lateral_pressure_ratio_scatter = 0;
+  // What the test measured besides the curve (K, base/piston ratio), against the replicates.
+  std::vector<ScalarComparison> scalars;
 };
 
 struct ObjectiveValue {
@@ -53,7 +58,7 @@ struct ObjectiveValue {
   double seed_scatter_nrmse = 0;  // the same measure for the seed-to-seed scatter
   std::vector<double> residuals;  // mean-curve residuals, weighted: value = sum of squares
   std::vector<std::vector<double>> replicate_residuals;  // [seed] the same for each replicate
-  std::vector<std::size_t> scalar_residuals;  // indices of residuals that are not curve points (K)
+  std::vector<std::size_t> scalar_residuals;  // indices of residuals that are not curve points (K, base ratio)
   std::vector<TestComparison> tests;
 };
 

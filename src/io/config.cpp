@@ -456,7 +456,7 @@ CalibrationJob load_job_file(const fs::path& path) {
   if (tests.empty()) root.error_at(nullptr, "test", "at least one [[test]] with a measurement is needed");
   for (const auto& t : tests) {
     t.only({"name", "measurement", "diameter_m", "fill_height_m", "sample_mass_kg", "target_force_n",
-            "lateral_pressure_ratio"});
+            "lateral_pressure_ratio", "base_to_piston_ratio"});
     TestCase test;
     test.scenario = base;
     test.name = t.text("name");
@@ -466,6 +466,7 @@ CalibrationJob load_job_file(const fs::path& path) {
     if (t.has("target_force_n")) test.scenario.protocol.target_force_n = t.positive("target_force_n");
     test.scenario.sample_mass_kg = t.number("sample_mass_kg", 0.0);
     if (t.has("lateral_pressure_ratio")) test.measured_lateral_pressure_ratio = t.in_range("lateral_pressure_ratio", 0.01, 2.0);
+    if (t.has("base_to_piston_ratio")) test.measured_base_to_piston_ratio = t.in_range("base_to_piston_ratio", 0.01, 1.0);
     const InstronData data = read_instron_csv(test.measurement_path);
     test.measured = data.curve;
     test.measured_is_synthetic = data.synthetic;
@@ -497,12 +498,13 @@ CalibrationJob load_job_file(const fs::path& path) {
 
   if (auto o = root.sub("objective")) {
     o->only({"grid_points", "loading_weight", "unloading_weight", "loading_start_fraction",
-             "lateral_pressure_ratio_weight"});
+             "lateral_pressure_ratio_weight", "base_to_piston_ratio_weight"});
     job.objective.grid_points = static_cast<int>(o->in_range("grid_points", 5, 1000, 40));
     job.objective.loading_weight = o->in_range("loading_weight", 0, 1e6, 1);
     job.objective.unloading_weight = o->in_range("unloading_weight", 0, 1e6, 1);
     job.objective.loading_start_fraction = o->in_range("loading_start_fraction", 0, 0.9, 0.1);
     job.objective.lateral_pressure_ratio_weight = o->in_range("lateral_pressure_ratio_weight", 0, 1e6, 1);
+    job.objective.base_to_piston_ratio_weight = o->in_range("base_to_piston_ratio_weight", 0, 1e6, 1);
   }
   if (auto o = root.sub("optimizer")) {
     o->only({"algorithm", "max_evaluations", "relative_x_tolerance", "relative_f_tolerance", "initial_step",

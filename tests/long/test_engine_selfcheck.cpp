@@ -129,6 +129,10 @@ TEST(EngineSelfCheck, LiggghtsIssueEffects) {
       settings_from_environment({"contact_plasticity", "wall_friction", "particle_shape", "machine_compliance"});
   s.synthetic_seed = 1;
   s.planted_values = {{"compliance", 1e-6}};
+  // An instrumented oedometer: side-wall K and a base load cell, besides the weighed sample's
+  // bulk density. With the piston curve alone the baseline refit absorbs wall friction into
+  // mu_s and G (it was diagnosed 'none').
+  s.measure_wall_forces = true;
   s.command = "graincal_long_tests --gtest_filter=EngineSelfCheck.LiggghtsIssueEffects";
   const auto r = run_engine_self_check(job, evaluator, {{"shear_modulus_pa", 11e6}, {"static_friction", 0.6}}, s,
                                        job.run_dir / "selfcheck");

@@ -91,7 +91,8 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{"job_missing_section.toml", ":1: field 'particles': missing section"},
         BadCase{"job_fraction_count.toml", ":19: field 'particles.mass_fraction': needs one entry per radius"},
         BadCase{"job_clump_aspect.toml", ":20: field 'particles.clump_aspect_ratio': must be in [1, 2.9], got 3.5"},
-        BadCase{"job_lateral_ratio.toml", ":24: field 'test[0].lateral_pressure_ratio': must be in [0.01, 2], got 3.2"}));
+        BadCase{"job_lateral_ratio.toml", ":24: field 'test[0].lateral_pressure_ratio': must be in [0.01, 2], got 3.2"},
+        BadCase{"job_base_ratio.toml", ":24: field 'test[0].base_to_piston_ratio': must be in [0.01, 1], got 61"}));
 
 TEST(Config, BadMeasurementInAJobReportsTheCsvLine) {
   const std::string message = job_error("job_bad_measurement.toml");

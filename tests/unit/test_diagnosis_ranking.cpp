@@ -186,3 +186,27 @@ TEST(DiagnosisRanking, AScannedRefitNeverEndsAboveTheBaseline) {
   EXPECT_NEAR(model.aspect_ratios.at(5), 1.0, 1e-12);  // the optimizer starts at the sphere
   EXPECT_LE(shape.objective, baseline.objective * (1 + 1e-12));
 }
+
+TEST(DiagnosisRanking, ACandidateThatOnlyFinishesTheBaselineFitIsNotCredited) {
+  // No effect in the "lab"; the baseline refit starts with G 60 % high and is cut to two
+  // evaluations, as a short DEM budget leaves it. Every candidate refit then descends further
+  // in G and would "explain" the gap the baseline fit left.
+  const FakeOedometer fake(FakeOedometer::default_tests());
+  const TestSet measured = synthetic_measurement(fake, FakeOedometer::reference_truth(), {}, 5);
+  ParamValues start = FakeOedometer::reference_truth();
+  start["shear_modulus"] *= 1.6;
+  DiagnosisSettings s;
+  s.baseline_max_evaluations = 2;
+  s.prune_by_signature = false;
+  s.holdout = HoldoutMode::none;  // as the DEM settings
+  const DiagnosisResult stuck = diagnose(fake, measured, start, s);
+  ASSERT_FALSE(stuck.null_verdict());
+  EXPECT_TRUE(stuck.best.has_value()) << stuck.verdict;
+  s.project_candidates_on_baseline = true;
+  const DiagnosisResult projected = diagnose(fake, measured, start, s);
+  EXPECT_FALSE(projected.baseline_projected_from.empty());
+  EXPECT_LT(projected.baseline.objective, projected.baseline_fit_objective);
+  EXPECT_TRUE(projected.null_verdict()) << projected.verdict;
+  EXPECT_FALSE(projected.best.has_value());
+  EXPECT_NE(projected.verdict.find("no structured gap"), std::string::npos);
+}
