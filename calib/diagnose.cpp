@@ -67,20 +67,22 @@ void register_diagnose(CLI::App& app) {
         for (std::size_t k = 0; k < job.free.size(); ++k) baseline[job.free[k].name] = fit.best.physical[k];
         baseline_source = fmt::format("a baseline fit of {} evaluations made by this command", options->baseline_evaluations);
       }
-      // BOBYQA spends its first 2k+1 evaluations on its initial model, the effect's coordinate
-      // last: with fewer, every candidate returns the same baseline step (seen on LIGGGHTS with
-      // 6 for k = 3). At least 2k+3 with k = baseline parameters + 1.
+      // A fit of k parameters needs its first difference Jacobian (k points, LM's first batch)
+      // and a few steps: with fewer, every candidate returns the same baseline step (seen on
+      // LIGGGHTS with 6 for k = 3). At least 2k+3 with k = baseline parameters + 1.
       const int min_evaluations = 2 * (static_cast<int>(job.free.size()) + 1) + 3;
       if (options->evaluations < min_evaluations) {
-        board.message(fmt::format("--evaluations {} is below BOBYQA's initial model for one effect; using {}",
+        board.message(fmt::format("--evaluations {} is below what one candidate fit needs (2k+3); using {}",
                                   options->evaluations, min_evaluations));
         options->evaluations = min_evaluations;
       }
       const diagnosis::DiagnosisSettings settings = diagnosis::dem_diagnosis_settings(options->evaluations);
       const std::string budget_text = fmt::format(
-          "DEM budget: {} prediction(s) per fit (BOBYQA from the baseline optimum), each running {} test(s) x {} packing "
-          "seed(s); no hold-out fits; finite-difference step {} of the unit box.",
-          options->evaluations, job.tests.size(), job.packing_seeds.size(), settings.jacobian_step);
+          "DEM budget: {} prediction(s) per candidate fit and {} for the baseline refit (least squares from the "
+          "baseline optimum), each running {} test(s) x {} packing seed(s); no hold-out fits; finite-difference step {} "
+          "of the unit box.",
+          options->evaluations, settings.baseline_max_evaluations, job.tests.size(), job.packing_seeds.size(),
+          settings.jacobian_step);
 
       if (options->selfcheck) {
         const fs::path out = options->out_dir.empty() ? job.run_dir / "selfcheck" : fs::path(options->out_dir);

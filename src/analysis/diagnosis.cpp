@@ -202,7 +202,9 @@ FitResult fit_model(const DiagnosisModel& model, const TestSet& measured, const 
   if (settings.packing_effect_scan_points > 0)
     for (const auto& name : effects) {
       const Effect& effect = find_effect(name);
-      if (!effect.changes_packing || effect.parameters.empty() || start.count(effect.parameters.front().name)) continue;
+      if (!(effect.changes_packing || settings.scan_every_effect) || effect.parameters.empty() ||
+          start.count(effect.parameters.front().name))
+        continue;
       const auto p = static_cast<std::size_t>(
           std::find_if(result.free_parameters.begin(), result.free_parameters.end(),
                        [&](const ParamSpec& spec) { return spec.name == effect.parameters.front().name; }) -
@@ -376,6 +378,9 @@ DiagnosisResult diagnose(const DiagnosisModel& model, const TestSet& measured, c
                                 d.baseline_projected_from);
         return d;
       }
+      if (settings.refit_from_projected_baseline)
+        for (auto& c : fitted)
+          if (!(c.fit.objective < d.baseline.objective)) fit_candidate(c);
     }
   }
   const auto by_objective = [](const Candidate& a, const Candidate& b) { return a.fit.objective < b.fit.objective; };

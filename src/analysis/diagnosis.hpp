@@ -47,6 +47,10 @@ struct DiagnosisSettings {
   // (spheres) a difference step compares two unrelated packings and LM stalled there (0 %
   // gap reduction, LIGGGHTS self-check). 0: start at the absent value.
   int packing_effect_scan_points = 0;
+  // The same scan for every effect: on a DEM objective a short LM from the absent value can
+  // fail to leave it (the LIGGGHTS wall-friction refit ended where it started, 12 of 12
+  // evaluations spent, while the planted ratio halved the wall friction).
+  bool scan_every_effect = false;
   // The baseline refit's budget (0: the optimizer's): a baseline left above its optimum
   // credits every candidate with the baseline's own unfinished descent.
   int baseline_max_evaluations = 0;
@@ -56,6 +60,8 @@ struct DiagnosisSettings {
   // LIGGGHTS shape case a 12-evaluation baseline stopped at G = 23 MPa, and machine
   // compliance "closed 76 %" with its compliance at 0 and G at 16 MPa.
   bool project_candidates_on_baseline = false;
+  // ...and then every candidate that did not beat the new baseline is fitted again from it.
+  bool refit_from_projected_baseline = false;
 };
 
 struct FitResult {

@@ -33,6 +33,8 @@ DiagnosisSettings dem_diagnosis_settings(int evaluations) {
   s.packing_effect_scan_points = 4;
   s.baseline_max_evaluations = 2 * evaluations;
   s.project_candidates_on_baseline = true;
+  s.refit_from_projected_baseline = true;
+  s.scan_every_effect = true;
   return s;
 }
 

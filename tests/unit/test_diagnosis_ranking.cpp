@@ -210,3 +210,24 @@ TEST(DiagnosisRanking, ACandidateThatOnlyFinishesTheBaselineFitIsNotCredited) {
   EXPECT_FALSE(projected.best.has_value());
   EXPECT_NE(projected.verdict.find("no structured gap"), std::string::npos);
 }
+
+TEST(DiagnosisRanking, EveryEffectCanStartFromAScan) {
+  // Wall friction does not change the packing: it is scanned only when asked to.
+  const FakeOedometer fake(FakeOedometer::default_tests());
+  const TestSet measured = synthetic_measurement(
+      fake, with_examples(FakeOedometer::reference_truth(), {"wall_friction"}), {"wall_friction"}, 5);
+  const std::function<bool(const ResidualEntry&)> all = [](const ResidualEntry&) { return true; };
+  DiagnosisSettings s;
+  s.packing_effect_scan_points = 4;
+  s.optimizer.max_evaluations = 1;  // the fit reports its start
+  const FitResult unscanned = fit_model(fake, measured, {"wall_friction"}, FakeOedometer::reference_truth(), all, s);
+  EXPECT_DOUBLE_EQ(unscanned.values.at("wall_friction_ratio"), 1.0);
+  s.scan_every_effect = true;
+  const FitResult scanned = fit_model(fake, measured, {"wall_friction"}, FakeOedometer::reference_truth(), all, s);
+  // Log scale over [0.25, 4]: the scan values 0.25 * 16^((i - 1/2) / 4), of which 0.354 is
+  // nearest the planted 0.45. BOBYQA moves a start closer to a bound than its initial step
+  // (0.15 of the unit box) out to that distance: 0.25 * 16^0.15 = 0.379.
+  EXPECT_NEAR(scanned.values.at("wall_friction_ratio"), 0.25 * std::pow(16.0, 0.15), 1e-6);
+  EXPECT_EQ(scanned.evaluations, unscanned.evaluations + 4);
+  EXPECT_LT(scanned.objective, unscanned.objective);
+}
