@@ -186,6 +186,67 @@ std::string describe_where(const WhereAnalysis& w) {
   return text;
 }
 
+// The kept residuals at `values`, weighted: the vector whose sum of squares is the objective.
+std::vector<double> weighted_residuals(const DiagnosisModel& model, const TestSet& measured,
+                                       const std::vector<std::string>& effects, const ParamValues& values,
+                                       const Keep& keep, const SegmentSettings& segments) {
+  std::vector<double> out;
+  for (const auto& e : residuals_at(model, measured, effects, values, segments))
+    if (keep(e)) out.push_back(std::sqrt(e.weight) * e.value);
+  return out;
+}
+
+// See DiagnosisSettings::scan_steps_baseline. grid[0] is the start; the baseline parameters
+// are the first `baseline_count` coordinates. Returns the predictions it added.
+int add_baseline_step_points(const DiagnosisModel& model, const TestSet& measured,
+                             const std::vector<std::string>& effects, const std::vector<ParamSpec>& free,
+                             std::size_t baseline_count, const Keep& keep, const DiagnosisSettings& settings,
+                             std::vector<std::vector<double>>& grid, std::vector<ParamValues>& batch) {
+  if (baseline_count == 0 || grid.size() < 2) return 0;
+  const auto residuals = [&](const ParamValues& v) {
+    return weighted_residuals(model, measured, effects, v, keep, settings.segments);
+  };
+  const std::vector<double> r0 = residuals(batch[0]);
+  const auto m = static_cast<Eigen::Index>(r0.size());
+  const double h = std::max(settings.jacobian_step, 1e-6);
+  std::vector<ParamValues> jacobian_points;
+  std::vector<double> steps;
+  for (std::size_t i = 0; i < baseline_count; ++i) {
+    auto u = grid[0];
+    steps.push_back(u[i] + h <= 1 ? h : -h);
+    u[i] += steps.back();
+    jacobian_points.push_back(values_at(free, u));
+  }
+  prefetch_with_effects(model, jacobian_points, effects);
+  Eigen::MatrixXd jacobian(m, static_cast<Eigen::Index>(baseline_count));
+  for (std::size_t i = 0; i < baseline_count; ++i) {
+    const std::vector<double> ri = residuals(jacobian_points[i]);
+    if (static_cast<Eigen::Index>(ri.size()) != m) return static_cast<int>(baseline_count);
+    for (Eigen::Index row = 0; row < m; ++row)
+      jacobian(row, static_cast<Eigen::Index>(i)) = (ri[static_cast<std::size_t>(row)] - r0[static_cast<std::size_t>(row)]) / steps[i];
+  }
+  const Eigen::CompleteOrthogonalDecomposition<Eigen::MatrixXd> solver(jacobian);
+  std::vector<std::vector<double>> added;
+  std::vector<ParamValues> added_values;
+  for (std::size_t g = 1; g < grid.size(); ++g) {
+    const std::vector<double> rg = residuals(batch[g]);
+    if (static_cast<Eigen::Index>(rg.size()) != m) continue;
+    const Eigen::VectorXd delta = solver.solve(-Eigen::Map<const Eigen::VectorXd>(rg.data(), m));
+    // A step longer than a third of the box leaves the linear model: shorten it.
+    const double longest = delta.cwiseAbs().maxCoeff();
+    const double scale = longest > 1.0 / 3.0 ? (1.0 / 3.0) / longest : 1.0;
+    auto u = grid[g];
+    for (std::size_t i = 0; i < baseline_count; ++i)
+      u[i] = std::clamp(u[i] + scale * delta(static_cast<Eigen::Index>(i)), 0.0, 1.0);
+    added.push_back(u);
+    added_values.push_back(values_at(free, u));
+  }
+  prefetch_with_effects(model, added_values, effects);
+  grid.insert(grid.end(), added.begin(), added.end());
+  batch.insert(batch.end(), added_values.begin(), added_values.end());
+  return static_cast<int>(baseline_count + added.size());
+}
+
 }  // namespace
 
 FitResult fit_model(const DiagnosisModel& model, const TestSet& measured, const std::vector<std::string>& effects,
@@ -222,15 +283,18 @@ FitResult fit_model(const DiagnosisModel& model, const TestSet& measured, const 
         batch.push_back(values_at(result.free_parameters, u));
       }
       prefetch_with_effects(model, batch, effects);
+      scan_evaluations += n;
+      if (settings.scan_steps_baseline)
+        scan_evaluations += add_baseline_step_points(model, measured, effects, result.free_parameters,
+                                                     model.baseline_parameters().size(), keep, settings, grid, batch);
       double best = std::numeric_limits<double>::infinity();
       for (std::size_t g = 0; g < grid.size(); ++g) {
         const double f = weighted_sum_of_squares(residuals_at(model, measured, effects, batch[g], settings.segments), keep);
         if (f < best) {
           best = f;
-          start_unit[p] = grid[g][p];
+          start_unit = grid[g];
         }
       }
-      scan_evaluations += n;
     }
   OptimizationResult opt;
   if (settings.optimizer.algorithm == "lm") {

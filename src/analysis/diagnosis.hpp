@@ -51,6 +51,13 @@ struct DiagnosisSettings {
   // fail to leave it (the LIGGGHTS wall-friction refit ended where it started, 12 of 12
   // evaluations spent, while the planted ratio halved the wall friction).
   bool scan_every_effect = false;
+  // Each scan point is tried a second time after one Gauss-Newton step in the baseline
+  // parameters, with their Jacobian at the start (forward differences of jacobian_step,
+  // the effect absent): an effect moves the curve, and the baseline parameters held at the
+  // baseline optimum compensate for its absence, so a scan that holds them compares the
+  // effect against a baseline tuned to do without it (every clump of the LIGGGHTS shape
+  // scan lost to the sphere at the sphere's G).
+  bool scan_steps_baseline = false;
   // The baseline refit's budget (0: the optimizer's): a baseline left above its optimum
   // credits every candidate with the baseline's own unfinished descent.
   int baseline_max_evaluations = 0;

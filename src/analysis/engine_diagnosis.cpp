@@ -35,6 +35,7 @@ DiagnosisSettings dem_diagnosis_settings(int evaluations) {
   s.project_candidates_on_baseline = true;
   s.refit_from_projected_baseline = true;
   s.scan_every_effect = true;
+  s.scan_steps_baseline = true;
   return s;
 }
 

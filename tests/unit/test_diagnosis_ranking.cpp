@@ -231,3 +231,31 @@ TEST(DiagnosisRanking, EveryEffectCanStartFromAScan) {
   EXPECT_EQ(scanned.evaluations, unscanned.evaluations + 4);
   EXPECT_LT(scanned.objective, unscanned.objective);
 }
+
+TEST(DiagnosisRanking, AScanThatStepsTheBaselineLetsAClumpBedBeatTheSphere) {
+  // The fake's clumps stiffen the bed and slow its recovery: a sphere baseline fitted to a
+  // clump lab moves G and the frictions to compensate, and held there every clump of the scan
+  // scores worse than the sphere. With the budget cut to the start, the fit reports the
+  // scan's choice.
+  const FakeOedometer fake(FakeOedometer::default_tests());
+  const ParamValues truth = FakeOedometer::reference_truth();
+  ParamValues planted = truth;
+  planted["aspect_ratio"] = 2.2;
+  const TestSet measured = synthetic_measurement(fake, planted, {"particle_shape"}, 5);
+  const std::function<bool(const ResidualEntry&)> all = [](const ResidualEntry&) { return true; };
+  DiagnosisSettings s;
+  s.packing_effect_scan_points = 4;
+  s.jacobian_step = 0.01;
+  const FitResult baseline = fit_model(fake, measured, {}, truth, all, s);
+  s.optimizer.max_evaluations = 1;
+  const FitResult held = fit_model(fake, measured, {"particle_shape"}, baseline.values, all, s);
+  s.scan_steps_baseline = true;
+  const FitResult stepped = fit_model(fake, measured, {"particle_shape"}, baseline.values, all, s);
+  EXPECT_DOUBLE_EQ(held.values.at("aspect_ratio"), 1.0);  // held at the baseline optimum, the sphere wins
+  // Stepped, a clump wins the scan, and the fit starts from it with a lower objective (one
+  // linear step on this nonlinear fake: 0.29 against the sphere's 0.48, from aspect ratio
+  // 1.19 of the scan; the optimizer goes on from there).
+  EXPECT_GT(stepped.values.at("aspect_ratio"), 1.1);
+  EXPECT_LT(stepped.objective, 0.7 * held.objective);
+  EXPECT_EQ(stepped.evaluations, held.evaluations + 4 + 4);  // the Jacobian's 4, one step per scan value
+}
