@@ -99,8 +99,15 @@ std::vector<ResidualEntry> compute_residuals(const TestSet& predicted, const Tes
         out.push_back(std::move(r));
       }
     };
+    const std::size_t curve_begin = out.size();
     add_branch(p.loading, m.loading, false);
     add_branch(p.unloading, m.unloading, true);
+    // The median band of this test's curve points: the noise an observable is weighed against.
+    std::vector<double> curve_bands;
+    for (std::size_t i = curve_begin; i < out.size(); ++i) curve_bands.push_back(out[i].band);
+    std::nth_element(curve_bands.begin(), curve_bands.begin() + static_cast<std::ptrdiff_t>(curve_bands.size() / 2),
+                     curve_bands.end());
+    const double curve_band = curve_bands.empty() ? 0.0 : curve_bands[curve_bands.size() / 2];
     for (const auto& [name, meas] : m.observables) {
       const auto pv = p.observables.find(name);
       if (pv == p.observables.end() || meas == 0) continue;
@@ -117,6 +124,11 @@ std::vector<ResidualEntry> compute_residuals(const TestSet& predicted, const Tes
       r.value = (pv->second - meas) / std::abs(meas);
       r.band = std::max(std::hypot(scatter(p), scatter(m)) / std::abs(meas), settings.min_band_fraction);
       r.weight = settings.observable_weight;
+      // A noisier observable counts for less, by its variance against a curve point's (a
+      // Gaussian likelihood's 1 / band^2): unweighted, the residual strain (seed scatter ~15 %)
+      // outweighed the whole curve in the LIGGGHTS wall-friction case.
+      if (settings.weigh_observables_by_noise && curve_band > 0)
+        r.weight *= std::min(1.0, (curve_band / r.band) * (curve_band / r.band));
       out.push_back(std::move(r));
     }
   }

@@ -20,6 +20,8 @@ struct SegmentSettings {
   double family_alpha = 0.05;              // per family of tests (band, runs), Bonferroni-split
   double min_band_fraction = 1e-3;         // band floor: 0.1 % of peak displacement / of a value
   double observable_weight = 1.0;          // weight of an observable's relative residual
+  // ...times min(1, (median curve band / its band)^2) (see compute_residuals).
+  bool weigh_observables_by_noise = false;
 };
 
 // One residual. Curve residuals are normalised by the measured peak displacement of their

@@ -36,6 +36,7 @@ DiagnosisSettings dem_diagnosis_settings(int evaluations) {
   s.refit_from_projected_baseline = true;
   s.scan_every_effect = true;
   s.scan_steps_baseline = true;
+  s.segments.weigh_observables_by_noise = true;
   return s;
 }
 

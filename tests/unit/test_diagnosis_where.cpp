@@ -117,3 +117,25 @@ TEST(DiagnosisParameters, UnitBoxRoundTripsOnBothScales) {
   EXPECT_NEAR(unit_sigma_to_physical(lin, 0.5, 0.01), 0.008, 1e-12);
   EXPECT_NEAR(unit_sigma_to_physical(log_spec, 1e7, 0.01), 1e7 * std::log(100.0) * 0.01, 1e-6);
 }
+
+TEST(DiagnosisWhere, ANoisyObservableWeighsLessThanACurvePoint) {
+  // Curve bands: 0.05 mm of the 10 mm peak in both curves, hypot 0.71 %. The peak strain's
+  // scatter is 0.5 % of its value (more precise than a point: weight 1), the residual strain's
+  // 5 % (weight (0.71 / 5)^2 = 0.02).
+  TestCurves meas = linear_test();
+  TestCurves pred = meas;
+  pred.observable_scatter[observable::peak_strain] = 0.005 * pred.observables.at(observable::peak_strain);
+  pred.observable_scatter[observable::residual_strain] = 0.05 * pred.observables.at(observable::residual_strain);
+  SegmentSettings s;
+  const auto weight_of = [](const std::vector<ResidualEntry>& r, const char* feature) {
+    for (const auto& e : r)
+      if (e.feature == feature) return e.weight;
+    return -1.0;
+  };
+  const auto plain = compute_residuals({pred}, {meas}, s);
+  EXPECT_DOUBLE_EQ(weight_of(plain, observable::residual_strain), 1.0);
+  s.weigh_observables_by_noise = true;
+  const auto weighed = compute_residuals({pred}, {meas}, s);
+  EXPECT_NEAR(weight_of(weighed, observable::peak_strain), 1.0, 1e-9);
+  EXPECT_NEAR(weight_of(weighed, observable::residual_strain), 0.02, 1e-9);
+}
