@@ -36,7 +36,9 @@ DiagnosisSettings dem_diagnosis_settings(int evaluations) {
   s.refit_from_projected_baseline = true;
   s.scan_every_effect = true;
   s.scan_steps_baseline = true;
-  s.segments.weigh_observables_by_noise = true;
+  // Not yet on: with it the LIGGGHTS null case flagged a gap and went on to fit candidates
+  // (stopped unfinished); without it that case is null.
+  s.segments.weigh_observables_by_noise = false;
   return s;
 }
 
