@@ -305,12 +305,9 @@ FitResult fit_model(const DiagnosisModel& model, const TestSet& measured, const 
       for (const auto& u : points) batch.push_back(values_at(result.free_parameters, u));
       prefetch_with_effects(model, batch, effects);  // a DEM model runs the batch in parallel
       std::vector<std::vector<double>> out;
-      for (const auto& u : points) {
-        std::vector<double> v;
-        for (const auto& e : residuals_at(model, measured, effects, values_at(result.free_parameters, u), settings.segments))
-          if (keep(e)) v.push_back(std::sqrt(e.weight) * e.value);
-        out.push_back(std::move(v));
-      }
+      for (const auto& u : points)
+        out.push_back(weighted_residuals(model, measured, effects, values_at(result.free_parameters, u), keep,
+                                         settings.segments));
       return out;
     };
     LeastSquaresSettings ls;

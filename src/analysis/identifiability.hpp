@@ -40,7 +40,7 @@ struct ParameterIdentifiability {
 
 struct IdentifiabilityResult {
   Eigen::MatrixXd fisher;           // F = J^T Sigma^+ J (columns shrunk for difference noise), k x k
-  Eigen::MatrixXd fisher_noise;     // the difference noise removed from F (zero without replicates)
+  Eigen::MatrixXd fisher_noise;     // N, the difference noise (its diagonal is removed from F; zero without replicates)
   Eigen::VectorXd eigenvalues;      // of F, ascending
   Eigen::MatrixXd eigenvectors;     // columns, matching eigenvalues
   double condition_number = 0;      // largest / smallest eigenvalue; inf if singular
