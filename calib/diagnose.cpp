@@ -25,6 +25,7 @@ void register_diagnose(CLI::App& app) {
   struct Options {
     std::string job_file, engine, out_dir, baseline_file;
     int parallel = 0, evaluations = 8, baseline_evaluations = 12;
+    int noise_replicates = diagnosis::kNoiseProbeReplicates;
     bool selfcheck = false, no_null = false;
     std::vector<std::string> effects;
     std::string command;
@@ -39,6 +40,10 @@ void register_diagnose(CLI::App& app) {
   cmd->add_option("--parallel", options->parallel, "simulations at once (default: the job's parallel_runs)");
   cmd->add_option("--evaluations", options->evaluations, "predictions per candidate fit (each runs tests x seeds simulations)");
   cmd->add_option("--baseline-evaluations", options->baseline_evaluations, "budget of the baseline fit when there is no result.json");
+  cmd->add_option("--noise-replicates", options->noise_replicates,
+                  "perturbed runs per seed that measure the packing-noise band once, at the baseline (0: each "
+                  "prediction's own replicates)")
+      ->check(CLI::NonNegativeNumber);
   cmd->add_flag("--selfcheck", options->selfcheck, "plant each effect in synthetic data and check the diagnosis finds it");
   cmd->add_option("--effects", options->effects, "self-check only these effects")->delimiter(',');
   cmd->add_flag("--no-null", options->no_null, "self-check without the null case");
@@ -76,13 +81,14 @@ void register_diagnose(CLI::App& app) {
                                   options->evaluations, min_evaluations));
         options->evaluations = min_evaluations;
       }
-      const diagnosis::DiagnosisSettings settings = diagnosis::dem_diagnosis_settings(options->evaluations);
+      diagnosis::DiagnosisSettings settings = diagnosis::dem_diagnosis_settings(options->evaluations);
+      settings.progress = [&board](const std::string& line) { board.message(line); };
       const std::string budget_text = fmt::format(
           "DEM budget: {} prediction(s) per candidate fit and {} for the baseline refit (least squares from the "
           "baseline optimum), each running {} test(s) x {} packing seed(s); no hold-out fits; finite-difference step {} "
-          "of the unit box.",
+          "of the unit box; packing-noise band measured once from {} perturbed runs per seed.",
           options->evaluations, settings.baseline_max_evaluations, job.tests.size(), job.packing_seeds.size(),
-          settings.jacobian_step);
+          settings.jacobian_step, options->noise_replicates);
 
       if (options->selfcheck) {
         const fs::path out = options->out_dir.empty() ? job.run_dir / "selfcheck" : fs::path(options->out_dir);
@@ -90,6 +96,7 @@ void register_diagnose(CLI::App& app) {
         sc.diagnosis = settings;
         sc.effects = options->effects;
         sc.include_null = !options->no_null;
+        sc.noise_probe_replicates = options->noise_replicates;
         sc.command = fmt::format("calib diagnose --selfcheck {} --engine {} --evaluations {}{}", options->job_file, job.engine,
                                  options->evaluations,
                                  options->effects.empty() ? "" : fmt::format(" --effects {}", fmt::join(options->effects, ",")));
@@ -106,7 +113,12 @@ void register_diagnose(CLI::App& app) {
         return;
       }
 
-      const diagnosis::EngineDiagnosisModel model(job, evaluator);
+      diagnosis::EngineDiagnosisModel model(job, evaluator);
+      if (options->noise_replicates > 0) {
+        board.message(fmt::format("measuring the packing-noise band at the baseline ({} perturbed runs per seed)",
+                                  options->noise_replicates));
+        model.measure_noise(baseline, options->noise_replicates);
+      }
       diagnosis::DiagnosisSettings ds = settings;
       // The baseline is refitted on the diagnosis residuals (which add the observables to the
       // fit's curves) from the fit's optimum with the candidates' budget, so that a candidate

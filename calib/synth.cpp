@@ -118,6 +118,10 @@ void register_synth(CLI::App& app) {
           {"Base-to-piston force ratio (loading above half the target, noise-free)", fmt::format("{:.4f}", base_ratio)},
           {"graincal commit", graincal_git_commit()},
       };
+      // A bed filled by mass settles to its own height: the lab measures it ([[test]]
+      // fill_height_m, and with sample_mass_kg the bulk density that calib diagnose compares).
+      if (r.bed_height_after_fill_m > 0)
+        header.insert(header.end() - 1, {"Bed height after filling (mm)", fmt::format("{:.3f}", r.bed_height_after_fill_m * 1e3)});
       write_instron_csv(options->out, curve, header);
       std::cout << fmt::format("wrote {} ({} samples, {} grains, porosity {:.3f}, max overlap {:.1f} % of radius)\n",
                                options->out, curve.size(), r.particle_count, r.fill_porosity, 100 * r.max_overlap_ratio);

@@ -9,7 +9,7 @@ PACKAGES=(
   liggghts libliggghts-dev openmpi-bin libopenmpi-dev
   libnlopt-cxx-dev libvtk9-dev libfmt-dev
   libcli11-dev libtomlplusplus-dev nlohmann-json3-dev libeigen3-dev libexpected-dev
-  libgtest-dev gnuplot-nox
+  libgtest-dev gnuplot-nox libboost-dev
 )
 
 missing=()

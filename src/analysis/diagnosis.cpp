@@ -1,9 +1,11 @@
 #include "analysis/diagnosis.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <limits>
 #include <map>
+#include <optional>
 
 #include <Eigen/Dense>
 #include <fmt/format.h>
@@ -48,10 +50,20 @@ double rms_gap(const std::vector<ResidualEntry>& r, const Keep& keep) {
 }
 
 // The gap in excess of the packing-noise band: sqrt(max(0, objective - noise floor)).
+// The misfit in excess of the packing noise, feature by feature (test x segment or
+// observable): sqrt(sum max(0, sum w r^2 - sum w band^2)). Taken over all residuals at once, a
+// baseline whose curve points sit below their band (a fit selects the noise it matches)
+// cancelled a base share 6 bands off: the LIGGGHTS wall-friction case had no excess to close.
 double excess_gap(const std::vector<ResidualEntry>& r) {
-  double floor = 0;
-  for (const auto& e : r) floor += e.weight * e.band * e.band;
-  return std::sqrt(std::max(0.0, weighted_sum_of_squares(r, kAll) - floor));
+  std::map<std::pair<std::size_t, std::string>, std::pair<double, double>> by_feature;  // misfit, floor
+  for (const auto& e : r) {
+    auto& [misfit, floor] = by_feature[{e.test, e.feature}];
+    misfit += e.weight * e.value * e.value;
+    floor += e.weight * e.band * e.band;
+  }
+  double excess = 0;
+  for (const auto& [key, part] : by_feature) excess += std::max(0.0, part.first - part.second);
+  return std::sqrt(excess);
 }
 
 // 1 - after / before; NaN when either is unknown (no hold-out).
@@ -260,6 +272,13 @@ FitResult fit_model(const DiagnosisModel& model, const TestSet& measured, const 
     start_unit.push_back(to_unit(spec, it != start.end() ? it->second : spec.absent));
   }
   int scan_evaluations = 0;
+  // The scan's best point away from the absent value is where the descent starts; the absent
+  // value (the baseline optimum) stays the fallback. Started from the absent value whenever it
+  // scored best, the LIGGGHTS wall-friction refit returned there with 0 % every time: on a
+  // chaotic objective the optimum a baseline fit selected scores better than any nearby
+  // point of a steep effect (ratio 0.71 scored 0.24 and after one Gauss-Newton step 0.084,
+  // against the baseline's 0.030), and a difference step from it sees noise.
+  std::optional<std::pair<std::vector<double>, double>> absent_point;
   if (settings.packing_effect_scan_points > 0)
     for (const auto& name : effects) {
       const Effect& effect = find_effect(name);
@@ -272,8 +291,8 @@ FitResult fit_model(const DiagnosisModel& model, const TestSet& measured, const 
           result.free_parameters.begin());
       if (p == result.free_parameters.size()) continue;
       const int n = settings.packing_effect_scan_points;
-      // The start itself (the absent value: the baseline optimum) competes too, so that a
-      // refit never ends above the baseline (the null case's shape refit did, by 146 %).
+      // The start itself (the absent value: the baseline optimum) is kept as the fallback, so
+      // that a refit never ends above the baseline (the null case's shape refit did, by 146 %).
       std::vector<std::vector<double>> grid{start_unit};
       std::vector<ParamValues> batch{values_at(result.free_parameters, start_unit)};
       for (int i = 1; i <= n; ++i) {
@@ -288,8 +307,30 @@ FitResult fit_model(const DiagnosisModel& model, const TestSet& measured, const 
         scan_evaluations += add_baseline_step_points(model, measured, effects, result.free_parameters,
                                                      model.baseline_parameters().size(), keep, settings, grid, batch);
       double best = std::numeric_limits<double>::infinity();
+      const std::vector<double> absent_unit = grid[0];
       for (std::size_t g = 0; g < grid.size(); ++g) {
-        const double f = weighted_sum_of_squares(residuals_at(model, measured, effects, batch[g], settings.segments), keep);
+        const auto r = residuals_at(model, measured, effects, batch[g], settings.segments);
+        const double f = weighted_sum_of_squares(r, keep);
+        if (settings.progress) {
+          std::string at;
+          for (const auto& spec : result.free_parameters) at += fmt::format(" {}={:.4g}", spec.name, batch[g].at(spec.name));
+          // What the objective is made of: its three largest features.
+          std::map<std::string, double> by_feature;
+          for (const auto& e : r)
+            if (keep(e)) by_feature[e.feature] += e.weight * e.value * e.value;
+          std::vector<std::pair<double, std::string>> parts;
+          for (const auto& [feature, part] : by_feature) parts.emplace_back(part, feature);
+          std::sort(parts.rbegin(), parts.rend());
+          std::string largest;
+          for (std::size_t i = 0; i < std::min<std::size_t>(3, parts.size()); ++i)
+            largest += fmt::format("{}{} {:.3g}", i ? ", " : "", parts[i].second, parts[i].first);
+          settings.progress(fmt::format("diagnosis: {} scan point {} of {}:{} objective {:.4g} ({})", name, g + 1,
+                                        grid.size(), at, f, largest));
+        }
+        if (g == 0 && !absent_point) {  // the refit's own start; a later effect's grid[0] competes
+          absent_point = std::make_pair(absent_unit, f);
+          continue;
+        }
         if (f < best) {
           best = f;
           start_unit = grid[g];
@@ -324,8 +365,12 @@ FitResult fit_model(const DiagnosisModel& model, const TestSet& measured, const 
     opt = minimize(objective, start_unit, settings.optimizer);
   }
   result.unit_x = opt.best_unit_x;
-  result.values = values_at(result.free_parameters, result.unit_x);
   result.objective = opt.best_objective;
+  if (absent_point && !(result.objective <= absent_point->second)) {
+    result.unit_x = absent_point->first;
+    result.objective = absent_point->second;
+  }
+  result.values = values_at(result.free_parameters, result.unit_x);
   result.evaluations = opt.evaluations + scan_evaluations;
   result.residuals = residuals_at(model, measured, effects, result.values, settings.segments);
   return result;
@@ -355,6 +400,10 @@ DiagnosisResult diagnose(const DiagnosisModel& model, const TestSet& measured, c
   DiagnosisResult d;
   d.model_name = model.name();
   d.segments = settings.segments;
+  const auto started = std::chrono::steady_clock::now();
+  const auto say = [&](const std::string& line) {
+    if (settings.progress) settings.progress("diagnosis: " + line);
+  };
   if (settings.refit_baseline) {
     DiagnosisSettings baseline_settings = settings;
     if (settings.baseline_max_evaluations > 0) baseline_settings.optimizer.max_evaluations = settings.baseline_max_evaluations;
@@ -373,6 +422,8 @@ DiagnosisResult diagnose(const DiagnosisModel& model, const TestSet& measured, c
     d.where_text = describe_where(d.before);
   };
   locate_baseline_gap();
+  say(fmt::format("baseline objective {:.4g} after {} predictions; {}", d.baseline.objective, d.baseline.evaluations,
+                  d.null_verdict() ? "no flagged feature" : d.where_text));
   const char* const null_text =
       "no structured gap beyond packing noise: no segment or observable exceeds the seed-scatter band "
       "and no runs test is significant";
@@ -388,14 +439,30 @@ DiagnosisResult diagnose(const DiagnosisModel& model, const TestSet& measured, c
     c.reduction = reduction(d.gap_before, c.gap_after);
     c.excess_reduction = reduction(excess_before, excess_gap(c.fit.residuals));
   };
-  auto fit_candidate = [&](Candidate& c) {
-    c.fit = fit_model(model, measured, c.effects, d.baseline.values, kAll, settings);
+  std::size_t fits_done = 0, fits_planned = 0;
+  double best_objective = d.baseline.objective;
+  std::string best_label = "baseline";
+  auto fit_candidate = [&](Candidate& c, const ParamValues& start) {
+    c.fit = fit_model(model, measured, c.effects, start, kAll, settings);
     c.fitted = true;
     c.k = c.fit.free_parameters.size();
     score(c);
     for (const auto& f : locate_gap(c.fit.residuals, settings.segments).pooled) c.feature_z_rms[f.feature] = f.z_rms;
+    ++fits_done;
+    if (c.fit.objective < best_objective) {
+      best_objective = c.fit.objective;
+      best_label = c.label;
+    }
+    const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+    const std::size_t left = fits_planned > fits_done ? fits_planned - fits_done : 0;
+    say(fmt::format("fit {} of ~{}: {} objective {:.4g} (gap {:+.0f} %); best so far {} {:.4g}; ~{:.0f} min left",
+                    fits_done, std::max(fits_planned, fits_done), c.label, c.fit.objective, -100 * c.reduction,
+                    best_label, best_objective, elapsed / static_cast<double>(fits_done + 1) * static_cast<double>(left) / 60));
   };
   std::vector<Candidate> fitted, skipped;
+  for (const Effect& effect : effect_registry())
+    if (supports(model, effect)) ++fits_planned;
+  fits_planned += settings.pair_pool * (settings.pair_pool - 1) / 2;
   for (const Effect& effect : effect_registry()) {
     Candidate c;
     c.label = effect.name;
@@ -406,7 +473,7 @@ DiagnosisResult diagnose(const DiagnosisModel& model, const TestSet& measured, c
       skipped.push_back(std::move(c));
       continue;
     }
-    fit_candidate(c);
+    fit_candidate(c, d.baseline.values);
     fitted.push_back(std::move(c));
   }
   if (settings.project_candidates_on_baseline && settings.refit_baseline && !fitted.empty()) {
@@ -429,6 +496,10 @@ DiagnosisResult diagnose(const DiagnosisModel& model, const TestSet& measured, c
       d.baseline.evaluations += 1;
       d.baseline_projected_from = fitted[i].label;
     }
+    if (!d.baseline_projected_from.empty())
+      say(fmt::format("baseline moved to the {} refit's baseline parameters (objective {:.4g}); candidates that did "
+                      "not beat it are refitted from there",
+                      d.baseline_projected_from, d.baseline.objective));
     if (!d.baseline_projected_from.empty()) {
       locate_baseline_gap();
       excess_before = excess_gap(d.baseline.residuals);
@@ -439,9 +510,11 @@ DiagnosisResult diagnose(const DiagnosisModel& model, const TestSet& measured, c
                                 d.baseline_projected_from);
         return d;
       }
-      if (settings.refit_from_projected_baseline)
+      if (settings.refit_from_projected_baseline) {
+        for (const auto& c : fitted) fits_planned += c.fit.objective < d.baseline.objective ? 0 : 1;
         for (auto& c : fitted)
-          if (!(c.fit.objective < d.baseline.objective)) fit_candidate(c);
+          if (!(c.fit.objective < d.baseline.objective)) fit_candidate(c, d.baseline.values);
+      }
     }
   }
   const auto by_objective = [](const Candidate& a, const Candidate& b) { return a.fit.objective < b.fit.objective; };
@@ -453,7 +526,9 @@ DiagnosisResult diagnose(const DiagnosisModel& model, const TestSet& measured, c
         Candidate c;
         c.label = fitted[i].label + " + " + fitted[j].label;
         c.effects = {fitted[i].label, fitted[j].label};
-        fit_candidate(c);
+        // From the better single's optimum (fitted is sorted: i's), the other effect absent:
+        // from the baseline the LIGGGHTS pair ended above its own first effect alone.
+        fit_candidate(c, fitted[i].fit.values);
         fitted.push_back(std::move(c));
       }
   }

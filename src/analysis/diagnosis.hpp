@@ -69,6 +69,9 @@ struct DiagnosisSettings {
   bool project_candidates_on_baseline = false;
   // ...and then every candidate that did not beat the new baseline is fitted again from it.
   bool refit_from_projected_baseline = false;
+  // One line per finished step (baseline, each candidate fit, with the best so far and the
+  // time left at the pace so far); empty: silent.
+  std::function<void(const std::string&)> progress;
 };
 
 struct FitResult {

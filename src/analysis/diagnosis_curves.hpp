@@ -42,6 +42,9 @@ struct TestCurves {
   BranchCurve unloading;        // force descending from the peak
   std::map<std::string, double> observables;
   std::map<std::string, double> observable_scatter;  // same units as the observable
+  // Degrees of freedom of the scatter estimates (0: unknown or known exactly; see
+  // ResidualEntry::band_dof).
+  double scatter_dof = 0;
 };
 
 using TestSet = std::vector<TestCurves>;

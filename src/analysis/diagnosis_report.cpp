@@ -211,6 +211,13 @@ std::string report_markdown(const DiagnosisResult& d, const ReportSettings& sett
       "p < {:.2g}, or its runs test p < {:.2g} (family alpha {:g}, Bonferroni-split).\n\n",
       d.gap_before, 100 * d.before.curve_rms, 100 * d.before.observable_rms, d.before.band_level, d.before.runs_level,
       d.segments.family_alpha);
+  double band_dof = 0;
+  for (const auto& f : d.before.per_test) band_dof = std::max(band_dof, f.band_dof);
+  if (band_dof > 0)
+    md += fmt::format(
+        "The band was measured once, from perturbed replicates at the baseline start ({:.0f} degrees of freedom): "
+        "each chi-square is then an F test against that estimate.\n\n",
+        band_dof);
   if (!d.baseline_projected_from.empty())
     md += fmt::format(
         "The baseline is the {} refit's baseline parameters with its effect dropped ({}), which scored {:.3g} "

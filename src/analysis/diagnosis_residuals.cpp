@@ -14,6 +14,14 @@ namespace {
 
 double scatter_at(const std::vector<double>& s, std::size_t i) { return i < s.size() ? s[i] : 0.0; }
 
+// Welch-Satterthwaite degrees of freedom of hypot(a, b) with a, b estimated on dof_a, dof_b
+// (0: exact, infinite degrees of freedom). 0 when both are exact.
+double combined_dof(double a, double dof_a, double b, double dof_b) {
+  const double va = a * a, vb = b * b;
+  const double denominator = (dof_a > 0 ? va * va / dof_a : 0.0) + (dof_b > 0 ? vb * vb / dof_b : 0.0);
+  return denominator > 0 ? (va + vb) * (va + vb) / denominator : 0.0;
+}
+
 const char* loading_segment(double f, double f0, double fmax, const SegmentSettings& s) {
   const double u = (f - f0) / (fmax - f0);
   if (u <= s.seating_fraction) return segment::seating;
@@ -38,7 +46,10 @@ FeatureStats summarise(const std::string& test, const std::string& feature, bool
   st.n = group.size();
   std::vector<double> values;
   double sum = 0, sum2 = 0, band2 = 0, z = 0, z2 = 0;
+  // The band test's denominator degrees of freedom: the least of the group's (0: exact).
+  double band_dof = std::numeric_limits<double>::infinity();
   for (const auto* r : group) {
+    if (r->band_dof > 0) band_dof = std::min(band_dof, r->band_dof);
     values.push_back(r->value);
     sum += r->value;
     sum2 += r->value * r->value;
@@ -53,7 +64,11 @@ FeatureStats summarise(const std::string& test, const std::string& feature, bool
   st.band_rms = std::sqrt(band2 / n);
   st.z_mean = z / n;
   st.z_rms = std::sqrt(z2 / n);
-  st.band_p = chi_square_upper_tail(z2, n);
+  // With a band estimated on few degrees of freedom, (value / band) is Student-t, not normal
+  // distributed, and the chi-square test would flag noise (with 7 degrees of freedom, 6 times
+  // its nominal rate): the mean square is tested against F(n, band dof) instead.
+  st.band_p = f_upper_tail(z2 / n, n, band_dof);
+  st.band_dof = std::isfinite(band_dof) ? band_dof : 0.0;
   st.durbin_watson = std::numeric_limits<double>::quiet_NaN();
   if (is_curve) {
     st.durbin_watson = durbin_watson(values);
@@ -94,6 +109,7 @@ std::vector<ResidualEntry> compute_residuals(const TestSet& predicted, const Tes
                                      : segment::unloading_tail)
                               : loading_segment(r.force_n, f0, fmax, settings);
         r.value = (pb.displacement_m[i] - mb.displacement_m[i]) / peak;
+        r.band_dof = combined_dof(scatter_at(pb.scatter_m, i), p.scatter_dof, scatter_at(mb.scatter_m, i), m.scatter_dof);
         r.band = std::max(std::hypot(scatter_at(pb.scatter_m, i), scatter_at(mb.scatter_m, i)) / peak,
                           settings.min_band_fraction);
         out.push_back(std::move(r));
@@ -123,6 +139,7 @@ std::vector<ResidualEntry> compute_residuals(const TestSet& predicted, const Tes
       r.feature = name;
       r.value = (pv->second - meas) / std::abs(meas);
       r.band = std::max(std::hypot(scatter(p), scatter(m)) / std::abs(meas), settings.min_band_fraction);
+      r.band_dof = combined_dof(scatter(p), p.scatter_dof, scatter(m), m.scatter_dof);
       r.weight = settings.observable_weight;
       // A noisier observable counts for less, by its variance against a curve point's (a
       // Gaussian likelihood's 1 / band^2): unweighted, the residual strain (seed scatter ~15 %)

@@ -36,6 +36,9 @@ struct ResidualEntry {
   double force_n = 0;      // curve points only
   double value = 0;
   double band = 0;
+  // Degrees of freedom of the band's estimate (0: known, or from the prediction's own few
+  // replicates; the band test is then a chi-square, else an F test).
+  double band_dof = 0;
   double weight = 1;       // in the objective: sum weight * value^2
 };
 
@@ -53,7 +56,8 @@ struct FeatureStats {
   double band_rms = 0;
   double z_mean = 0;     // mean of value / band
   double z_rms = 0;      // rms of value / band: ~1 for packing noise alone
-  double band_p = 1;     // chi-square test of sum (value/band)^2 against n dof
+  double band_p = 1;     // chi-square test of sum (value/band)^2 against n dof (F test, see band_dof)
+  double band_dof = 0;   // degrees of freedom of the band estimate (0: exact; chi-square)
   double durbin_watson = 0;  // curve segments of one test only (NaN otherwise)
   std::size_t runs = 0;
   double runs_p = 1;

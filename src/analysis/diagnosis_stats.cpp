@@ -4,6 +4,8 @@
 #include <cmath>
 #include <limits>
 
+#include <boost/math/distributions/fisher_f.hpp>
+
 namespace graincal::diagnosis {
 
 double durbin_watson(const std::vector<double>& e) {
@@ -106,6 +108,13 @@ double chi_square_upper_tail(double x, double dof) {
     if (std::abs(delta - 1) < kEps) break;
   }
   return std::clamp(std::exp(log_prefactor) * h, 0.0, 1.0);
+}
+
+double f_upper_tail(double x, double dof1, double dof2) {
+  if (!(x > 0)) return 1;
+  if (!std::isfinite(dof2)) return chi_square_upper_tail(dof1 * x, dof1);
+  if (!std::isfinite(x)) return 0;
+  return boost::math::cdf(boost::math::complement(boost::math::fisher_f_distribution<double>(dof1, dof2), x));
 }
 
 }  // namespace graincal::diagnosis

@@ -51,4 +51,9 @@ namespace graincal::diagnosis {
 // fraction as in Press et al., Numerical Recipes, 3rd ed., 2007, section 6.2).
 double chi_square_upper_tail(double x, double dof);
 
+// Upper tail of Fisher's F distribution with (dof1, dof2) degrees of freedom at x (Boost.Math):
+// the test of a mean square sum (value / band)^2 / n whose band was itself estimated with
+// dof2 degrees of freedom. dof2 = infinity gives chi_square_upper_tail(n x, n).
+double f_upper_tail(double x, double dof1, double dof2);
+
 }  // namespace graincal::diagnosis

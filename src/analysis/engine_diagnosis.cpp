@@ -36,9 +36,10 @@ DiagnosisSettings dem_diagnosis_settings(int evaluations) {
   s.refit_from_projected_baseline = true;
   s.scan_every_effect = true;
   s.scan_steps_baseline = true;
-  // Not yet on: with it the LIGGGHTS null case flagged a gap and went on to fit candidates
-  // (stopped unfinished); without it that case is null.
-  s.segments.weigh_observables_by_noise = false;
+  // With the band measured by the noise probe (kNoiseProbeReplicates) a noisy observable
+  // counts for less; with each prediction's two-replicate band the weights scattered with it
+  // (the LIGGGHTS null case flagged a gap).
+  s.segments.weigh_observables_by_noise = true;
   return s;
 }
 
@@ -133,12 +134,18 @@ SelfCheckResult run_engine_self_check(const CalibrationJob& job, Evaluator& eval
       result.cases.push_back(std::move(c));
       continue;
     }
-    const EngineDiagnosisModel model(lab, evaluator);
+    EngineDiagnosisModel model(lab, evaluator);
     const TestSet measured = measured_test_set(lab);
     DiagnosisSettings ds = settings.diagnosis;
     ds.refit_baseline = true;
     ParamValues start;
     for (const auto& p : model.baseline_parameters()) start[p.name] = truth.count(p.name) ? truth.at(p.name) : p.absent;
+    // The lab shares the model's packing seed: its noise is the chaos between perturbed runs.
+    if (settings.noise_probe_replicates > 0)
+      model.measure_noise(start, settings.noise_probe_replicates,
+                          settings.synthetic_seed == job.packing_seeds.front() && job.packing_seeds.size() == 1
+                              ? EngineDiagnosisModel::NoiseSource::perturbations
+                              : EngineDiagnosisModel::NoiseSource::packings);
     const DiagnosisResult d = diagnose(model, measured, start, ds);
     write_report(d, case_dir / "report");
     score_case(c, d, spec);

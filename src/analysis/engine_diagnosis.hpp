@@ -18,6 +18,11 @@ namespace graincal::diagnosis {
 // difference the noise; every supported candidate fitted (no pruning by signature).
 DiagnosisSettings dem_diagnosis_settings(int evaluations);
 
+// Replicates of the noise probe that measures the packing-noise band once per diagnosis (11
+// degrees of freedom: a standard deviation known to about +-21 %; on the 60 mm LIGGGHTS bed
+// 10 runs more than the first prediction, ~30 s on 2 cores).
+inline constexpr int kNoiseProbeReplicates = 12;
+
 // The baseline: the fit's result.json ("parameters": [{name, value}]) when `result_json`
 // exists, else empty.
 ParamValues read_baseline(const std::filesystem::path& result_json);
@@ -37,6 +42,9 @@ struct EngineSelfCheckSettings {
   // ratio on a base load cell (noise-free, as `calib synth` writes them), and the diagnosis
   // compares them; off: the piston curve only.
   bool measure_wall_forces = false;
+  // Perturbed replicates of the noise probe at the baseline start (EngineDiagnosisModel::
+  // measure_noise); 0: each prediction's own replicates give its band.
+  int noise_probe_replicates = kNoiseProbeReplicates;
 };
 
 // For each planted effect (at its example value, on top of `truth`), makes a synthetic

@@ -238,28 +238,117 @@ void EngineDiagnosisModel::prefetch(const std::vector<ParamValues>& values,
   evaluator_.run_all(batch);  // failures are reported again, from the cache, by predict
 }
 
+std::vector<std::vector<TestCurves>> EngineDiagnosisModel::replicate_curves(
+    const CalibrationJob& job, const ParamValues& values, const std::vector<std::string>& effects) const {
+  FitProblem problem(job, evaluator_, [&](Scenario& s) { apply_effects(s, values, effects); });
+  std::vector<double> physical;
+  for (const auto& p : job.free) physical.push_back(value_of(values, p.name, p.start));
+  const Evaluation e = problem.evaluate({problem.space().to_unit(physical)}).front();
+  const auto scen = scenarios(values, effects);
+  std::vector<std::vector<TestCurves>> out(job.tests.size());
+  for (std::size_t t = 0; t < job.tests.size(); ++t) {
+    const Scenario& s = scen[t].front();
+    for (const auto& r : e.replicates[t]) {
+      try {
+        const double h = r.bed_height_after_fill_m > 0 ? r.bed_height_after_fill_m : s.apparatus.fill_height_m;
+        TestCurves c = curves_of(job.tests[t].name, simulated_curve(r, s.compliance_m_per_n), s, h, settings_);
+        add_simulation_observables(c, r, s);
+        out[t].push_back(std::move(c));
+      } catch (const ConfigError&) {
+        // a replicate that never reached a grid force counts as failed
+      }
+    }
+  }
+  return out;
+}
+
+namespace {
+
+// Point-wise sample standard deviation of the replicates' displacements, as a fraction of
+// their mean peak displacement.
+std::vector<double> relative_scatter(const std::vector<const BranchCurve*>& reps, double peak) {
+  const std::size_t n = reps.front()->size();
+  const double m = static_cast<double>(reps.size());
+  std::vector<double> out(n, 0);
+  for (std::size_t i = 0; i < n; ++i) {
+    double mean = 0, ss = 0;
+    for (const auto* r : reps) mean += r->displacement_m[i] / m;
+    for (const auto* r : reps) ss += (r->displacement_m[i] - mean) * (r->displacement_m[i] - mean);
+    out[i] = std::sqrt(ss / (m - 1)) / peak;
+  }
+  return out;
+}
+
+}  // namespace
+
+void EngineDiagnosisModel::measure_noise(const ParamValues& values, int replicates, NoiseSource source) {
+  if (replicates < 3) throw ConfigError(fmt::format("noise probe: {} replicates give no usable scatter; use 3 or more", replicates));
+  CalibrationJob probe = job_;
+  if (source == NoiseSource::perturbations) {
+    for (auto& t : probe.tests) t.scenario.numerics.perturbation_replicates = replicates;
+  } else {
+    // The job's seeds first (their fills are cached), then new ones, one unperturbed run each.
+    std::uint32_t next = 1;
+    for (std::uint32_t seed : probe.packing_seeds) next = std::max(next, seed + 1);
+    while (probe.packing_seeds.size() < static_cast<std::size_t>(replicates)) probe.packing_seeds.push_back(next++);
+    for (auto& t : probe.tests) t.scenario.numerics.perturbation_replicates = 1;
+  }
+  const auto all = replicate_curves(probe, values, {});
+  noise_.assign(job_.tests.size(), {});
+  for (std::size_t t = 0; t < all.size(); ++t) {
+    // Only distinct beds count: an engine that ignores the perturbation (the native kernel)
+    // repeats each seed's run bitwise, and its copies carry no degree of freedom.
+    std::vector<const TestCurves*> distinct;
+    for (const auto& r : all[t])
+      if (std::none_of(distinct.begin(), distinct.end(), [&](const TestCurves* d) {
+            return d->loading.displacement_m == r.loading.displacement_m &&
+                   d->unloading.displacement_m == r.unloading.displacement_m;
+          }))
+        distinct.push_back(&r);
+    std::vector<TestCurves> reps;
+    for (const auto* d : distinct) reps.push_back(*d);
+    if (reps.size() < 3) continue;  // this test keeps per-prediction bands
+    NoiseModel& nm = noise_[t];
+    std::vector<const BranchCurve*> load, unload;
+    double peak = 0;
+    for (const auto& r : reps) {
+      load.push_back(&r.loading);
+      unload.push_back(&r.unloading);
+      peak += std::abs(r.loading.displacement_m.back()) / static_cast<double>(reps.size());
+    }
+    nm.loading_fraction = relative_scatter(load, peak);
+    nm.unloading_fraction = relative_scatter(unload, peak);
+    // The same floor as a prediction's own band: no grid point gets a near-zero band by chance.
+    for (auto* branch : {&nm.loading_fraction, &nm.unloading_fraction}) {
+      double pooled = 0;
+      for (double f : *branch) pooled += f * f;
+      pooled = std::sqrt(pooled / static_cast<double>(std::max<std::size_t>(1, branch->size())));
+      for (double& f : *branch) f = std::max(f, settings_.band_floor_of_pooled * pooled);
+    }
+    for (const auto& [obs, unused] : reps.front().observables) {
+      std::vector<double> v;
+      for (const auto& r : reps)
+        if (auto it = r.observables.find(obs); it != r.observables.end()) v.push_back(it->second);
+      if (v.size() < 3) continue;
+      double mean = 0, ss = 0;
+      for (double x : v) mean += x / static_cast<double>(v.size());
+      for (double x : v) ss += (x - mean) * (x - mean);
+      if (mean != 0) nm.observable_fraction[obs] = std::sqrt(ss / static_cast<double>(v.size() - 1)) / std::abs(mean);
+      (void)unused;
+    }
+    nm.dof = static_cast<double>(reps.size() - 1);
+  }
+}
+
 TestSet EngineDiagnosisModel::predict(const ParamValues& values, const std::vector<std::string>& effects) const {
   ++predictions_;
-  FitProblem problem(job_, evaluator_, [&](Scenario& s) { apply_effects(s, values, effects); });
-  std::vector<double> physical;
-  for (const auto& p : job_.free) physical.push_back(value_of(values, p.name, p.start));
-  const Evaluation e = problem.evaluate({problem.space().to_unit(physical)}).front();
+  const auto all = replicate_curves(job_, values, effects);
   const auto scen = scenarios(values, effects);
 
   TestSet out;
   for (std::size_t t = 0; t < job_.tests.size(); ++t) {
     const Scenario& s = scen[t].front();
-    std::vector<TestCurves> reps;
-    for (const auto& r : e.replicates[t]) {
-      try {
-        const double h = r.bed_height_after_fill_m > 0 ? r.bed_height_after_fill_m : s.apparatus.fill_height_m;
-        TestCurves c = curves_of(job_.tests[t].name, simulated_curve(r, s.compliance_m_per_n), s, h, settings_);
-        add_simulation_observables(c, r, s);
-        reps.push_back(std::move(c));
-      } catch (const ConfigError&) {
-        // a replicate that never reached a grid force counts as failed
-      }
-    }
+    const std::vector<TestCurves>& reps = all[t];
     TestCurves mean;
     mean.name = job_.tests[t].name;
     mean.piston_area_m2 = std::numbers::pi * s.apparatus.diameter_m * s.apparatus.diameter_m / 4;
@@ -316,6 +405,18 @@ TestSet EngineDiagnosisModel::predict(const ParamValues& values, const std::vect
                                                            count < 4 ? single_band : 0.0)
                                                 : (residual_like ? 10.0 : 1.0) * single_band;
       (void)unused;
+    }
+    // A measured noise model replaces the few replicates' scatter (see measure_noise).
+    if (t < noise_.size() && noise_[t].dof > 0) {
+      const NoiseModel& nm = noise_[t];
+      const double mean_peak = std::abs(mean.loading.displacement_m.back());
+      for (std::size_t i = 0; i < mean.loading.size() && i < nm.loading_fraction.size(); ++i)
+        mean.loading.scatter_m[i] = nm.loading_fraction[i] * mean_peak;
+      for (std::size_t i = 0; i < mean.unloading.size() && i < nm.unloading_fraction.size(); ++i)
+        mean.unloading.scatter_m[i] = nm.unloading_fraction[i] * mean_peak;
+      for (const auto& [obs, fraction] : nm.observable_fraction)
+        if (mean.observables.count(obs)) mean.observable_scatter[obs] = fraction * std::abs(mean.observables[obs]);
+      mean.scatter_dof = nm.dof;
     }
     out.push_back(std::move(mean));
   }

@@ -23,6 +23,7 @@
 //   machine_compliance exact: the diagnosis layer transforms the curves
 //   particle_shape     not implemented (clumps need multisphere in fill and compression)
 #include <cstddef>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -71,10 +72,35 @@ class EngineDiagnosisModel final : public DiagnosisModel {
   int predictions() const { return predictions_; }
   int failed_predictions() const { return failed_; }
 
+  // Where the probe's replicates differ: in their packing (the job's seeds and new ones, one
+  // run each: the scatter of a lab curve from a bed the model never filled, the real case),
+  // or only by a perturbation of the job's own packings (the scatter of a lab that shares the
+  // model's packing, as the self-check's does).
+  enum class NoiseSource { packings, perturbations };
+  // Measures the packing-noise band once, at `values` without effects, from `replicates`
+  // runs per test (distinct beds only; the first are the predictions' own, so cached), and
+  // from then on gives every prediction that band: each grid point's scatter as a fraction
+  // of the peak displacement, each observable's as a fraction of its value, with
+  // (distinct runs - 1) degrees of freedom (TestCurves::scatter_dof). Without it, each
+  // prediction's band is the scatter of its own few replicates: with two, one degree of
+  // freedom, and the same observable's band differed 13-fold between two LIGGGHTS self-check
+  // cases.
+  void measure_noise(const ParamValues& values, int replicates, NoiseSource source = NoiseSource::packings);
+  double noise_dof(std::size_t test) const { return test < noise_.size() ? noise_[test].dof : 0.0; }
+
  private:
+  struct NoiseModel {
+    std::vector<double> loading_fraction, unloading_fraction;  // of the peak displacement
+    std::map<std::string, double> observable_fraction;         // of the observable's value
+    double dof = 0;                                            // 0: not measured
+  };
+  std::vector<std::vector<TestCurves>> replicate_curves(const CalibrationJob& job, const ParamValues& values,
+                                                        const std::vector<std::string>& active_effects) const;
+
   const CalibrationJob& job_;
   Evaluator& evaluator_;
   EngineModelSettings settings_;
+  std::vector<NoiseModel> noise_;
   mutable int predictions_ = 0, failed_ = 0;
 };
 

@@ -41,6 +41,7 @@ EngineSelfCheckSettings settings_from_environment(std::vector<std::string> effec
   EngineSelfCheckSettings s;
   const char* evals = std::getenv("GRAINCAL_SELFCHECK_EVALUATIONS");
   s.diagnosis = dem_diagnosis_settings(evals ? std::atoi(evals) : 8);
+  s.diagnosis.progress = [](const std::string& line) { std::cerr << line << "\n"; };
   s.effects = std::move(effects);
   if (const char* e = std::getenv("GRAINCAL_SELFCHECK_EFFECTS")) {
     s.effects.clear();

@@ -174,7 +174,9 @@ TEST(DiagnosisRanking, APackingChangingEffectStartsFromTheBestOfAScan) {
 }
 
 TEST(DiagnosisRanking, AScannedRefitNeverEndsAboveTheBaseline) {
-  // No shape in the "lab": every clump scores worse than the sphere, which the scan must keep.
+  // No shape in the "lab": every clump scores worse than the sphere. The descent starts at the
+  // best clump of the scan (it is there to leave the sphere), and the sphere, kept as the
+  // fallback, is where the refit ends.
   const FakeOedometer fake(FakeOedometer::default_tests());
   const TestSet measured = synthetic_measurement(fake, FakeOedometer::reference_truth(), {}, 5);
   const RecordingOedometer model(fake);
@@ -183,8 +185,11 @@ TEST(DiagnosisRanking, AScannedRefitNeverEndsAboveTheBaseline) {
   const std::function<bool(const ResidualEntry&)> all = [](const ResidualEntry&) { return true; };
   const FitResult baseline = fit_model(model, measured, {}, FakeOedometer::reference_truth(), all, s);
   const FitResult shape = fit_model(model, measured, {"particle_shape"}, baseline.values, all, s);
-  EXPECT_NEAR(model.aspect_ratios.at(5), 1.0, 1e-12);  // the optimizer starts at the sphere
+  // Predictions 1-5 are the scan (the sphere, then (i - 1/2) / 4 of [1, 2.8]); the sixth is
+  // the optimizer's start: the best clump, the scan's first point 1.225.
+  EXPECT_NEAR(model.aspect_ratios.at(5), 1.225, 1e-12);
   EXPECT_LE(shape.objective, baseline.objective * (1 + 1e-12));
+  EXPECT_DOUBLE_EQ(shape.values.at("aspect_ratio"), 1.0);
 }
 
 TEST(DiagnosisRanking, ACandidateThatOnlyFinishesTheBaselineFitIsNotCredited) {

@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 
 #include "analysis/diagnosis_stats.hpp"
 
@@ -67,4 +68,19 @@ TEST(DiagnosisStats, ChiSquareUpperTailMatchesClosedForms) {
   }
   // Tabulated 5 % point of chi-square with 10 dof: 18.307.
   EXPECT_NEAR(chi_square_upper_tail(18.307, 10), 0.05, 1e-4);
+}
+
+TEST(DiagnosisStats, FUpperTailMatchesTablesAndTheChiSquareLimit) {
+  // Tabulated 5 % points of F (Abramowitz & Stegun, Table 26.9): F(1, 7) 5.59, F(5, 10) 3.33,
+  // F(1, 11) 4.84; 1 % point of F(1, 7): 12.25. Table values have 3-4 digits: 2e-4 on p.
+  EXPECT_NEAR(f_upper_tail(5.59, 1, 7), 0.05, 2e-4);
+  EXPECT_NEAR(f_upper_tail(3.33, 5, 10), 0.05, 2e-4);
+  EXPECT_NEAR(f_upper_tail(4.84, 1, 11), 0.05, 2e-4);
+  EXPECT_NEAR(f_upper_tail(12.25, 1, 7), 0.01, 2e-4);
+  // Infinite denominator degrees of freedom: the chi-square of n x with n dof, exactly.
+  const double inf = std::numeric_limits<double>::infinity();
+  EXPECT_DOUBLE_EQ(f_upper_tail(2.0, 3, inf), chi_square_upper_tail(6.0, 3));
+  // And a large finite one converges to it (F(3, 1e6) against chi-square: within 1e-4).
+  EXPECT_NEAR(f_upper_tail(2.0, 3, 1e6), chi_square_upper_tail(6.0, 3), 1e-4);
+  EXPECT_DOUBLE_EQ(f_upper_tail(0.0, 3, 7), 1.0);
 }

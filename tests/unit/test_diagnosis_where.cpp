@@ -139,3 +139,29 @@ TEST(DiagnosisWhere, ANoisyObservableWeighsLessThanACurvePoint) {
   EXPECT_NEAR(weight_of(weighed, observable::peak_strain), 1.0, 1e-9);
   EXPECT_NEAR(weight_of(weighed, observable::residual_strain), 0.02, 1e-9);
 }
+
+TEST(DiagnosisWhere, ABandEstimatedOnFewDegreesOfFreedomIsTestedByF) {
+  // The peak strain off by 6 bands: flagged against an exact band (chi-square, p ~ 2e-9);
+  // with a band from 3 replicates (2 dof) a t of 6 has p = 0.027, above the Bonferroni level
+  // (0.05 / 11 features), and is not; with 11 dof (12 replicates) p = 1.3e-4, and it is.
+  TestCurves meas = linear_test();
+  TestCurves pred = meas;
+  const double peak_strain = meas.observables.at(observable::peak_strain);
+  pred.observable_scatter[observable::peak_strain] = 0.01 * peak_strain;
+  pred.observables[observable::peak_strain] = 1.06 * peak_strain;
+  const auto flagged = [&](double dof) {
+    pred.scatter_dof = dof;
+    const WhereAnalysis w = locate_gap(compute_residuals({pred}, {meas}, SegmentSettings{}), SegmentSettings{});
+    return w.pooled_feature(observable::peak_strain)->beyond_band;
+  };
+  EXPECT_TRUE(flagged(0));
+  EXPECT_FALSE(flagged(2));
+  EXPECT_TRUE(flagged(11));
+  // The combined band's degrees of freedom (Welch-Satterthwaite) reach the residuals. An
+  // observable's measurement has no band: the peak strain's is the prediction's 11 (the
+  // other observables have no predicted scatter either: an exact floor, 0). A curve point
+  // adds an exact measured band equal to the predicted one: (2 v)^2 / (v^2 / 11) = 44.
+  pred.scatter_dof = 11;
+  for (const auto& r : compute_residuals({pred}, {meas}, SegmentSettings{}))
+    EXPECT_NEAR(r.band_dof, r.is_curve ? 44 : r.feature == observable::peak_strain ? 11 : 0, 1e-9) << r.feature;
+}

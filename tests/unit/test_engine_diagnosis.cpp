@@ -11,6 +11,8 @@
 #include "core/error.hpp"
 #include "core/packing.hpp"
 #include "core/scenario_json.hpp"
+#include "evaluate/engines.hpp"
+#include "io/config.hpp"
 #include "liggghts/deck_writer.hpp"
 #include "native/reference_materials.hpp"
 
@@ -229,3 +231,137 @@ TEST(EngineDiagnosisModel, ImplementsWhatTheEngineCanDo) {
   EXPECT_DOUBLE_EQ(p[0].loading.displacement_m.front(), 0.04);
 }
 
+
+// A stand-in engine whose every (packing seed, perturbation) run is a different bed: a
+// power-law loading d = d_peak (F / F_max)^(2/3) and a linear unloading to 40 % of the peak,
+// with d_peak scaled by 1 + 0.02 e, e a fixed pseudo-random number of (seed, perturbation),
+// and 1 / G^(1/3) as the parameter response. Fast and exact where the native kernel ignores
+// the perturbation (its runs are bitwise equal).
+struct ChaoticSpringEngine final : Engine {
+  std::string name() const override { return "chaotic-spring"; }
+  std::string version() const override { return "1"; }
+  std::string fingerprint(const Scenario& s) const override { return to_json(s).dump(); }
+  Expected<SimulationResult> run(const Scenario& s, const std::filesystem::path&, const ProgressFn&) const override {
+    const double e = std::sin(12.9898 * s.packing_seed + 78.233 * s.perturbation + 1.0);
+    const double peak = 2e-3 * (1 + 0.02 * e) * std::cbrt(11e6 / s.material.particle.shear_modulus_pa);
+    const double h0 = s.apparatus.fill_height_m, f_max = s.protocol.target_force_n;
+    SimulationResult r;
+    r.engine = name();
+    r.particle_count = 100;
+    r.particle_mass_kg = 0.02;
+    r.bed_height_after_fill_m = h0;
+    auto row = [&](Stage stage, double f, double d) {
+      r.series.time_s.push_back(static_cast<double>(r.series.size()) * 1e-3);
+      r.series.stage.push_back(static_cast<int>(stage));
+      r.series.piston_z_m.push_back(h0 - d);
+      r.series.piston_force_n.push_back(f);
+      r.series.base_force_n.push_back(0.8 * f);
+      r.series.wall_vertical_force_n.push_back(0.2 * f);
+      r.series.wall_radial_force_n.push_back(0.5 * f);
+      r.series.kinetic_energy_j.push_back(0);
+      r.series.bed_height_m.push_back(h0 - d);
+    };
+    for (int k = 0; k <= 400; ++k) {
+      const double f = f_max * k / 400.0;
+      row(f < s.protocol.preload_force_n ? Stage::preload : Stage::loading, f, peak * std::pow(f / f_max, 2.0 / 3.0));
+    }
+    for (int k = 1; k <= 400; ++k) {
+      const double f = f_max * (1 - k / 400.0);
+      row(Stage::unloading, f, peak * (0.4 + 0.6 * f / f_max));
+    }
+    return r;
+  }
+};
+
+// The noise probe: once measured, every prediction's band is the probe's relative scatter
+// (the same fraction at another parameter point, replicates - 1 degrees of freedom), where
+// without it a prediction's band is its own two replicates'. An engine whose replicates are
+// bitwise equal (the native kernel) gives no probe.
+TEST(EngineDiagnosisModel, TheNoiseProbeGivesEveryPredictionItsMeasuredBand) {
+  CalibrationJob job;
+  job.name = "noise-probe";
+  job.parallel_runs = 1;
+  job.packing_seeds = {2};
+  job.run_dir = std::filesystem::temp_directory_path() / "graincal_unit_noise_probe";
+  std::filesystem::remove_all(job.run_dir);
+  TestCase t;
+  t.name = "d40";
+  t.scenario = base_scenario();
+  t.scenario.protocol.preload_force_n = 10;
+  t.scenario.protocol.target_force_n = 200;
+  t.scenario.protocol.end_force_n = 5;
+  t.scenario.numerics.perturbation_replicates = 2;
+  job.tests = {t};
+  job.free = {{"shear_modulus_pa", {"particle.shear_modulus_pa"}, 2e6, 60e6, 11e6, Scale::log},
+              {"static_friction", {"particle_particle.static_friction"}, 0.1, 1.0, 0.6, Scale::linear}};
+  ChaoticSpringEngine engine;
+  Evaluator evaluator(engine, job.run_dir, job.parallel_runs);
+  EngineDiagnosisModel model(job, evaluator);
+  const ParamValues at = {{"shear_modulus_pa", 11e6}, {"static_friction", 0.6}};
+  const ParamValues other = {{"shear_modulus_pa", 14e6}, {"static_friction", 0.5}};
+  const auto fraction = [](const TestCurves& c, const char* obs) {
+    return c.observable_scatter.at(obs) / std::abs(c.observables.at(obs));
+  };
+  const TestSet own = model.predict(other, {});
+  ASSERT_EQ(own.size(), 1u);
+  EXPECT_EQ(own[0].scatter_dof, 0.0);
+
+  EXPECT_THROW(
+      {
+        try {
+          model.measure_noise(at, 2, EngineDiagnosisModel::NoiseSource::perturbations);
+        } catch (const ConfigError& e) {
+          EXPECT_STREQ(e.what(), "noise probe: 2 replicates give no usable scatter; use 3 or more");
+          throw;
+        }
+      },
+      ConfigError);
+  model.measure_noise(at, 6, EngineDiagnosisModel::NoiseSource::perturbations);
+  EXPECT_EQ(model.noise_dof(0), 5.0);
+  const TestSet p_at = model.predict(at, {});
+  const TestSet p_other = model.predict(other, {});
+  EXPECT_EQ(p_at[0].scatter_dof, 5.0);
+  EXPECT_EQ(p_other[0].scatter_dof, 5.0);
+  // The peak strain scales with d_peak, so its relative scatter is that of 1 + 0.02 e over
+  // the six replicates, computed here by hand.
+  double mean = 0, ss = 0;
+  std::vector<double> peaks;
+  for (std::uint32_t k = 0; k < 6; ++k) peaks.push_back(1 + 0.02 * std::sin(12.9898 * 2 + 78.233 * k + 1.0));
+  for (double v : peaks) mean += v / 6;
+  for (double v : peaks) ss += (v - mean) * (v - mean);
+  const double expected = std::sqrt(ss / 5) / mean;
+  // 1e-6: the peak strain is read off the force grid by interpolation of the sampled curve.
+  EXPECT_NEAR(fraction(p_at[0], observable::peak_strain), expected, 1e-6);
+  for (const char* obs : {observable::peak_strain, observable::unloading_modulus, observable::residual_strain})
+    // The same relative band at both points (measured once; 1e-12: rounding only).
+    EXPECT_NEAR(fraction(p_at[0], obs), fraction(p_other[0], obs), 1e-12) << obs;
+  // ... and no longer the scatter of the other point's own two replicates.
+  EXPECT_GT(std::abs(fraction(own[0], observable::peak_strain) - expected), 0.1 * expected);
+  // Curve bands: the probe's fraction of the peak, times this prediction's peak.
+  const double peak_at = std::abs(p_at[0].loading.displacement_m.back());
+  const double peak_other = std::abs(p_other[0].loading.displacement_m.back());
+  const std::size_t last = p_at[0].loading.size() - 1;
+  EXPECT_NEAR(p_other[0].loading.scatter_m[last] / peak_other, p_at[0].loading.scatter_m[last] / peak_at, 1e-12);
+  EXPECT_NEAR(p_at[0].loading.scatter_m[last] / peak_at, expected, 1e-6);
+
+  // Bitwise-equal replicates (two seeds, perturbations ignored): two distinct beds, not 12.
+  struct Deterministic final : Engine {
+    ChaoticSpringEngine inner;
+    std::string name() const override { return "deterministic-spring"; }
+    std::string version() const override { return "1"; }
+    std::string fingerprint(const Scenario& s) const override { return to_json(s).dump(); }
+    Expected<SimulationResult> run(const Scenario& s, const std::filesystem::path& d, const ProgressFn& p) const override {
+      Scenario unperturbed = s;
+      unperturbed.perturbation = 0;
+      return inner.run(unperturbed, d, p);
+    }
+  } deterministic;
+  job.packing_seeds = {2, 3};
+  Evaluator evaluator2(deterministic, job.run_dir / "deterministic", 1);
+  EngineDiagnosisModel model2(job, evaluator2);
+  model2.measure_noise(at, 6, EngineDiagnosisModel::NoiseSource::perturbations);
+  EXPECT_EQ(model2.noise_dof(0), 0.0);  // not adopted: each prediction keeps its own band
+  // New packings instead: seeds 2 and 3 (the job's) and 4..7, six distinct beds.
+  model2.measure_noise(at, 6, EngineDiagnosisModel::NoiseSource::packings);
+  EXPECT_EQ(model2.noise_dof(0), 5.0);
+}
