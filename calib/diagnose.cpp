@@ -41,8 +41,8 @@ void register_diagnose(CLI::App& app) {
   cmd->add_option("--evaluations", options->evaluations, "predictions per candidate fit (each runs tests x seeds simulations)");
   cmd->add_option("--baseline-evaluations", options->baseline_evaluations, "budget of the baseline fit when there is no result.json");
   cmd->add_option("--noise-replicates", options->noise_replicates,
-                  "perturbed runs per seed that measure the packing-noise band once, at the baseline (0: each "
-                  "prediction's own replicates)")
+                  "packings (the job's seeds, then new ones) that measure the packing-noise band once, at the "
+                  "baseline (0: each prediction's own replicates give its band)")
       ->check(CLI::NonNegativeNumber);
   cmd->add_flag("--selfcheck", options->selfcheck, "plant each effect in synthetic data and check the diagnosis finds it");
   cmd->add_option("--effects", options->effects, "self-check only these effects")->delimiter(',');
@@ -86,7 +86,7 @@ void register_diagnose(CLI::App& app) {
       const std::string budget_text = fmt::format(
           "DEM budget: {} prediction(s) per candidate fit and {} for the baseline refit (least squares from the "
           "baseline optimum), each running {} test(s) x {} packing seed(s); no hold-out fits; finite-difference step {} "
-          "of the unit box; packing-noise band measured once from {} perturbed runs per seed.",
+          "of the unit box; packing-noise band measured once from {} packings at the baseline.",
           options->evaluations, settings.baseline_max_evaluations, job.tests.size(), job.packing_seeds.size(),
           settings.jacobian_step, options->noise_replicates);
 
@@ -115,8 +115,7 @@ void register_diagnose(CLI::App& app) {
 
       diagnosis::EngineDiagnosisModel model(job, evaluator);
       if (options->noise_replicates > 0) {
-        board.message(fmt::format("measuring the packing-noise band at the baseline ({} perturbed runs per seed)",
-                                  options->noise_replicates));
+        board.message(fmt::format("measuring the packing-noise band at the baseline ({} packings)", options->noise_replicates));
         model.measure_noise(baseline, options->noise_replicates);
       }
       diagnosis::DiagnosisSettings ds = settings;

@@ -50,10 +50,8 @@ double rms_gap(const std::vector<ResidualEntry>& r, const Keep& keep) {
 }
 
 // The gap in excess of the packing-noise band: sqrt(max(0, objective - noise floor)).
-// The misfit in excess of the packing noise, feature by feature (test x segment or
-// observable): sqrt(sum max(0, sum w r^2 - sum w band^2)). Taken over all residuals at once, a
-// baseline whose curve points sit below their band (a fit selects the noise it matches)
-// cancelled a base share 6 bands off: the LIGGGHTS wall-friction case had no excess to close.
+}  // namespace
+
 double excess_gap(const std::vector<ResidualEntry>& r) {
   std::map<std::pair<std::size_t, std::string>, std::pair<double, double>> by_feature;  // misfit, floor
   for (const auto& e : r) {
@@ -65,6 +63,8 @@ double excess_gap(const std::vector<ResidualEntry>& r) {
   for (const auto& [key, part] : by_feature) excess += std::max(0.0, part.first - part.second);
   return std::sqrt(excess);
 }
+
+namespace {
 
 // 1 - after / before; NaN when either is unknown (no hold-out).
 double reduction(double before, double after) {

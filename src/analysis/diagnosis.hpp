@@ -139,6 +139,13 @@ FitResult fit_model(const DiagnosisModel& model, const TestSet& measured, const 
                     const ParamValues& start, const std::function<bool(const ResidualEntry&)>& keep,
                     const DiagnosisSettings& settings);
 
+// The misfit in excess of the packing noise, feature by feature (test x segment or
+// observable): sqrt(sum over features of max(0, sum w r^2 - sum w band^2)). Taken over all
+// residuals at once, a baseline whose curve points sit below their band (a fit selects the
+// noise it matches) cancelled a base share 6 bands off: the LIGGGHTS wall-friction case had
+// no excess to close.
+double excess_gap(const std::vector<ResidualEntry>& residuals);
+
 // Why an effect cannot explain the flagged features (empty: it can), from its signature.
 std::string signature_mismatch(const Effect& effect, const WhereAnalysis& where);
 

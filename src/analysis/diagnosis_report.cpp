@@ -215,7 +215,7 @@ std::string report_markdown(const DiagnosisResult& d, const ReportSettings& sett
   for (const auto& f : d.before.per_test) band_dof = std::max(band_dof, f.band_dof);
   if (band_dof > 0)
     md += fmt::format(
-        "The band was measured once, from perturbed replicates at the baseline start ({:.0f} degrees of freedom): "
+        "The band was measured once, from replicate runs at the baseline start ({:.0f} degrees of freedom): "
         "each chi-square is then an F test against that estimate.\n\n",
         band_dof);
   if (!d.baseline_projected_from.empty())

@@ -165,3 +165,28 @@ TEST(DiagnosisWhere, ABandEstimatedOnFewDegreesOfFreedomIsTestedByF) {
   for (const auto& r : compute_residuals({pred}, {meas}, SegmentSettings{}))
     EXPECT_NEAR(r.band_dof, r.is_curve ? 44 : r.feature == observable::peak_strain ? 11 : 0, 1e-9) << r.feature;
 }
+
+TEST(DiagnosisWhere, TheExcessGapIsCountedFeatureByFeature) {
+  // 39 curve points at half their band and one observable 6 bands off (band b = 0.01). Over
+  // all residuals at once the curve's shortfall (39 * 0.75 b^2) would cancel most of the
+  // observable's excess (35 b^2): sqrt(5.75) b. Feature by feature it is sqrt(35) b.
+  std::vector<ResidualEntry> r;
+  for (int i = 0; i < 39; ++i) {
+    ResidualEntry e;
+    e.feature = i < 20 ? "early_loading" : "late_loading";
+    e.value = (i % 2 ? 0.5 : -0.5) * 0.01;
+    e.band = 0.01;
+    r.push_back(e);
+  }
+  ResidualEntry k;
+  k.is_curve = false;
+  k.feature = observable::base_piston_ratio;
+  k.value = -0.06;
+  k.band = 0.01;
+  r.push_back(k);
+  EXPECT_NEAR(excess_gap(r), std::sqrt(35.0) * 0.01, 1e-12);
+  // The same observable in two tests is two features.
+  r.push_back(k);
+  r.back().test = 1;
+  EXPECT_NEAR(excess_gap(r), std::sqrt(70.0) * 0.01, 1e-12);
+}
