@@ -80,6 +80,15 @@ void add_simulation_observables(TestCurves& t, const SimulationResult& r, const 
   if (t.bed_height_m > 0) t.observables[observable::bulk_density] = r.particle_mass_kg / (t.piston_area_m2 * t.bed_height_m);
 }
 
+// Raises every entry to at least `fraction` of the entries' RMS: no grid point gets a
+// near-zero band by chance.
+void floor_at_fraction_of_pooled(std::vector<double>& scatter, double fraction) {
+  double pooled = 0;
+  for (double s : scatter) pooled += s * s;
+  pooled = scatter.empty() ? 0 : std::sqrt(pooled / static_cast<double>(scatter.size()));
+  for (double& s : scatter) s = std::max(s, fraction * pooled);
+}
+
 // Mean over replicates point by point, scatter = sample standard deviation (floored).
 void average_branch(BranchCurve& out, const std::vector<const BranchCurve*>& reps, double single_band,
                     double floor_fraction) {
@@ -99,10 +108,7 @@ void average_branch(BranchCurve& out, const std::vector<const BranchCurve*>& rep
     out.scatter_m.assign(n, single_band);
     return;
   }
-  double pooled = 0;
-  for (double s : out.scatter_m) pooled += s * s;
-  pooled = n ? std::sqrt(pooled / static_cast<double>(n)) : 0;
-  for (double& s : out.scatter_m) s = std::max(s, floor_fraction * pooled);
+  floor_at_fraction_of_pooled(out.scatter_m, floor_fraction);
 }
 
 }  // namespace
@@ -318,13 +324,9 @@ void EngineDiagnosisModel::measure_noise(const ParamValues& values, int replicat
     }
     nm.loading_fraction = relative_scatter(load, peak);
     nm.unloading_fraction = relative_scatter(unload, peak);
-    // The same floor as a prediction's own band: no grid point gets a near-zero band by chance.
-    for (auto* branch : {&nm.loading_fraction, &nm.unloading_fraction}) {
-      double pooled = 0;
-      for (double f : *branch) pooled += f * f;
-      pooled = std::sqrt(pooled / static_cast<double>(std::max<std::size_t>(1, branch->size())));
-      for (double& f : *branch) f = std::max(f, settings_.band_floor_of_pooled * pooled);
-    }
+    // The same floor as a prediction's own band.
+    floor_at_fraction_of_pooled(nm.loading_fraction, settings_.band_floor_of_pooled);
+    floor_at_fraction_of_pooled(nm.unloading_fraction, settings_.band_floor_of_pooled);
     for (const auto& [obs, unused] : reps.front().observables) {
       std::vector<double> v;
       for (const auto& r : reps)
