@@ -85,9 +85,11 @@ void register_diagnose(CLI::App& app) {
       settings.progress = [&board](const std::string& line) { board.message(line); };
       const std::string budget_text = fmt::format(
           "DEM budget: {} prediction(s) per candidate fit and {} for the baseline refit (least squares from the "
-          "baseline optimum), each running {} test(s) x {} packing seed(s); no hold-out fits; finite-difference step {} "
-          "of the unit box; packing-noise band measured once from {} packings at the baseline.",
-          options->evaluations, settings.baseline_max_evaluations, job.tests.size(), job.packing_seeds.size(),
+          "baseline optimum), {} more for each of the {} best candidates' second descent, each running {} test(s) x {} "
+          "packing seed(s); no hold-out fits; finite-difference step {} of the unit box; packing-noise band measured "
+          "once from {} packings at the baseline.",
+          options->evaluations, settings.baseline_max_evaluations, settings.leader_polish_evaluations,
+          settings.leader_polish_count, job.tests.size(), job.packing_seeds.size(),
           settings.jacobian_step, options->noise_replicates);
 
       if (options->selfcheck) {

@@ -442,11 +442,11 @@ DiagnosisResult diagnose(const DiagnosisModel& model, const TestSet& measured, c
   std::size_t fits_done = 0, fits_planned = 0;
   double best_objective = d.baseline.objective;
   std::string best_label = "baseline";
-  auto fit_candidate = [&](Candidate& c, const ParamValues& start) {
-    c.fit = fit_model(model, measured, c.effects, start, kAll, settings);
+  const auto finish_fit = [&](Candidate& c) {
     c.fitted = true;
     c.k = c.fit.free_parameters.size();
     score(c);
+    c.feature_z_rms.clear();
     for (const auto& f : locate_gap(c.fit.residuals, settings.segments).pooled) c.feature_z_rms[f.feature] = f.z_rms;
     ++fits_done;
     if (c.fit.objective < best_objective) {
@@ -458,6 +458,10 @@ DiagnosisResult diagnose(const DiagnosisModel& model, const TestSet& measured, c
     say(fmt::format("fit {} of ~{}: {} objective {:.4g} (gap {:+.0f} %); best so far {} {:.4g}; ~{:.0f} min left",
                     fits_done, std::max(fits_planned, fits_done), c.label, c.fit.objective, -100 * c.reduction,
                     best_label, best_objective, elapsed / static_cast<double>(fits_done + 1) * static_cast<double>(left) / 60));
+  };
+  auto fit_candidate = [&](Candidate& c, const ParamValues& start) {
+    c.fit = fit_model(model, measured, c.effects, start, kAll, settings);
+    finish_fit(c);
   };
   std::vector<Candidate> fitted, skipped;
   for (const Effect& effect : effect_registry())
@@ -519,6 +523,24 @@ DiagnosisResult diagnose(const DiagnosisModel& model, const TestSet& measured, c
   }
   const auto by_objective = [](const Candidate& a, const Candidate& b) { return a.fit.objective < b.fit.objective; };
   std::sort(fitted.begin(), fitted.end(), by_objective);
+  if (settings.leader_polish_count > 0 && settings.leader_polish_evaluations > 0) {
+    DiagnosisSettings polish = settings;
+    polish.optimizer.max_evaluations = settings.leader_polish_evaluations;
+    const std::size_t leaders = std::min(settings.leader_polish_count, fitted.size());
+    fits_planned += leaders;
+    for (std::size_t i = 0; i < leaders; ++i) {
+      Candidate& c = fitted[i];
+      if (!(c.fit.objective < d.baseline.objective)) continue;
+      // The effect's parameters are in the start: no scan, LM from the optimum, which it
+      // evaluates first, so the second descent never ends above the first.
+      FitResult more = fit_model(model, measured, c.effects, c.fit.values, kAll, polish);
+      const int spent = c.fit.evaluations + more.evaluations;
+      if (more.objective < c.fit.objective) c.fit = std::move(more);
+      c.fit.evaluations = spent;
+      finish_fit(c);
+    }
+    std::sort(fitted.begin(), fitted.end(), by_objective);
+  }
   if (!fitted.empty() && fitted.front().excess_reduction < settings.pair_threshold) {
     const std::size_t pool = std::min(settings.pair_pool, fitted.size());
     for (std::size_t i = 0; i < pool; ++i)

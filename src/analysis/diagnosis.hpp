@@ -69,6 +69,13 @@ struct DiagnosisSettings {
   bool project_candidates_on_baseline = false;
   // ...and then every candidate that did not beat the new baseline is fitted again from it.
   bool refit_from_projected_baseline = false;
+  // The best `leader_polish_count` single candidates (by objective, those below the baseline)
+  // get a second descent of `leader_polish_evaluations` predictions from their optimum: a
+  // short DEM budget stops on a curved valley (the LIGGGHTS wall-friction refit spent its 12
+  // at ratio 0.72, G 9.4 MPa, mu_s 0.46 against the planted 0.45, 11 MPa, 0.6), and the
+  // ranking and the gap reduction are read off the leaders. 0: no second descent.
+  std::size_t leader_polish_count = 0;
+  int leader_polish_evaluations = 0;
   // One line per finished step (baseline, each candidate fit, with the best so far and the
   // time left at the pace so far); empty: silent.
   std::function<void(const std::string&)> progress;

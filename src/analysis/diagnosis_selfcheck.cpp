@@ -44,6 +44,14 @@ std::vector<std::string> planted_cases(const DiagnosisModel& model, const std::v
   return planted;
 }
 
+unsigned case_noise_seed(unsigned base, const std::string& planted) {
+  if (planted == "none") return base;
+  const auto& effects = effect_registry();
+  for (std::size_t i = 0; i < effects.size(); ++i)
+    if (effects[i].name == planted) return base + 1 + static_cast<unsigned>(i);
+  return base + 1 + static_cast<unsigned>(effects.size());
+}
+
 void score_case(SelfCheckCase& c, const DiagnosisResult& d, const ParamSpec* spec) {
   const Candidate* best = d.best_candidate();
   c.diagnosed = best ? best->label : "none";
@@ -51,6 +59,7 @@ void score_case(SelfCheckCase& c, const DiagnosisResult& d, const ParamSpec* spe
   c.verdict = d.verdict;
   if (!best) return;
   c.gap_reduction = best->reduction;
+  c.excess_reduction = best->excess_reduction;
   c.heldout_reduction = best->heldout_reduction;
   for (const auto& p : best->extra_parameters)
     if (spec && p.name == spec->name) {
@@ -58,6 +67,16 @@ void score_case(SelfCheckCase& c, const DiagnosisResult& d, const ParamSpec* spe
       c.sigma = p.sigma;
       c.recovered = std::abs(p.value - c.true_value) <= std::max(2 * p.sigma, 0.05 * (spec->upper - spec->lower));
     }
+}
+
+void score_truth(SelfCheckCase& c, const DiagnosisResult& d, const DiagnosisModel& model, const TestSet& measured,
+                 const ParamValues& truth, const std::vector<std::string>& effects) {
+  c.baseline_objective = d.baseline.objective;
+  for (const auto& candidate : d.candidates)
+    if (candidate.fitted && candidate.label == c.planted) c.planted_fit_objective = candidate.fit.objective;
+  const auto residuals = compute_residuals(predict_with_effects(model, truth, effects), measured, d.segments);
+  c.truth_objective = weighted_sum_of_squares(residuals, [](const ResidualEntry&) { return true; });
+  c.truth_reduction = d.baseline.objective > 0 ? 1 - std::sqrt(c.truth_objective / d.baseline.objective) : 0.0;
 }
 
 SelfCheckResult run_self_check(const DiagnosisModel& model, const SelfCheckSettings& settings) {
@@ -78,9 +97,10 @@ SelfCheckResult run_self_check(const DiagnosisModel& model, const SelfCheckSetti
       c.parameter = spec->name;
       c.true_value = spec->example;
     }
-    const TestSet measured = synthetic_measurement(model, truth, effects, settings.noise_seed + static_cast<unsigned>(i));
+    const TestSet measured = synthetic_measurement(model, truth, effects, case_noise_seed(settings.noise_seed, c.planted));
     const DiagnosisResult d = diagnose(model, measured, model.nominal(), settings.diagnosis);
     score_case(c, d, spec);
+    score_truth(c, d, model, measured, truth, effects);
     result.cases.push_back(std::move(c));
   }
   return result;
@@ -118,13 +138,16 @@ std::string SelfCheckResult::confusion_table() const {
 
 std::string SelfCheckResult::summary_table() const {
   std::string out =
-      "| planted | diagnosed | correct | gap reduction | held-out reduction | parameter | true | fitted | sigma | recovered |\n"
-      "|---|---|---|---|---|---|---|---|---|---|\n";
+      "| planted | diagnosed | correct | gap reduction | excess-gap reduction | held-out reduction | parameter | true | "
+      "fitted | sigma | recovered | objective: baseline / planted refit / truth | reduction at the truth |\n"
+      "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const auto& c : cases)
-    out += fmt::format("| {} | {} | {} | {:.0f} % | {:.0f} % | {} | {:.4g} | {:.4g} | {:.2g} | {} |\n", c.planted,
-                       c.diagnosed, c.correct ? "yes" : "NO", 100 * c.gap_reduction, 100 * c.heldout_reduction,
-                       c.parameter.empty() ? "-" : c.parameter, c.true_value, c.fitted_value, c.sigma,
-                       c.parameter.empty() ? "-" : (c.recovered ? "yes" : "no"));
+    out += fmt::format("| {} | {} | {} | {:.0f} % | {:.0f} % | {:.0f} % | {} | {:.4g} | {:.4g} | {:.2g} | {} | {:.4g} / {:.4g} / {:.4g} | "
+                       "{:.0f} % |\n",
+                       c.planted, c.diagnosed, c.correct ? "yes" : "NO", 100 * c.gap_reduction, 100 * c.excess_reduction,
+                       100 * c.heldout_reduction, c.parameter.empty() ? "-" : c.parameter, c.true_value, c.fitted_value,
+                       c.sigma, c.parameter.empty() ? "-" : (c.recovered ? "yes" : "no"), c.baseline_objective,
+                       c.planted_fit_objective, c.truth_objective, 100 * c.truth_reduction);
   return out;
 }
 

@@ -3,6 +3,7 @@
 // in synthetic "measured" data from the model, add packing noise, diagnose with the effect
 // withheld from the baseline, and score the ranking, the gap reduction and the recovery of
 // the planted parameter. A null case (nothing planted) must not be flagged.
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -15,7 +16,7 @@ struct SelfCheckSettings {
   ParamValues truth;                 // baseline values of the synthetic lab
   std::vector<std::string> effects;  // empty: every registered effect the model supports
   bool include_null = true;
-  unsigned noise_seed = 7;           // std::mt19937 seed; case i uses seed + i
+  unsigned noise_seed = 7;           // std::mt19937 seed of the null case (case_noise_seed)
 };
 
 struct SelfCheckCase {
@@ -28,6 +29,16 @@ struct SelfCheckCase {
   double true_value = 0, fitted_value = 0, sigma = 0;
   bool recovered = false;  // |fitted - true| <= max(2 sigma, 5 % of the parameter's range)
   std::string verdict;
+  // The objective of the baseline fit, of the planted effect's own refit (NaN when it was
+  // not fitted) and of the planted model at the planted values themselves, and the total gap
+  // reduction the truth would give, 1 - sqrt(truth / baseline): with the packing noise in
+  // the data even the truth leaves a gap, and a refit ending above the truth is a search
+  // failure, not a blind spot of the data.
+  double baseline_objective = 0;
+  double planted_fit_objective = std::numeric_limits<double>::quiet_NaN();
+  double truth_objective = std::numeric_limits<double>::quiet_NaN();
+  double truth_reduction = std::numeric_limits<double>::quiet_NaN();
+  double excess_reduction = 0;  // the best candidate's, on the gap beyond the noise band
 };
 
 struct SelfCheckResult {
@@ -48,9 +59,20 @@ TestSet synthetic_measurement(const DiagnosisModel& model, const ParamValues& va
 std::vector<std::string> planted_cases(const DiagnosisModel& model, const std::vector<std::string>& effects,
                                        bool include_null);
 
+// The noise seed of a planted case: `base` for the null case, base + 1 + the effect's place in
+// the registry otherwise, so that a case's synthetic data do not depend on which other cases
+// run with it (seeded by position in the list, the LIGGGHTS wall-friction case changed its
+// data, and every fit, when the shape case was put before it).
+unsigned case_noise_seed(unsigned base, const std::string& planted);
+
 // Fills the diagnosed label, correctness, gap reductions and parameter recovery of a case
 // from its diagnosis (spec: the planted effect's first parameter, null for the null case).
 void score_case(SelfCheckCase& c, const DiagnosisResult& d, const ParamSpec* spec);
+
+// Fills the case's objectives at the truth (`truth`: baseline and planted values; `effects`:
+// the planted one, or none) and of the planted effect's refit. One prediction.
+void score_truth(SelfCheckCase& c, const DiagnosisResult& d, const DiagnosisModel& model, const TestSet& measured,
+                 const ParamValues& truth, const std::vector<std::string>& effects);
 
 SelfCheckResult run_self_check(const DiagnosisModel& model, const SelfCheckSettings& settings);
 

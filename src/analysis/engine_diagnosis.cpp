@@ -36,6 +36,8 @@ DiagnosisSettings dem_diagnosis_settings(int evaluations) {
   s.refit_from_projected_baseline = true;
   s.scan_every_effect = true;
   s.scan_steps_baseline = true;
+  s.leader_polish_count = 2;
+  s.leader_polish_evaluations = evaluations;
   // With the band measured by the noise probe (kNoiseProbeReplicates) a noisy observable
   // counts for less; with each prediction's two-replicate band the weights scattered with it
   // (the LIGGGHTS null case flagged a gap).
@@ -93,7 +95,7 @@ SelfCheckResult run_engine_self_check(const CalibrationJob& job, Evaluator& eval
       }
       Scenario recorded = s;
       recorded.compliance_m_per_n += compliance;
-      const std::uint32_t noise_seed = settings.noise_seed + static_cast<std::uint32_t>(i);
+      const std::uint32_t noise_seed = case_noise_seed(settings.noise_seed, c.planted);
       const Curve curve = add_instron_noise(laboratory_curve(*outcome.result, recorded), InstronNoise{}, noise_seed);
       const fs::path csv = case_dir / (job.tests[t].name + ".csv");
       write_instron_csv(csv, curve,
@@ -149,6 +151,10 @@ SelfCheckResult run_engine_self_check(const CalibrationJob& job, Evaluator& eval
     const DiagnosisResult d = diagnose(model, measured, start, ds);
     write_report(d, case_dir / "report");
     score_case(c, d, spec);
+    // The truth on the model's side: the planted values, the engine-run effect (compliance
+    // is the lab's series spring, an exact transform of the prediction).
+    score_truth(c, d, model, measured, values, c.planted == "none" ? std::vector<std::string>{}
+                                                                    : std::vector<std::string>{c.planted});
     result.cases.push_back(std::move(c));
   }
   return result;

@@ -32,7 +32,7 @@ struct EngineSelfCheckSettings {
   std::vector<std::string> effects;  // empty: every effect the model supports
   bool include_null = true;
   std::uint32_t synthetic_seed = 9001;  // packing seed of the synthetic lab (+ test index); not a fit seed
-  std::uint32_t noise_seed = 7;         // + case index
+  std::uint32_t noise_seed = 7;         // of the null case; see case_noise_seed
   std::string command;                  // the command line, written into every synthetic CSV
   // Planted values instead of the effects' examples (which are sized for the 100 mm, 785 N
   // test: 4e-7 m/N of compliance is 1.7 % of the CI-scale peak displacement, inside the

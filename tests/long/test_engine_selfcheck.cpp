@@ -130,6 +130,8 @@ TEST(EngineSelfCheck, LiggghtsIssueEffects) {
       settings_from_environment({"contact_plasticity", "wall_friction", "particle_shape", "machine_compliance"});
   s.synthetic_seed = 1;
   s.planted_values = {{"compliance", 1e-6}};
+  // GRAINCAL_SELFCHECK_COMPLIANCE (m/N) plants another compliance: the detection limit.
+  if (const char* c = std::getenv("GRAINCAL_SELFCHECK_COMPLIANCE")) s.planted_values["compliance"] = std::atof(c);
   // An instrumented oedometer: side-wall K and a base load cell, besides the weighed sample's
   // bulk density. With the piston curve alone the baseline refit absorbs wall friction into
   // mu_s and G (it was diagnosed 'none').

@@ -264,3 +264,46 @@ TEST(DiagnosisRanking, AScanThatStepsTheBaselineLetsAClumpBedBeatTheSphere) {
   EXPECT_LT(stepped.objective, 0.7 * held.objective);
   EXPECT_EQ(stepped.evaluations, held.evaluations + 4 + 4);  // the Jacobian's 4, one step per scan value
 }
+
+TEST(DiagnosisRanking, TheLeadingCandidatesGetASecondDescent) {
+  // Wall friction planted; a budget of 8 LM predictions per fit (two Jacobians of a
+  // 3-parameter fit, a DEM budget) leaves the wall-friction refit short of the planted ratio
+  // 0.45 (measured: 0.59, 67 % of the gap closed). The second descent of the two leaders from
+  // their optimum goes on (measured: 0.48, 91 %), and each keeps its lower objective.
+  const FakeOedometer fake(FakeOedometer::default_tests());
+  const TestSet measured = synthetic_measurement(
+      fake, with_examples(FakeOedometer::reference_truth(), {"wall_friction"}), {"wall_friction"}, 5);
+  DiagnosisSettings s;
+  s.optimizer.algorithm = "lm";
+  s.optimizer.max_evaluations = 8;
+  s.prune_by_signature = false;
+  s.holdout = HoldoutMode::none;
+  s.pair_pool = 0;
+  s.refit_baseline = false;
+  const auto candidate = [](const DiagnosisResult& d, const std::string& label) {
+    return *std::find_if(d.candidates.begin(), d.candidates.end(), [&](const Candidate& c) { return c.label == label; });
+  };
+  const DiagnosisResult once = diagnose(fake, measured, FakeOedometer::reference_truth(), s);
+  s.leader_polish_count = 2;
+  s.leader_polish_evaluations = 8;
+  const DiagnosisResult twice = diagnose(fake, measured, FakeOedometer::reference_truth(), s);
+  ASSERT_EQ(once.candidates.front().label, "wall_friction") << once.verdict;
+  ASSERT_EQ(twice.candidates.front().label, "wall_friction") << twice.verdict;
+  const Candidate a = candidate(once, "wall_friction"), b = candidate(twice, "wall_friction");
+  EXPECT_LT(b.fit.objective, a.fit.objective);
+  EXPECT_GT(b.reduction, a.reduction);
+  EXPECT_GT(b.fit.evaluations, a.fit.evaluations);
+  EXPECT_LT(std::abs(b.fit.values.at("wall_friction_ratio") - 0.45), std::abs(a.fit.values.at("wall_friction_ratio") - 0.45));
+  // Only the two leaders (by objective after the first descent) descend again.
+  std::vector<Candidate> ranked(once.candidates.begin(), once.candidates.end());
+  std::sort(ranked.begin(), ranked.end(), [](const Candidate& x, const Candidate& y) { return x.fit.objective < y.fit.objective; });
+  for (std::size_t i = 0; i < ranked.size(); ++i) {
+    const Candidate& again = candidate(twice, ranked[i].label);
+    if (i < 2) {
+      EXPECT_GT(again.fit.evaluations, ranked[i].fit.evaluations) << ranked[i].label;
+      EXPECT_LE(again.fit.objective, ranked[i].fit.objective) << ranked[i].label;
+    } else {
+      EXPECT_EQ(again.fit.evaluations, ranked[i].fit.evaluations) << ranked[i].label;
+    }
+  }
+}

@@ -30,6 +30,11 @@ TEST(DiagnosisSelfCheck, FakeRanksEveryPlantedEffectFirstAndFlagsNothingInTheNul
     // so at least 70 % of the RMS gap must go (the pair threshold of the diagnosis).
     EXPECT_GE(c.gap_reduction, 0.7) << c.planted;
     EXPECT_GT(c.heldout_reduction, 0.5) << c.planted;
+    // The truth scores near the band (the noise the data were given), far below the baseline,
+    // and the planted refit, a least-squares optimum on the same data, at or below the truth
+    // (1 % for BOBYQA's stopping tolerance on this smooth fake).
+    EXPECT_GT(c.truth_reduction, 0.7) << c.planted;
+    EXPECT_LT(c.planted_fit_objective, 1.01 * c.truth_objective) << c.planted;
   }
   // The confusion table is the identity: one planted case per row, on the diagonal.
   const std::string table = r.confusion_table();
@@ -38,4 +43,16 @@ TEST(DiagnosisSelfCheck, FakeRanksEveryPlantedEffectFirstAndFlagsNothingInTheNul
     for (std::size_t j = 0; j < r.cases.size(); ++j) row += i == j ? " 1 |" : " 0 |";
     EXPECT_NE(table.find(row), std::string::npos) << row << "\n" << table;
   }
+}
+
+TEST(DiagnosisSelfCheck, ACaseKeepsItsNoiseSeedWhateverRunsWithIt) {
+  // By place in the registry: plasticity, wall friction, shape, polydispersity, compliance,
+  // packing density. With every effect planted in registry order this equals base + case index.
+  EXPECT_EQ(case_noise_seed(7, "none"), 7u);
+  EXPECT_EQ(case_noise_seed(7, "contact_plasticity"), 8u);
+  EXPECT_EQ(case_noise_seed(7, "wall_friction"), 9u);
+  EXPECT_EQ(case_noise_seed(7, "machine_compliance"), 12u);
+  const FakeOedometer model(FakeOedometer::default_tests());
+  const auto cases = planted_cases(model, {}, true);
+  for (std::size_t i = 0; i < cases.size(); ++i) EXPECT_EQ(case_noise_seed(7, cases[i]), 7u + i) << cases[i];
 }
