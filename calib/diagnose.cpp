@@ -41,8 +41,9 @@ void register_diagnose(CLI::App& app) {
   cmd->add_option("--evaluations", options->evaluations, "predictions per candidate fit (each runs tests x seeds simulations)");
   cmd->add_option("--baseline-evaluations", options->baseline_evaluations, "budget of the baseline fit when there is no result.json");
   cmd->add_option("--noise-replicates", options->noise_replicates,
-                  "packings (the job's seeds, then new ones) that measure the packing-noise band once, at the "
-                  "baseline (0: each prediction's own replicates give its band)")
+                  "replicates that measure the packing-noise band once, at the baseline: packings (the job's "
+                  "seeds, then new ones), or, in --selfcheck when the lab shares the job's single seed, perturbed "
+                  "runs of that packing (0: each prediction's own replicates give its band)")
       ->check(CLI::NonNegativeNumber);
   cmd->add_flag("--selfcheck", options->selfcheck, "plant each effect in synthetic data and check the diagnosis finds it");
   cmd->add_option("--effects", options->effects, "self-check only these effects")->delimiter(',');
