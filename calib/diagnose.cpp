@@ -88,7 +88,8 @@ void register_diagnose(CLI::App& app) {
           "DEM budget: {} prediction(s) per candidate fit and {} for the baseline refit (least squares from the "
           "baseline optimum), {} more for each of the {} best candidates' second descent, each running {} test(s) x {} "
           "packing seed(s); no hold-out fits; finite-difference step {} of the unit box; packing-noise band measured "
-          "once from {} packings at the baseline.",
+          "once from {} replicates at the baseline (packings; in a self-check sharing the job's single seed, perturbed "
+          "runs of it).",
           options->evaluations, settings.baseline_max_evaluations, settings.leader_polish_evaluations,
           settings.leader_polish_count, job.tests.size(), job.packing_seeds.size(),
           settings.jacobian_step, options->noise_replicates);

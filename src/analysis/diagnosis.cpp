@@ -49,7 +49,6 @@ double rms_gap(const std::vector<ResidualEntry>& r, const Keep& keep) {
   return n ? std::sqrt(weighted_sum_of_squares(r, keep) / static_cast<double>(n)) : 0;
 }
 
-// The gap in excess of the packing-noise band: sqrt(max(0, objective - noise floor)).
 }  // namespace
 
 double excess_gap(const std::vector<ResidualEntry>& r) {
