@@ -2,6 +2,7 @@
 
 #include <fcntl.h>
 #include <signal.h>
+#include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -22,14 +23,18 @@ ProcessOutcome run_process(const ProcessSpec& spec, const std::function<void(dou
   std::vector<std::string> env_strings;
   for (const auto& [key, value] : spec.environment) env_strings.push_back(key + "=" + value);
 
+  const pid_t parent = getpid();
   const pid_t pid = fork();
   if (pid < 0) {
     outcome.failed_to_start = true;
     return outcome;
   }
   if (pid == 0) {
-    // Child: own process group so that a time-out can kill mpirun and all its ranks.
+    // Child: own process group so that a time-out can kill mpirun and all its ranks; that
+    // group no longer gets the terminal's Ctrl-C, so the child is told to end when the thread
+    // that started it dies (a killed calibration left its LIGGGHTS runs going, holding both cores).
     setpgid(0, 0);
+    if (prctl(PR_SET_PDEATHSIG, SIGTERM) != 0 || getppid() != parent) _exit(125);
     if (chdir(work_dir.c_str()) != 0) _exit(126);
     const int fd = open(output_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
     if (fd < 0) _exit(126);
