@@ -28,6 +28,30 @@ double interpolate(const std::vector<double>& x, const std::vector<double>& y, d
   return y.back();
 }
 
+double replicate_lag1_correlation(const std::vector<std::vector<const BranchCurve*>>& branch_sets) {
+  double num = 0, den = 0;
+  for (const auto& reps : branch_sets) {
+    if (reps.size() < 3) continue;
+    const std::size_t n = reps.front()->displacement_m.size();
+    const double m = static_cast<double>(reps.size());
+    std::vector<double> mean(n, 0), sd(n, 0);
+    for (std::size_t i = 0; i < n; ++i) {
+      for (const auto* r : reps) mean[i] += r->displacement_m[i] / m;
+      for (const auto* r : reps) sd[i] += (r->displacement_m[i] - mean[i]) * (r->displacement_m[i] - mean[i]);
+      sd[i] = std::sqrt(sd[i] / (m - 1));
+    }
+    const auto z = [&](const BranchCurve* r, std::size_t i) {
+      return sd[i] > 0 ? (r->displacement_m[i] - mean[i]) / sd[i] : 0.0;
+    };
+    for (const auto* r : reps)
+      for (std::size_t i = 0; i < n; ++i) {
+        den += z(r, i) * z(r, i);
+        if (i > 0) num += z(r, i) * z(r, i - 1);
+      }
+  }
+  return den > 0 ? num / den : 0.0;
+}
+
 void derive_curve_observables(TestCurves& test) {
   const auto& load = test.loading;
   const auto& unload = test.unloading;

@@ -45,6 +45,9 @@ struct TestCurves {
   // Degrees of freedom of the scatter estimates (0: unknown or known exactly; see
   // ResidualEntry::band_dof).
   double scatter_dof = 0;
+  // Lag-1 correlation of the scatter from one grid point to the next along a branch (0:
+  // independent points, or unknown); the runs test of a segment is taken against it.
+  double scatter_lag1_correlation = 0;
 };
 
 using TestSet = std::vector<TestCurves>;
@@ -52,6 +55,11 @@ using TestSet = std::vector<TestCurves>;
 // Fraction of the unloading force drop that defines the near-linear first unloading
 // (used by the unloading modulus and by the segmentation).
 inline constexpr double kFirstUnloadingFraction = 0.3;
+
+// The lag-1 correlation, along the branch, of replicates' deviations from their point-wise
+// mean, each deviation in units of its point's standard deviation; pooled over the branch
+// sets given (each: the replicates of one branch, on one grid). 0 with fewer than 3 replicates.
+double replicate_lag1_correlation(const std::vector<std::vector<const BranchCurve*>>& branch_sets);
 
 // (Re)computes the curve-derived observables from the branches.
 void derive_curve_observables(TestCurves& test);

@@ -45,7 +45,7 @@ FeatureStats summarise(const std::string& test, const std::string& feature, bool
   st.is_curve = is_curve;
   st.n = group.size();
   std::vector<double> values;
-  double sum = 0, sum2 = 0, band2 = 0, z = 0, z2 = 0;
+  double sum = 0, sum2 = 0, band2 = 0, z = 0, z2 = 0, band_rho = 0;
   // The band test's denominator degrees of freedom: the least of the group's (0: exact).
   double band_dof = std::numeric_limits<double>::infinity();
   for (const auto* r : group) {
@@ -56,6 +56,7 @@ FeatureStats summarise(const std::string& test, const std::string& feature, bool
     band2 += r->band * r->band;
     z += r->value / r->band;
     z2 += (r->value / r->band) * (r->value / r->band);
+    band_rho += r->band_lag1_correlation;
   }
   const double n = static_cast<double>(st.n);
   if (st.n == 0) return st;
@@ -72,7 +73,7 @@ FeatureStats summarise(const std::string& test, const std::string& feature, bool
   st.durbin_watson = std::numeric_limits<double>::quiet_NaN();
   if (is_curve) {
     st.durbin_watson = durbin_watson(values);
-    const RunsTest runs = runs_test(values);
+    const RunsTest runs = runs_test(values, band_rho / n);
     st.runs = runs.runs;
     st.runs_p = runs.p_value;
   }
@@ -112,6 +113,10 @@ std::vector<ResidualEntry> compute_residuals(const TestSet& predicted, const Tes
         r.band_dof = combined_dof(scatter_at(pb.scatter_m, i), p.scatter_dof, scatter_at(mb.scatter_m, i), m.scatter_dof);
         r.band = std::max(std::hypot(scatter_at(pb.scatter_m, i), scatter_at(mb.scatter_m, i)) / peak,
                           settings.min_band_fraction);
+        const double vp = scatter_at(pb.scatter_m, i) * scatter_at(pb.scatter_m, i);
+        const double vm = scatter_at(mb.scatter_m, i) * scatter_at(mb.scatter_m, i);
+        if (vp + vm > 0)
+          r.band_lag1_correlation = (vp * p.scatter_lag1_correlation + vm * m.scatter_lag1_correlation) / (vp + vm);
         out.push_back(std::move(r));
       }
     };
@@ -144,8 +149,12 @@ std::vector<ResidualEntry> compute_residuals(const TestSet& predicted, const Tes
       // A noisier observable counts for less, by its variance against a curve point's (a
       // Gaussian likelihood's 1 / band^2): unweighted, the residual strain (seed scatter ~15 %)
       // outweighed the whole curve in the LIGGGHTS wall-friction case.
+      // A precise one counts for more, up to max_observable_noise_weight and never more than
+      // the whole curve of its test (its points are correlated along a branch; one scalar
+      // outweighing all of them would leave the curve unfitted).
       if (settings.weigh_observables_by_noise && curve_band > 0)
-        r.weight *= std::min(1.0, (curve_band / r.band) * (curve_band / r.band));
+        r.weight *= std::min({settings.max_observable_noise_weight, (curve_band / r.band) * (curve_band / r.band),
+                              static_cast<double>(curve_bands.size())});
       out.push_back(std::move(r));
     }
   }

@@ -20,8 +20,14 @@ struct SegmentSettings {
   double family_alpha = 0.05;              // per family of tests (band, runs), Bonferroni-split
   double min_band_fraction = 1e-3;         // band floor: 0.1 % of peak displacement / of a value
   double observable_weight = 1.0;          // weight of an observable's relative residual
-  // ...times min(1, (median curve band / its band)^2) (see compute_residuals).
+  // ...times min(max_observable_noise_weight, (median curve band / its band)^2, the test's
+  // number of curve points) (see compute_residuals).
   bool weigh_observables_by_noise = false;
+  // 1: a precise observable weighs as one curve point. Above 1 it weighs by its band like a
+  // Gaussian likelihood, up to its test's whole curve: the LIGGGHTS shape case's bulk density,
+  // 48 bands off, weighed like one curve point (4.8 % of the objective) and the aspect-ratio
+  // scan was not drawn to the fill that matched it.
+  double max_observable_noise_weight = 1.0;
 };
 
 // One residual. Curve residuals are normalised by the measured peak displacement of their
@@ -40,6 +46,9 @@ struct ResidualEntry {
   // replicates; the band test is then a chi-square, else an F test).
   double band_dof = 0;
   double weight = 1;       // in the objective: sum weight * value^2
+  // Curve points: the band's lag-1 correlation along the branch (TestCurves::
+  // scatter_lag1_correlation of prediction and measurement, weighted by their variances).
+  double band_lag1_correlation = 0;
 };
 
 std::vector<ResidualEntry> compute_residuals(const TestSet& predicted, const TestSet& measured,

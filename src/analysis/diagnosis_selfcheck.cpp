@@ -54,7 +54,8 @@ unsigned case_noise_seed(unsigned base, const std::string& planted) {
 
 void score_case(SelfCheckCase& c, const DiagnosisResult& d, const ParamSpec* spec) {
   const Candidate* best = d.best_candidate();
-  c.diagnosed = best ? best->label : "none";
+  // "unexplained gap": flagged, but no candidate explains it (on the null case still a flag).
+  c.diagnosed = best ? best->label : d.null_verdict() ? "none" : "unexplained gap";
   c.correct = c.diagnosed == c.planted;
   c.verdict = d.verdict;
   if (!best) return;

@@ -21,7 +21,7 @@ struct SelfCheckSettings {
 
 struct SelfCheckCase {
   std::string planted;    // effect name, or "none"
-  std::string diagnosed;  // best candidate's label, or "none"
+  std::string diagnosed;  // best candidate's label, "none" (nothing flagged) or "unexplained gap"
   bool correct = false;
   double gap_reduction = 0;
   double heldout_reduction = 0;

@@ -3,7 +3,9 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <numbers>
 
+#include <boost/math/distributions/binomial.hpp>
 #include <boost/math/distributions/fisher_f.hpp>
 
 namespace graincal::diagnosis {
@@ -53,6 +55,16 @@ RunsTest runs_test(const std::vector<double>& residuals) {
   double p = 0;
   for (std::size_t r = 2; r <= result.runs; ++r) p += runs_probability(r, result.positives, result.negatives);
   result.p_value = std::min(1.0, p);
+  return result;
+}
+
+RunsTest runs_test(const std::vector<double>& residuals, double noise_rho1) {
+  RunsTest result = runs_test(residuals);
+  if (!(noise_rho1 > 0) || result.positives == 0 || result.negatives == 0) return result;
+  const double q = std::acos(std::min(noise_rho1, 1.0)) / std::numbers::pi;
+  const auto pairs = static_cast<double>(result.positives + result.negatives - 1);
+  const auto changes = static_cast<double>(result.runs - 1);
+  result.p_value = q > 0 ? boost::math::cdf(boost::math::binomial_distribution<double>(pairs, q), changes) : 1.0;
   return result;
 }
 

@@ -24,6 +24,16 @@ struct RunsTest {
 // Runs of equal sign in the residual sequence; exact zeros are dropped.
 RunsTest runs_test(const std::vector<double>& residuals);
 
+// The runs test against noise that is itself correlated from point to point with lag-1
+// correlation noise_rho1 > 0 (a DEM curve's chaos shifts a stretch of a branch, not one
+// point): two neighbours of a zero-mean bivariate normal with correlation rho differ in sign
+// with probability q = arccos(rho) / pi (Sheppard 1899, Phil. Trans. A 192:101), and the
+// n - 1 sign changes are taken as Binomial(n - 1, q); p = P(changes <= observed). Against
+// the Wald-Wolfowitz test (independent points) the LIGGGHTS null case, whose perturbed runs
+// correlate at rho ~ 0.8 along a branch, flagged its unloading tail. noise_rho1 <= 0: the
+// exact test above.
+RunsTest runs_test(const std::vector<double>& residuals, double noise_rho1);
+
 // Lag-1 autocorrelation rho1 = sum e_t e_{t-1} / sum e_t^2, summed within blocks only
 // (block_starts: indices where a new independent sequence begins; 0 is implied).
 double lag1_autocorrelation(const std::vector<double>& residuals,

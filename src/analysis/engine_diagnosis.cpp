@@ -1,6 +1,7 @@
 #include "analysis/engine_diagnosis.hpp"
 
 #include <fstream>
+#include <limits>
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
@@ -42,6 +43,9 @@ DiagnosisSettings dem_diagnosis_settings(int evaluations) {
   // counts for less; with each prediction's two-replicate band the weights scattered with it
   // (the LIGGGHTS null case flagged a gap).
   s.segments.weigh_observables_by_noise = true;
+  // ...and a precise one for more, up to its test's whole curve: a fill-only observable (the
+  // bulk density of a weighed sample) is what tells a clump bed from a sphere bed.
+  s.segments.max_observable_noise_weight = std::numeric_limits<double>::infinity();
   return s;
 }
 

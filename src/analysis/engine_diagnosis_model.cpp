@@ -339,6 +339,7 @@ void EngineDiagnosisModel::measure_noise(const ParamValues& values, int replicat
       (void)unused;
     }
     nm.dof = static_cast<double>(reps.size() - 1);
+    nm.lag1_correlation = replicate_lag1_correlation({load, unload});
   }
 }
 
@@ -419,6 +420,7 @@ TestSet EngineDiagnosisModel::predict(const ParamValues& values, const std::vect
       for (const auto& [obs, fraction] : nm.observable_fraction)
         if (mean.observables.count(obs)) mean.observable_scatter[obs] = fraction * std::abs(mean.observables[obs]);
       mean.scatter_dof = nm.dof;
+      mean.scatter_lag1_correlation = nm.lag1_correlation;
     }
     out.push_back(std::move(mean));
   }

@@ -93,6 +93,7 @@ class EngineDiagnosisModel final : public DiagnosisModel {
     std::vector<double> loading_fraction, unloading_fraction;  // of the peak displacement
     std::map<std::string, double> observable_fraction;         // of the observable's value
     double dof = 0;                                            // 0: not measured
+    double lag1_correlation = 0;                               // along a branch
   };
   std::vector<std::vector<TestCurves>> replicate_curves(const CalibrationJob& job, const ParamValues& values,
                                                         const std::vector<std::string>& active_effects) const;

@@ -56,3 +56,24 @@ TEST(DiagnosisSelfCheck, ACaseKeepsItsNoiseSeedWhateverRunsWithIt) {
   const auto cases = planted_cases(model, {}, true);
   for (std::size_t i = 0; i < cases.size(); ++i) EXPECT_EQ(case_noise_seed(7, cases[i]), 7u + i) << cases[i];
 }
+
+TEST(DiagnosisSelfCheck, AFlaggedGapThatNoCandidateExplainsIsNotANullVerdict) {
+  // The null case: "nothing may be flagged". A structured gap with no explaining
+  // candidate is labelled as such and fails the null case (it used to read "none": correct).
+  DiagnosisResult d;
+  SelfCheckCase null_case;
+  null_case.planted = "none";
+  d.before.structured_gap = false;
+  score_case(null_case, d, nullptr);
+  EXPECT_EQ(null_case.diagnosed, "none");
+  EXPECT_TRUE(null_case.correct);
+  d.before.structured_gap = true;
+  score_case(null_case, d, nullptr);
+  EXPECT_EQ(null_case.diagnosed, "unexplained gap");
+  EXPECT_FALSE(null_case.correct);
+  SelfCheckResult r;
+  r.cases = {null_case};
+  EXPECT_NE(r.confusion_table().find("| none | unexplained gap |\n|---|---|---|\n| none | 0 | 1 |"),
+            std::string::npos)
+      << r.confusion_table();
+}

@@ -2,7 +2,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <iostream>
 #include <limits>
+#include <numbers>
+#include <random>
 
 #include "analysis/diagnosis_stats.hpp"
 
@@ -37,6 +40,43 @@ TEST(DiagnosisStats, RunsTestExactProbabilitiesByHand) {
   EXPECT_DOUBLE_EQ(runs_test({1, 2, 3}).p_value, 1.0);
   // Zeros are dropped: {+, 0, -} is 2 runs of one each, P(R <= 2) = 1 for n1 = n2 = 1.
   EXPECT_EQ(runs_test({1, 0, -1}).runs, 2u);
+}
+
+TEST(DiagnosisStats, RunsTestAgainstCorrelatedNoise) {
+  // +++++----- (1 change in 9 pairs) against noise of rho = 0.8: q = arccos(0.8) / pi = 0.2048,
+  // P(changes <= 1) = (1 - q)^9 + 9 q (1 - q)^8 = 0.5219, where the independent test gives 2 / 252.
+  const std::vector<double> two{1, 2, 3, 4, 5, -1, -2, -3, -4, -5};
+  const double q = std::acos(0.8) / std::numbers::pi;
+  EXPECT_NEAR(runs_test(two, 0.8).p_value, std::pow(1 - q, 9) + 9 * q * std::pow(1 - q, 8), 1e-12);
+  EXPECT_EQ(runs_test(two, 0.8).runs, 2u);
+  EXPECT_DOUBLE_EQ(runs_test(two, 0.0).p_value, runs_test(two).p_value);
+  EXPECT_DOUBLE_EQ(runs_test({1, 2, 3}, 0.8).p_value, 1.0);  // one sign: nothing to see
+  // Its false-alarm rate on AR(1) noise, e_t = rho e_{t-1} + sqrt(1 - rho^2) w_t, 11 points (an
+  // unloading tail): at level 0.01 the independent test flags 3.6 %, 7.9 % and 6.6 % of the
+  // series at rho = 0.5, 0.8, 0.95 (20000 series each, printed); the correlated one must stay
+  // near its level. The sign process of AR(1) noise is not Markov, so the binomial is an
+  // approximation, bounded here by 3 x the level (measured: no false alarm at all; with 10
+  // pairs and q <= 1/3 even no change at all has P = (1 - q)^10 >= 0.017: a correlated
+  // 11-point stretch carries little evidence of structure by its signs). The independent test's
+  // rate at rho = 0.8 must exceed 5 x the level, or this test shows nothing.
+  std::mt19937 rng(2026);
+  std::normal_distribution<double> w;
+  for (double rho : {0.5, 0.8, 0.95}) {
+    int adjusted = 0, independent = 0;
+    const int series = 20000;
+    for (int k = 0; k < series; ++k) {
+      std::vector<double> e{w(rng)};
+      for (int t = 1; t < 11; ++t) e.push_back(rho * e.back() + std::sqrt(1 - rho * rho) * w(rng));
+      adjusted += runs_test(e, rho).p_value < 0.01;
+      independent += runs_test(e).p_value < 0.01;
+    }
+    EXPECT_LT(adjusted, 3 * 0.01 * series) << "rho " << rho;
+    if (rho == 0.8) {
+      EXPECT_GT(independent, 5 * 0.01 * series);
+    }
+    std::cout << "rho " << rho << ": false alarms " << adjusted << " (correlated test), " << independent
+              << " (independent test) of " << series << "\n";
+  }
 }
 
 TEST(DiagnosisStats, Lag1AutocorrelationRespectsBlocks) {

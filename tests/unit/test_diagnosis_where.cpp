@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <random>
 
 #include "analysis/diagnosis.hpp"
@@ -138,6 +139,77 @@ TEST(DiagnosisWhere, ANoisyObservableWeighsLessThanACurvePoint) {
   const auto weighed = compute_residuals({pred}, {meas}, s);
   EXPECT_NEAR(weight_of(weighed, observable::peak_strain), 1.0, 1e-9);
   EXPECT_NEAR(weight_of(weighed, observable::residual_strain), 0.02, 1e-9);
+}
+
+TEST(DiagnosisWhere, APreciseObservableWeighsByItsBandUpToItsWholeCurve) {
+  // Curve band hypot(0.05, 0.05) mm of 10 mm = 0.71 %. Allowed above 1, the peak strain's
+  // weight is (0.71 / 0.5)^2 = 2; the residual strain's stays (0.71 / 5)^2 = 0.02; the bulk
+  // density's band is the 0.1 % floor, (0.71 / 0.1)^2 = 50, capped at the 90 curve points
+  // only when its band is below 0.075 %: at 0.01 % (floor lowered) it weighs 90.
+  TestCurves meas = linear_test();
+  meas.observables[observable::bulk_density] = 700;
+  TestCurves pred = meas;
+  pred.observable_scatter[observable::peak_strain] = 0.005 * pred.observables.at(observable::peak_strain);
+  pred.observable_scatter[observable::residual_strain] = 0.05 * pred.observables.at(observable::residual_strain);
+  SegmentSettings s;
+  s.weigh_observables_by_noise = true;
+  s.max_observable_noise_weight = std::numeric_limits<double>::infinity();
+  const auto weight_of = [&](const char* feature) {
+    for (const auto& e : compute_residuals({pred}, {meas}, s))
+      if (e.feature == feature) return e.weight;
+    return -1.0;
+  };
+  EXPECT_NEAR(weight_of(observable::peak_strain), 2.0, 1e-9);
+  EXPECT_NEAR(weight_of(observable::residual_strain), 0.02, 1e-9);
+  EXPECT_NEAR(weight_of(observable::bulk_density), 50.0, 1e-9);
+  s.min_band_fraction = 1e-4;
+  EXPECT_NEAR(weight_of(observable::bulk_density), 90.0, 1e-9);
+  s.max_observable_noise_weight = 10;
+  EXPECT_NEAR(weight_of(observable::bulk_density), 10.0, 1e-9);
+}
+
+TEST(DiagnosisWhere, TheRunsTestKnowsTheNoiseIsCorrelatedAlongABranch) {
+  // 400 replicates of a 20-point branch whose deviations are AR(1), rho = 0.7, with a standard
+  // deviation growing 10-fold along it (normalised away point by point): the estimate's
+  // sampling error is ~ 1 / sqrt(2 * 400 * 19) = 0.008 (two branch sets), 0.04 is 5 of it.
+  std::mt19937 rng(11);
+  std::normal_distribution<double> w;
+  std::vector<BranchCurve> store(800);
+  std::vector<std::vector<const BranchCurve*>> sets(2);
+  for (std::size_t k = 0; k < store.size(); ++k) {
+    double e = w(rng);
+    for (int i = 0; i < 20; ++i) {
+      if (i) e = 0.7 * e + std::sqrt(1 - 0.49) * w(rng);
+      store[k].displacement_m.push_back(1e-3 * i + 1e-5 * (1 + 0.5 * i) * e);
+    }
+    sets[k % 2].push_back(&store[k]);
+  }
+  EXPECT_NEAR(replicate_lag1_correlation(sets), 0.7, 0.04);
+  EXPECT_DOUBLE_EQ(replicate_lag1_correlation({{&store[0], &store[1]}}), 0.0);  // < 3 replicates
+
+  // The band's correlation is its two halves' weighted by their variances (prediction and lab
+  // bands are equally wide here). An unloading branch 2 % of the peak above the lab in its
+  // first half and below in its second, inside the band, is "structured" by the independent
+  // runs test and not against noise correlated at 0.8.
+  TestCurves meas = linear_test();
+  TestCurves pred = meas;
+  for (std::size_t i = 0; i < pred.unloading.size(); ++i)
+    pred.unloading.displacement_m[i] += (i < pred.unloading.size() / 2 ? 1 : -1) * 2e-4;
+  const auto residuals = [&](double pred_rho, double meas_rho) {
+    pred.scatter_lag1_correlation = pred_rho;
+    meas.scatter_lag1_correlation = meas_rho;
+    return compute_residuals({pred}, {meas}, SegmentSettings{});
+  };
+  for (const auto& e : residuals(0.8, 0.0)) {
+    if (e.is_curve) {
+      EXPECT_NEAR(e.band_lag1_correlation, 0.4, 1e-12);
+    }
+  }
+  const auto tail_structured = [&](double rho) {
+    return locate_gap(residuals(rho, rho), SegmentSettings{}).pooled_feature(segment::unloading_tail)->structured;
+  };
+  EXPECT_TRUE(tail_structured(0.0));
+  EXPECT_FALSE(tail_structured(0.8));
 }
 
 TEST(DiagnosisWhere, ABandEstimatedOnFewDegreesOfFreedomIsTestedByF) {
