@@ -218,6 +218,18 @@ std::string report_markdown(const DiagnosisResult& d, const ReportSettings& sett
         "The band was measured once, from replicate runs at the baseline start ({:.0f} degrees of freedom): "
         "each chi-square is then an F test against that estimate.\n\n",
         band_dof);
+  double rho_sum = 0;
+  std::size_t curve_points = 0;
+  for (const auto& r : d.baseline.residuals)
+    if (r.is_curve) {
+      rho_sum += r.band_lag1_correlation;
+      ++curve_points;
+    }
+  if (curve_points > 0 && rho_sum > 0)
+    md += fmt::format(
+        "The band's points correlate along a branch at lag-1 rho = {:.2f} (mean over the curve points): the "
+        "runs tests count sign changes against that correlation, not against independent points.\n\n",
+        rho_sum / static_cast<double>(curve_points));
   if (!d.baseline_projected_from.empty())
     md += fmt::format(
         "The baseline is the {} refit's baseline parameters with its effect dropped ({}), which scored {:.3g} "

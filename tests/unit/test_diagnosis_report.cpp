@@ -127,5 +127,12 @@ TEST(DiagnosisReport, NullCaseReportsNoGapAndNoCandidates) {
   EXPECT_NE(md.find("Plots not drawn: no gnuplot configured"), std::string::npos);
   EXPECT_TRUE(fs::exists(dir / "features.gp"));
   EXPECT_EQ(nlohmann::json::parse(slurp(files.json))["null_verdict"], true);
+  // The fake's noise is independent from point to point: no correlation is claimed. A band
+  // correlated along the branches (as a DEM probe measures it) is reported with its value.
+  EXPECT_EQ(md.find("correlate along a branch"), std::string::npos);
+  DiagnosisResult correlated = d;
+  for (auto& r : correlated.baseline.residuals) r.band_lag1_correlation = r.is_curve ? 0.8 : 0.0;
+  const std::string md_correlated = slurp(write_report(correlated, dir, ReportSettings{.gnuplot = ""}).markdown);
+  EXPECT_NE(md_correlated.find("correlate along a branch at lag-1 rho = 0.80"), std::string::npos);
   fs::remove_all(dir);
 }
