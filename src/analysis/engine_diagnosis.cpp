@@ -1,7 +1,6 @@
 #include "analysis/engine_diagnosis.hpp"
 
 #include <fstream>
-#include <limits>
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
@@ -43,9 +42,13 @@ DiagnosisSettings dem_diagnosis_settings(int evaluations) {
   // counts for less; with each prediction's two-replicate band the weights scattered with it
   // (the LIGGGHTS null case flagged a gap).
   s.segments.weigh_observables_by_noise = true;
-  // ...and a precise one for more, up to its test's whole curve: a fill-only observable (the
-  // bulk density of a weighed sample) is what tells a clump bed from a sphere bed.
-  s.segments.max_observable_noise_weight = std::numeric_limits<double>::infinity();
+  // A precise observable is NOT weighed above a curve point here (max_observable_noise_weight
+  // stays 1). Weighed by its band up to the whole curve, the LIGGGHTS shape self-check passed
+  // (bulk density 48 bands off steered the aspect scan: 73 %, aspect 1.608 against 1.6), but on
+  // the unseen-packing example (wall friction in the lab) polydispersity "explained" the gap by
+  // 71 %: every value of a packing-changing effect is a new fill, and one of them matched the
+  // lab's fill by chance. Until a candidate's new fills are scored against the fills the noise
+  // probe drew without it, a wrong verdict is worse than the missed shape case.
   return s;
 }
 
