@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 
+#include "analysis/diagnosis_stats.hpp"
 #include "core/error.hpp"
 
 namespace graincal::diagnosis {
@@ -29,7 +30,9 @@ double interpolate(const std::vector<double>& x, const std::vector<double>& y, d
 }
 
 double replicate_lag1_correlation(const std::vector<std::vector<const BranchCurve*>>& branch_sets) {
-  double num = 0, den = 0;
+  // Every replicate's standardised deviations, one block each (pairs never span two blocks).
+  std::vector<double> z;
+  std::vector<std::size_t> block_starts;
   for (const auto& reps : branch_sets) {
     if (reps.size() < 3) continue;
     const std::size_t n = reps.front()->displacement_m.size();
@@ -40,16 +43,12 @@ double replicate_lag1_correlation(const std::vector<std::vector<const BranchCurv
       for (const auto* r : reps) sd[i] += (r->displacement_m[i] - mean[i]) * (r->displacement_m[i] - mean[i]);
       sd[i] = std::sqrt(sd[i] / (m - 1));
     }
-    const auto z = [&](const BranchCurve* r, std::size_t i) {
-      return sd[i] > 0 ? (r->displacement_m[i] - mean[i]) / sd[i] : 0.0;
-    };
-    for (const auto* r : reps)
-      for (std::size_t i = 0; i < n; ++i) {
-        den += z(r, i) * z(r, i);
-        if (i > 0) num += z(r, i) * z(r, i - 1);
-      }
+    for (const auto* r : reps) {
+      block_starts.push_back(z.size());
+      for (std::size_t i = 0; i < n; ++i) z.push_back(sd[i] > 0 ? (r->displacement_m[i] - mean[i]) / sd[i] : 0.0);
+    }
   }
-  return den > 0 ? num / den : 0.0;
+  return lag1_autocorrelation(z, block_starts);
 }
 
 void derive_curve_observables(TestCurves& test) {
