@@ -87,11 +87,11 @@ void register_diagnose(CLI::App& app) {
       const std::string budget_text = fmt::format(
           "DEM budget: {} prediction(s) per candidate fit and {} for the baseline refit (least squares from the "
           "baseline optimum), {} more for each of the {} best candidates' second descent, each running {} test(s) x {} "
-          "packing seed(s); no hold-out fits; finite-difference step {} of the unit box; packing-noise band measured "
+          "packing seed(s); held-out fits (baseline and candidate) for at most {} candidate(s) that explain the gap on the fitting data; finite-difference step {} of the unit box; packing-noise band measured "
           "once from {} replicates at the baseline (packings; in a self-check sharing the job's single seed, perturbed "
           "runs of it).",
           options->evaluations, settings.baseline_max_evaluations, settings.leader_polish_evaluations,
-          settings.leader_polish_count, job.tests.size(), job.packing_seeds.size(),
+          settings.leader_polish_count, job.tests.size(), job.packing_seeds.size(), settings.holdout_leaders,
           settings.jacobian_step, options->noise_replicates);
 
       if (options->selfcheck) {

@@ -575,22 +575,70 @@ DiagnosisResult diagnose(const DiagnosisModel& model, const TestSet& measured, c
   d.baseline_aicc = aicc(d.baseline.objective, d.n_eff, k0);
   d.baseline_bic = bic(d.baseline.objective, d.n_eff, k0);
 
-  // Held-out error: the baseline's fold optima are the starts of every candidate's folds.
-  const std::vector<Fold> folds = holdout_folds(measured, settings.holdout, d.holdout_description);
-  std::vector<ParamValues> fold_baselines;
-  d.heldout_before = heldout_gap(model, measured, {}, folds,
-                                 std::vector<ParamValues>(folds.size(), d.baseline.values), settings, &fold_baselines);
   for (auto& c : fitted) {
     c.aicc = aicc(c.fit.objective, d.n_eff, c.k);
     c.bic = bic(c.fit.objective, d.n_eff, c.k);
     c.delta_aicc = c.aicc - d.baseline_aicc;
     c.delta_bic = c.bic - d.baseline_bic;
-    c.heldout_after = heldout_gap(model, measured, c.effects, folds, fold_baselines, settings);
-    c.heldout_reduction = reduction(d.heldout_before, c.heldout_after);
-    c.supported = c.delta_aicc < -settings.min_aicc_improvement && !(c.heldout_after > d.heldout_before);  // NaN: no hold-out
-    c.explains = c.supported && c.excess_reduction >= settings.explain_threshold;
+    c.refills = std::any_of(c.effects.begin(), c.effects.end(), [&](const std::string& e) { return model.refills(e); });
+    c.supported = c.delta_aicc < -settings.min_aicc_improvement;
+    // The packing lottery, drawn only where it decides: the baseline model at this
+    // candidate's baseline parameters (its effect dropped) on the lottery's beds.
+    if (c.refills && c.supported && settings.packing_lottery) {
+      ParamValues at;
+      for (const auto& spec : d.baseline.free_parameters) at[spec.name] = c.fit.values.at(spec.name);
+      std::vector<double> lottery;
+      for (const TestSet& bed : model.packing_lottery(at)) {
+        lottery.push_back(weighted_sum_of_squares(compute_residuals(bed, measured, settings.segments), kAll));
+        if (!(lottery.back() >= c.lottery_best)) c.lottery_best = lottery.back();
+      }
+      c.lottery_beds = lottery.size();
+      c.lottery_p = lottery_p_value(lottery, c.fit.objective, c.fit.evaluations);
+      // NaN (no lottery, or too few beds for a p-value): the best bed alone decides.
+      c.beats_lottery = !(c.fit.objective >= c.lottery_best) && !(c.lottery_p >= settings.lottery_alpha);
+      c.supported = c.beats_lottery;
+      if (c.lottery_beds > 0)
+        say(fmt::format("packing lottery: {} {:.4g} against a new fill alone, at its baseline parameters, {:.4g} (best of "
+                        "{}); p = {:.2g} that the best of {} new fills does as well",
+                        c.label, c.fit.objective, c.lottery_best, c.lottery_beds, c.lottery_p, c.fit.evaluations));
+    }
+    c.heldout_after = c.heldout_reduction = std::numeric_limits<double>::quiet_NaN();
   }
   std::stable_sort(fitted.begin(), fitted.end(), [](const Candidate& a, const Candidate& b) { return a.aicc < b.aicc; });
+
+  // Held-out error: the baseline's fold optima are the starts of every candidate's folds. A
+  // candidate that raises the held-out error is not supported (NaN: no hold-out).
+  const std::vector<Fold> folds = holdout_folds(measured, settings.holdout, d.holdout_description);
+  const bool limited = settings.holdout_leaders > 0;
+  std::vector<ParamValues> fold_baselines;
+  d.heldout_before = std::numeric_limits<double>::quiet_NaN();
+  const auto fit_baseline_folds = [&] {
+    if (folds.empty() || !fold_baselines.empty()) return;
+    say("held-out: refitting the baseline on the fitting folds");
+    d.heldout_before = heldout_gap(model, measured, {}, folds, std::vector<ParamValues>(folds.size(), d.baseline.values),
+                                   settings, &fold_baselines);
+  };
+  if (!limited) fit_baseline_folds();
+  std::size_t heldout_fitted = 0;
+  for (auto& c : fitted) {
+    if (folds.empty()) break;
+    if (limited && (heldout_fitted == settings.holdout_leaders ||
+                    !(c.supported && c.excess_reduction >= settings.explain_threshold)))
+      continue;
+    fit_baseline_folds();
+    c.heldout_after = heldout_gap(model, measured, c.effects, folds, fold_baselines, settings);
+    c.heldout_reduction = reduction(d.heldout_before, c.heldout_after);
+    if (settings.holdout_vetoes) c.supported = c.supported && !(c.heldout_after > d.heldout_before);
+    ++heldout_fitted;
+    say(fmt::format("held-out: {} {:.4g} against the baseline's {:.4g} ({:+.0f} %)", c.label, c.heldout_after,
+                    d.heldout_before, -100 * c.heldout_reduction));
+    if (limited && c.supported) break;  // the leader holds on the data it never saw
+  }
+  if (limited && !folds.empty())
+    d.holdout_description += fmt::format("; held-out fits for at most {} candidate(s) that explain the gap on the "
+                                         "fitting data, in AICc order",
+                                         settings.holdout_leaders);
+  for (auto& c : fitted) c.explains = c.supported && c.excess_reduction >= settings.explain_threshold;
   d.candidates = std::move(fitted);
   for (std::size_t i = 0; i < d.candidates.size(); ++i)
     if (!d.best && d.candidates[i].explains) d.best = i;
@@ -603,7 +651,7 @@ DiagnosisResult diagnose(const DiagnosisModel& model, const TestSet& measured, c
     d.verdict = fmt::format("{}; no candidate effect explains it", d.where_text.empty() ? "there is a structured gap" : d.where_text);
     d.verdict += helper ? fmt::format(" (the best, {}, closes only {:.0f} % of the gap beyond packing noise)",
                                       helper->label, 100 * helper->excess_reduction)
-                        : " (none lowers AICc without raising the held-out error)";
+                        : " (none lowers AICc without raising the held-out error or losing the packing lottery)";
     return d;
   }
   Candidate& best = d.candidates[*d.best];
@@ -617,7 +665,11 @@ DiagnosisResult diagnose(const DiagnosisModel& model, const TestSet& measured, c
                           d.where_text.empty() ? "there is a structured gap" : d.where_text, which, single ? "it" : "them",
                           100 * best.reduction);
   if (std::isfinite(best.heldout_reduction))
-    d.verdict += fmt::format(" and the held-out gap by {:.0f} %", 100 * best.heldout_reduction);
+    d.verdict += best.heldout_reduction >= 0
+                     ? fmt::format(" and the held-out gap by {:.0f} %", 100 * best.heldout_reduction)
+                     : fmt::format(", but the held-out gap grows by {:.0f} % (fitted without the held-out data it "
+                                   "predicts them worse than the baseline)",
+                                   -100 * best.heldout_reduction);
   return d;
 }
 

@@ -6,6 +6,7 @@
 //   how far- gap before/after, fitted extra parameters with uncertainty.
 // diagnosis_report.hpp writes it out; diagnosis_selfcheck.hpp tests it on planted effects.
 #include <functional>
+#include <limits>
 #include <map>
 #include <optional>
 #include <string>
@@ -36,10 +37,29 @@ struct DiagnosisSettings {
   // (Burnham & Anderson 2002, Model Selection, sec. 2.6: Delta > 2 is substantial support)
   // and does not raise the held-out error.
   double min_aicc_improvement = 2.0;
+  // A candidate whose effect refills the bed (DiagnosisModel::refills: shape, size spread)
+  // draws a new packing with every value it tries, and on a lab bed the model never filled one
+  // of them matches the lab's fill better by chance: on the unseen-packing LIGGGHTS example
+  // polydispersity "explained" a wall-friction lab by 71 %. Such a candidate is supported only
+  // if its objective beats the best the baseline scores on any of the model's other beds
+  // at the candidate's own baseline parameters (DiagnosisModel::packing_lottery: the noise
+  // probe's beds, one more run each), and if the best of as many new fills as its fit drew
+  // (its predictions) would score that low with chance below lottery_alpha
+  // (lottery_p_value). Beating the best of 12 beds alone let polydispersity through: 0.052
+  // against 0.108, after its fit drew ~30 fills. false: no such control.
+  bool packing_lottery = true;
+  double lottery_alpha = 0.05;
   // A supported candidate "explains" the gap when it also closes at least this fraction of
   // the gap in excess of the packing noise; below it, it only helps.
   double explain_threshold = 0.5;
   HoldoutMode holdout = HoldoutMode::automatic;  // automatic: by test when >= 2 tests
+  // Held-out fits for at most this many candidates (0: every fitted one): those that explain
+  // the gap on the fitting data, in AICc order, until one also holds on the held-out data. A
+  // DEM fold fit costs a candidate fit; the rest keep NaN held-out figures.
+  std::size_t holdout_leaders = 0;
+  // Whether a candidate that raises the held-out error loses its support. false: the held-out
+  // figures are reported (and stated in the verdict) but do not decide.
+  bool holdout_vetoes = true;
   double jacobian_step = 1e-4;       // finite-difference step on the unit box
   // A refit with an effect that changes the packing (particle shape, polydispersity) starts
   // its parameter at the best of this many evenly spaced values, (i - 1/2) / n of the unit
@@ -111,7 +131,15 @@ struct Candidate {
   double aicc = 0, bic = 0, delta_aicc = 0, delta_bic = 0;  // deltas against the baseline
   double heldout_after = 0;     // RMS on held-out data
   double heldout_reduction = 0;
-  bool supported = false;  // lowers AICc enough without raising the held-out error
+  bool supported = false;  // lowers AICc enough without raising the held-out error (and
+                           // beats the packing lottery if it refills the bed)
+  bool refills = false;        // one of its effects refills the bed (DiagnosisModel::refills)
+  bool beats_lottery = true;   // refills: its objective is below lottery_best
+  // The best objective of the baseline model, at this candidate's baseline parameters, on the
+  // packing lottery's beds (NaN: not drawn), and how many beds.
+  double lottery_best = std::numeric_limits<double>::quiet_NaN();
+  std::size_t lottery_beds = 0;
+  double lottery_p = std::numeric_limits<double>::quiet_NaN();  // lottery_p_value, draws = its predictions
   bool explains = false;   // supported and closes explain_threshold of the excess gap
   std::map<std::string, double> feature_z_rms;  // pooled rms(residual / band) per feature
   std::vector<ParamEstimate> extra_parameters;  // the effects' parameters (best candidate)

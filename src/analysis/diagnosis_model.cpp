@@ -9,6 +9,8 @@ bool supports(const DiagnosisModel& model, const Effect& effect) {
   return static_cast<bool>(effect.exact_transform) || model.implements(effect.name);
 }
 
+bool DiagnosisModel::refills(const std::string& effect_name) const { return find_effect(effect_name).changes_packing; }
+
 namespace {
 
 // Splits effects into the model's and the exact transforms; an effect that is neither is an error.

@@ -27,6 +27,13 @@ class DiagnosisModel {
   // Optional: start the simulations of several later predict() calls at once (a DEM model
   // runs them in parallel and caches them); the default does nothing.
   virtual void prefetch(const std::vector<ParamValues>& /*values*/, const std::vector<std::string>& /*active_effects*/) const {}
+  // Optional: the baseline model at `values` on beds other than its own (a DEM noise probe's
+  // beds), one TestSet per bed. A candidate that refills the bed is supported only if it beats
+  // the best of them at its own baseline parameters (Candidate::lottery_best). Default: none.
+  virtual std::vector<TestSet> packing_lottery(const ParamValues& /*values*/) const { return {}; }
+  // Whether every value of the effect's parameter means a new fill. Default:
+  // Effect::changes_packing.
+  virtual bool refills(const std::string& effect_name) const;
 };
 
 // Whether the diagnosis can try the effect with this model (exact, or implemented).

@@ -1,5 +1,6 @@
 #include "analysis/diagnosis_report.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
@@ -170,6 +171,9 @@ nlohmann::json to_json(const DiagnosisResult& d) {
                  {"excess_reduction", number(c.excess_reduction)}, {"aicc", number(c.aicc)}, {"bic", number(c.bic)},
                  {"delta_aicc", number(c.delta_aicc)}, {"delta_bic", number(c.delta_bic)},
                  {"heldout_after", number(c.heldout_after)}, {"heldout_reduction", number(c.heldout_reduction)},
+                 {"refills", c.refills}, {"beats_lottery", c.beats_lottery},
+                 {"lottery_best", number(c.lottery_best)}, {"lottery_beds", c.lottery_beds},
+                 {"lottery_p", number(c.lottery_p)},
                  {"supported", c.supported}, {"explains", c.explains}, {"feature_z_rms", c.feature_z_rms}, {"values", values_json(c.fit.values)}});
     } else {
       cj["skip_reason"] = c.skip_reason;
@@ -195,7 +199,9 @@ std::string candidate_table_markdown(const DiagnosisResult& d) {
     if (!c.fitted) continue;
     out += fmt::format("| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |\n", ++rank, c.label, c.k, percent(c.reduction),
                        percent(c.excess_reduction), fixed1(c.delta_aicc), fixed1(c.delta_bic),
-                       percent(c.heldout_reduction), c.supported ? "yes" : "no", c.explains ? "yes" : "no");
+                       percent(c.heldout_reduction),
+                       c.supported ? "yes" : c.beats_lottery ? "no" : "no: loses the packing lottery",
+                       c.explains ? "yes" : "no");
   }
   for (const auto& c : d.candidates)
     if (!c.fitted) out += fmt::format("| - | {} | - | - | - | - | - | - | not fitted: {} | - |\n", c.label, c.skip_reason);
@@ -249,6 +255,14 @@ std::string report_markdown(const DiagnosisResult& d, const ReportSettings& sett
       "\n## Which\n\nCandidates refitted from the baseline optimum, ranked by AICc on the effective sample size "
       "n_eff = {:.1f} (n = {:.0f}, lag-1 autocorrelation {:.2f}). Held-out: {}.\n\n",
       d.n_eff, d.n, d.rho1, d.holdout_description);
+  for (const auto& c : d.candidates)
+    if (c.lottery_beds > 0)
+      md += fmt::format(
+          "Packing lottery for {} (it refills the bed: a new packing with every value it tries): the baseline model at "
+          "its baseline parameters, effect dropped, scored {:.3g} at best on {} other beds, against its {:.3g}; the "
+          "chance that the best of {} new fills (its predictions) does as well is p = {:.2g}{}.\n\n",
+          c.label, c.lottery_best, c.lottery_beds, c.fit.objective, c.fit.evaluations, c.lottery_p,
+          c.beats_lottery ? "" : ": a new fill alone could have done it, so it is not supported");
   md += candidate_table_markdown(d);
   md += "\nGap per segment, rms(residual / band), baseline and each fitted candidate:\n\n| model |";
   for (const auto& name : segment::all()) md += fmt::format(" {} |", name);

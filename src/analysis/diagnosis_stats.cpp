@@ -7,6 +7,7 @@
 
 #include <boost/math/distributions/binomial.hpp>
 #include <boost/math/distributions/fisher_f.hpp>
+#include <boost/math/distributions/students_t.hpp>
 
 namespace graincal::diagnosis {
 
@@ -127,6 +128,22 @@ double f_upper_tail(double x, double dof1, double dof2) {
   if (!std::isfinite(dof2)) return chi_square_upper_tail(dof1 * x, dof1);
   if (!std::isfinite(x)) return 0;
   return boost::math::cdf(boost::math::complement(boost::math::fisher_f_distribution<double>(dof1, dof2), x));
+}
+
+double lottery_p_value(const std::vector<double>& lottery, double objective, double draws) {
+  std::vector<double> logs;
+  for (double f : lottery)
+    if (f > 0) logs.push_back(std::log(f));
+  if (logs.size() < 3 || !(objective > 0)) return std::numeric_limits<double>::quiet_NaN();
+  const double m = static_cast<double>(logs.size());
+  double mean = 0, ss = 0;
+  for (double x : logs) mean += x / m;
+  for (double x : logs) ss += (x - mean) * (x - mean);
+  const double s = std::sqrt(ss / (m - 1));
+  if (!(s > 0)) return std::log(objective) <= mean ? 1.0 : 0.0;
+  const double t = (std::log(objective) - mean) / (s * std::sqrt(1 + 1 / m));
+  const double one = boost::math::cdf(boost::math::students_t_distribution<double>(m - 1), t);
+  return 1 - std::pow(1 - one, std::max(1.0, draws));
 }
 
 }  // namespace graincal::diagnosis

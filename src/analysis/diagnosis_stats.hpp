@@ -52,6 +52,14 @@ double effective_sample_size(double n, double rho1);
 double aicc(double rss, double n, std::size_t k);
 double bic(double rss, double n, std::size_t k);
 
+// The packing lottery's p-value: the chance that the best of `draws` new fills, without any
+// effect, scores at or below `objective`, given the objectives `lottery` of m >= 3 fills. Each
+// fill's log objective is taken as normal with the sample's mean and standard deviation; a new
+// draw is then Student-t with m - 1 degrees of freedom about that mean, scaled by
+// s sqrt(1 + 1/m) (the prediction interval of a normal sample), so that F = P(one fill <= objective)
+// and p = 1 - (1 - F)^draws. NaN with fewer than 3 fills.
+double lottery_p_value(const std::vector<double>& lottery, double objective, double draws);
+
 }  // namespace graincal::diagnosis
 
 namespace graincal::diagnosis {

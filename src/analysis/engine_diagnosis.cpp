@@ -1,6 +1,7 @@
 #include "analysis/engine_diagnosis.hpp"
 
 #include <fstream>
+#include <limits>
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
@@ -22,7 +23,14 @@ DiagnosisSettings dem_diagnosis_settings(int evaluations) {
   s.optimizer.relative_x_tolerance = 1e-3;
   s.optimizer.relative_f_tolerance = 1e-4;
   s.optimizer.initial_step = 0.15;
-  s.holdout = HoldoutMode::none;
+  // Held out (by test with two or more tests, else fit loading and predict unloading) only
+  // for the leaders: each fold fit costs a candidate fit of DEM runs.
+  s.holdout = HoldoutMode::automatic;
+  s.holdout_leaders = 2;
+  // ...reported, not deciding: in the LIGGGHTS shape self-check the clump refit on the loading
+  // branch alone (12 predictions) predicted the unloading 30 % worse than the sphere did, while
+  // on all the data it closed 73 % of the gap at aspect 1.608 against the planted 1.6.
+  s.holdout_vetoes = false;
   s.jacobian_step = 0.05;
   s.pair_pool = 2;  // at most one pair: each fit costs `evaluations` DEM predictions
   // No pruning by signature: the baseline refit compensates a missing effect (in the CI-scale
@@ -42,13 +50,12 @@ DiagnosisSettings dem_diagnosis_settings(int evaluations) {
   // counts for less; with each prediction's two-replicate band the weights scattered with it
   // (the LIGGGHTS null case flagged a gap).
   s.segments.weigh_observables_by_noise = true;
-  // A precise observable is NOT weighed above a curve point here (max_observable_noise_weight
-  // stays 1). Weighed by its band up to the whole curve, the LIGGGHTS shape self-check passed
-  // (bulk density 48 bands off steered the aspect scan: 73 %, aspect 1.608 against 1.6), but on
-  // the unseen-packing example (wall friction in the lab) polydispersity "explained" the gap by
-  // 71 %: every value of a packing-changing effect is a new fill, and one of them matched the
-  // lab's fill by chance. Until a candidate's new fills are scored against the fills the noise
-  // probe drew without it, a wrong verdict is worse than the missed shape case.
+  // ...and a precise one for more, up to its test's whole curve: a fill-only observable (the
+  // bulk density of a weighed sample) is what tells a clump bed from a sphere bed (the LIGGGHTS
+  // shape self-check: bulk density 48 bands off steered the aspect scan to 1.608 against 1.6).
+  // On an unseen lab packing this made a new fill's chance match count: the packing lottery
+  // (DiagnosisSettings::packing_lottery) is the control.
+  s.segments.max_observable_noise_weight = std::numeric_limits<double>::infinity();
   return s;
 }
 

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 
 #include <fmt/format.h>
@@ -285,6 +286,19 @@ std::vector<double> relative_scatter(const std::vector<const BranchCurve*>& reps
   return out;
 }
 
+// Only distinct beds count: an engine that ignores the perturbation (the native kernel)
+// repeats each seed's run bitwise, and its copies carry no degree of freedom.
+std::vector<TestCurves> distinct_beds(const std::vector<TestCurves>& runs) {
+  std::vector<TestCurves> out;
+  for (const auto& r : runs)
+    if (std::none_of(out.begin(), out.end(), [&](const TestCurves& d) {
+          return d.loading.displacement_m == r.loading.displacement_m &&
+                 d.unloading.displacement_m == r.unloading.displacement_m;
+        }))
+      out.push_back(r);
+  return out;
+}
+
 }  // namespace
 
 void EngineDiagnosisModel::measure_noise(const ParamValues& values, int replicates, NoiseSource source) {
@@ -302,17 +316,7 @@ void EngineDiagnosisModel::measure_noise(const ParamValues& values, int replicat
   const auto all = replicate_curves(probe, values, {});
   noise_.assign(job_.tests.size(), {});
   for (std::size_t t = 0; t < all.size(); ++t) {
-    // Only distinct beds count: an engine that ignores the perturbation (the native kernel)
-    // repeats each seed's run bitwise, and its copies carry no degree of freedom.
-    std::vector<const TestCurves*> distinct;
-    for (const auto& r : all[t])
-      if (std::none_of(distinct.begin(), distinct.end(), [&](const TestCurves* d) {
-            return d->loading.displacement_m == r.loading.displacement_m &&
-                   d->unloading.displacement_m == r.unloading.displacement_m;
-          }))
-        distinct.push_back(&r);
-    std::vector<TestCurves> reps;
-    for (const auto* d : distinct) reps.push_back(*d);
+    const std::vector<TestCurves> reps = distinct_beds(all[t]);
     if (reps.size() < 3) continue;  // this test keeps per-prediction bands
     NoiseModel& nm = noise_[t];
     std::vector<const BranchCurve*> load, unload;
@@ -341,6 +345,51 @@ void EngineDiagnosisModel::measure_noise(const ParamValues& values, int replicat
     nm.dof = static_cast<double>(reps.size() - 1);
     nm.lag1_correlation = replicate_lag1_correlation({load, unload});
   }
+  probe_ = probe;
+}
+
+void EngineDiagnosisModel::apply_noise_model(TestCurves& c, std::size_t t) const {
+  // A measured noise model replaces the few replicates' scatter (see measure_noise).
+  if (t >= noise_.size() || !(noise_[t].dof > 0)) return;
+  const NoiseModel& nm = noise_[t];
+  const double peak = std::abs(c.loading.displacement_m.back());
+  c.loading.scatter_m.resize(c.loading.size());
+  c.unloading.scatter_m.resize(c.unloading.size());
+  for (std::size_t i = 0; i < c.loading.size() && i < nm.loading_fraction.size(); ++i)
+    c.loading.scatter_m[i] = nm.loading_fraction[i] * peak;
+  for (std::size_t i = 0; i < c.unloading.size() && i < nm.unloading_fraction.size(); ++i)
+    c.unloading.scatter_m[i] = nm.unloading_fraction[i] * peak;
+  for (const auto& [obs, fraction] : nm.observable_fraction)
+    if (c.observables.count(obs)) c.observable_scatter[obs] = fraction * std::abs(c.observables[obs]);
+  c.scatter_dof = nm.dof;
+  c.scatter_lag1_correlation = nm.lag1_correlation;
+}
+
+std::vector<TestSet> EngineDiagnosisModel::packing_lottery(const ParamValues& values) const {
+  if (!probe_) return {};
+  const auto all = replicate_curves(*probe_, values, {});
+  std::vector<std::vector<TestCurves>> beds;
+  std::size_t n_beds = std::numeric_limits<std::size_t>::max();
+  for (std::size_t t = 0; t < all.size(); ++t) {
+    if (!(t < noise_.size() && noise_[t].dof > 0)) return {};  // a test without a measured band
+    beds.push_back(distinct_beds(all[t]));
+    n_beds = std::min(n_beds, beds.back().size());
+  }
+  std::vector<TestSet> out(beds.empty() ? 0 : n_beds);
+  for (std::size_t b = 0; b < out.size(); ++b)
+    for (std::size_t t = 0; t < beds.size(); ++t) {
+      out[b].push_back(beds[t][b]);
+      apply_noise_model(out[b].back(), t);
+    }
+  return out;
+}
+
+bool EngineDiagnosisModel::refills(const std::string& effect_name) const {
+  if (DiagnosisModel::refills(effect_name) || effect_name == "packing_density") return true;
+  // Wall friction enters the fill only when the job fills with the candidate material.
+  return effect_name == "wall_friction" && std::any_of(job_.tests.begin(), job_.tests.end(), [](const TestCase& t) {
+           return !t.scenario.numerics.fill.fill_with_reference_material;
+         });
 }
 
 TestSet EngineDiagnosisModel::predict(const ParamValues& values, const std::vector<std::string>& effects) const {
@@ -409,19 +458,7 @@ TestSet EngineDiagnosisModel::predict(const ParamValues& values, const std::vect
                                                 : (residual_like ? 10.0 : 1.0) * single_band;
       (void)unused;
     }
-    // A measured noise model replaces the few replicates' scatter (see measure_noise).
-    if (t < noise_.size() && noise_[t].dof > 0) {
-      const NoiseModel& nm = noise_[t];
-      const double mean_peak = std::abs(mean.loading.displacement_m.back());
-      for (std::size_t i = 0; i < mean.loading.size() && i < nm.loading_fraction.size(); ++i)
-        mean.loading.scatter_m[i] = nm.loading_fraction[i] * mean_peak;
-      for (std::size_t i = 0; i < mean.unloading.size() && i < nm.unloading_fraction.size(); ++i)
-        mean.unloading.scatter_m[i] = nm.unloading_fraction[i] * mean_peak;
-      for (const auto& [obs, fraction] : nm.observable_fraction)
-        if (mean.observables.count(obs)) mean.observable_scatter[obs] = fraction * std::abs(mean.observables[obs]);
-      mean.scatter_dof = nm.dof;
-      mean.scatter_lag1_correlation = nm.lag1_correlation;
-    }
+    apply_noise_model(mean, t);
     out.push_back(std::move(mean));
   }
   return out;

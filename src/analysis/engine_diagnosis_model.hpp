@@ -24,6 +24,7 @@
 //   particle_shape     not implemented (clumps need multisphere in fill and compression)
 #include <cstddef>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -87,6 +88,12 @@ class EngineDiagnosisModel final : public DiagnosisModel {
   // cases.
   void measure_noise(const ParamValues& values, int replicates, NoiseSource source = NoiseSource::packings);
   double noise_dof(std::size_t test) const { return test < noise_.size() ? noise_[test].dof : 0.0; }
+  // The noise probe's distinct beds, one run per test each, at `values` with the measured
+  // band (empty before measure_noise; the probe's own values come from the cache).
+  std::vector<TestSet> packing_lottery(const ParamValues& values) const override;
+  // Particle shape, size spread and the fill density refill the bed; wall friction does when
+  // the job fills with the candidate material.
+  bool refills(const std::string& effect_name) const override;
 
  private:
   struct NoiseModel {
@@ -95,6 +102,7 @@ class EngineDiagnosisModel final : public DiagnosisModel {
     double dof = 0;                                            // 0: not measured
     double lag1_correlation = 0;                               // along a branch
   };
+  void apply_noise_model(TestCurves& curves, std::size_t test) const;
   std::vector<std::vector<TestCurves>> replicate_curves(const CalibrationJob& job, const ParamValues& values,
                                                         const std::vector<std::string>& active_effects) const;
 
@@ -102,6 +110,7 @@ class EngineDiagnosisModel final : public DiagnosisModel {
   Evaluator& evaluator_;
   EngineModelSettings settings_;
   std::vector<NoiseModel> noise_;
+  std::optional<CalibrationJob> probe_;  // the noise probe's job: its beds are the lottery's
   mutable int predictions_ = 0, failed_ = 0;
 };
 

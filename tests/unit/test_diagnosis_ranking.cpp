@@ -6,6 +6,7 @@
 #include <cstdlib>
 #include <iostream>
 
+#include "analysis/diagnosis_report.hpp"
 #include "analysis/diagnosis_selfcheck.hpp"
 #include "analysis/effects/registry.hpp"
 #include "analysis/fake_oedometer.hpp"
@@ -133,23 +134,32 @@ TEST(DiagnosisRanking, HoldoutCanBeSwitchedOffForSlowEngines) {
 }
 
 namespace {
-// Records the aspect ratio of every prediction with particle_shape active.
-class RecordingOedometer final : public DiagnosisModel {
+// The fake behind another DiagnosisModel, for test models that record or add something.
+class ForwardingOedometer : public DiagnosisModel {
  public:
-  explicit RecordingOedometer(const FakeOedometer& inner) : inner_(inner) {}
-  std::string name() const override { return "recording"; }
+  explicit ForwardingOedometer(const FakeOedometer& inner) : inner_(inner) {}
+  std::string name() const override { return "forwarding"; }
   std::vector<ParamSpec> baseline_parameters() const override { return inner_.baseline_parameters(); }
   ParamValues nominal() const override { return inner_.nominal(); }
   bool implements(const std::string& e) const override { return inner_.implements(e); }
   TestSet predict(const ParamValues& v, const std::vector<std::string>& active) const override {
-    if (std::find(active.begin(), active.end(), "particle_shape") != active.end())
-      aspect_ratios.push_back(v.at("aspect_ratio"));
     return inner_.predict(v, active);
   }
-  mutable std::vector<double> aspect_ratios;
 
  private:
   const FakeOedometer& inner_;
+};
+
+// Records the aspect ratio of every prediction with particle_shape active.
+class RecordingOedometer final : public ForwardingOedometer {
+ public:
+  using ForwardingOedometer::ForwardingOedometer;
+  TestSet predict(const ParamValues& v, const std::vector<std::string>& active) const override {
+    if (std::find(active.begin(), active.end(), "particle_shape") != active.end())
+      aspect_ratios.push_back(v.at("aspect_ratio"));
+    return ForwardingOedometer::predict(v, active);
+  }
+  mutable std::vector<double> aspect_ratios;
 };
 }  // namespace
 
@@ -203,7 +213,7 @@ TEST(DiagnosisRanking, ACandidateThatOnlyFinishesTheBaselineFitIsNotCredited) {
   DiagnosisSettings s;
   s.baseline_max_evaluations = 2;
   s.prune_by_signature = false;
-  s.holdout = HoldoutMode::none;  // as the DEM settings
+  s.holdout = HoldoutMode::none;
   const DiagnosisResult stuck = diagnose(fake, measured, start, s);
   ASSERT_FALSE(stuck.null_verdict());
   EXPECT_TRUE(stuck.best.has_value()) << stuck.verdict;
@@ -306,4 +316,131 @@ TEST(DiagnosisRanking, TheLeadingCandidatesGetASecondDescent) {
       EXPECT_EQ(again.fit.evaluations, ranked[i].fit.evaluations) << ranked[i].label;
     }
   }
+}
+
+namespace {
+// The fake with a packing lottery: the beds a noise probe would have drawn.
+class LotteryOedometer final : public ForwardingOedometer {
+ public:
+  using ForwardingOedometer::ForwardingOedometer;
+  std::vector<TestSet> packing_lottery(const ParamValues& /*values*/) const override { return beds; }
+  std::vector<TestSet> beds;
+};
+
+// A bed on which the baseline reproduces the lab exactly (a new fill that matches the lab's by
+// chance), with the model's bands: it scores 0.
+TestSet lucky_bed(const DiagnosisModel& model, const TestSet& measured) {
+  TestSet bed = model.predict(FakeOedometer::reference_truth(), {});
+  for (std::size_t t = 0; t < bed.size(); ++t) {
+    bed[t].loading.displacement_m = measured[t].loading.displacement_m;
+    bed[t].unloading.displacement_m = measured[t].unloading.displacement_m;
+    for (auto& [name, value] : bed[t].observables)
+      if (measured[t].observables.count(name)) value = measured[t].observables.at(name);
+  }
+  return bed;
+}
+}  // namespace
+
+TEST(DiagnosisRanking, ACandidateThatRefillsTheBedMustBeatThePackingLottery) {
+  const FakeOedometer fake(FakeOedometer::default_tests());
+  LotteryOedometer model(fake);
+  const TestSet shape_lab = synthetic_measurement(
+      fake, with_examples(FakeOedometer::reference_truth(), {"particle_shape"}), {"particle_shape"}, 5);
+  DiagnosisSettings s;
+  s.packing_effect_scan_points = 4;
+  const auto shape_of = [](const DiagnosisResult& d) {
+    return *std::find_if(d.candidates.begin(), d.candidates.end(), [](const Candidate& c) { return c.label == "particle_shape"; });
+  };
+  // The lottery holds the baseline's own sphere bed: the clumps beat it.
+  model.beds = {fake.predict(FakeOedometer::reference_truth(), {})};
+  const DiagnosisResult fair = diagnose(model, shape_lab, model.nominal(), s);
+  ASSERT_NE(fair.best_candidate(), nullptr) << fair.verdict;
+  EXPECT_EQ(fair.best_candidate()->label, "particle_shape");
+  EXPECT_TRUE(fair.best_candidate()->refills);
+  EXPECT_EQ(fair.best_candidate()->lottery_beds, 1u);
+  EXPECT_GT(fair.best_candidate()->lottery_best, fair.best_candidate()->fit.objective);
+  // One more bed reproduces the lab: a new fill alone did as well as any clump could, so
+  // shape is not supported (nor is any other candidate that refills the bed).
+  model.beds.push_back(lucky_bed(model, shape_lab));
+  const DiagnosisResult lucky = diagnose(model, shape_lab, model.nominal(), s);
+  const Candidate shape = shape_of(lucky);
+  EXPECT_EQ(shape.lottery_beds, 2u);
+  EXPECT_DOUBLE_EQ(shape.lottery_best, 0.0);
+  EXPECT_FALSE(shape.beats_lottery);
+  EXPECT_FALSE(shape.supported);
+  for (const auto& c : lucky.candidates) {
+    if (!c.fitted) continue;
+    EXPECT_EQ(c.refills, c.label.find("particle_shape") != std::string::npos ||
+                             c.label.find("polydispersity") != std::string::npos) << c.label;
+    if (c.refills) {
+      EXPECT_FALSE(c.supported) << c.label;
+    } else {
+      EXPECT_EQ(c.lottery_beds, 0u) << c.label;  // drawn only for a candidate that refills
+    }
+  }
+  EXPECT_TRUE(lucky.best_candidate() == nullptr || !lucky.best_candidate()->refills) << lucky.verdict;
+  EXPECT_NE(candidate_table_markdown(lucky).find("| no: loses the packing lottery |"), std::string::npos);
+  // The control binds only candidates that refill: planted wall friction is still found with
+  // the lucky bed in the lottery.
+  const TestSet wall_lab = synthetic_measurement(
+      fake, with_examples(FakeOedometer::reference_truth(), {"wall_friction"}), {"wall_friction"}, 5);
+  model.beds = {lucky_bed(model, wall_lab)};
+  const DiagnosisResult wall = diagnose(model, wall_lab, model.nominal(), s);
+  ASSERT_NE(wall.best_candidate(), nullptr) << wall.verdict;
+  EXPECT_EQ(wall.best_candidate()->label, "wall_friction");
+}
+
+TEST(DiagnosisRanking, HeldOutFitsCanBeLimitedToTheLeader) {
+  // One test: the loading-to-unloading hold-out. With every candidate held out, and with only
+  // the first that explains the gap (a DEM budget): the same figures for that one (its folds
+  // start from the same baseline fold optimum), NaN for the rest.
+  const FakeOedometer model({FakeOedometer::default_tests().front()});
+  const TestSet measured = synthetic_measurement(
+      model, with_examples(FakeOedometer::reference_truth(), {"machine_compliance"}), {"machine_compliance"}, 3);
+  DiagnosisSettings s;
+  const DiagnosisResult all = diagnose(model, measured, model.nominal(), s);
+  s.holdout_leaders = 1;
+  const DiagnosisResult leader = diagnose(model, measured, model.nominal(), s);
+  ASSERT_NE(leader.best_candidate(), nullptr) << leader.verdict;
+  ASSERT_NE(all.best_candidate(), nullptr) << all.verdict;
+  EXPECT_EQ(leader.best_candidate()->label, "machine_compliance");
+  EXPECT_EQ(all.best_candidate()->label, "machine_compliance");
+  EXPECT_DOUBLE_EQ(leader.heldout_before, all.heldout_before);
+  EXPECT_DOUBLE_EQ(leader.best_candidate()->heldout_reduction, all.best_candidate()->heldout_reduction);
+  std::size_t held_out = 0, fitted = 0;
+  for (const auto& c : leader.candidates)
+    if (c.fitted) {
+      ++fitted;
+      held_out += std::isfinite(c.heldout_after) ? 1 : 0;
+    }
+  EXPECT_EQ(held_out, 1u);
+  EXPECT_GT(fitted, 1u);
+  EXPECT_NE(leader.holdout_description.find("held-out fits for at most 1 candidate(s)"), std::string::npos);
+  EXPECT_NE(leader.verdict.find("and the held-out gap by"), std::string::npos) << leader.verdict;
+}
+
+TEST(DiagnosisRanking, HeldOutFiguresCanBeReportedWithoutDeciding) {
+  // Every candidate held out but none vetoed: the same support as with no hold-out at all,
+  // and held-out figures besides.
+  const FakeOedometer model({FakeOedometer::default_tests().front()});
+  const TestSet measured = synthetic_measurement(
+      model, with_examples(FakeOedometer::reference_truth(), {"contact_plasticity"}), {"contact_plasticity"}, 4);
+  DiagnosisSettings s;
+  s.holdout = HoldoutMode::none;
+  const DiagnosisResult without = diagnose(model, measured, model.nominal(), s);
+  s.holdout = HoldoutMode::by_branch;
+  s.holdout_vetoes = false;
+  const DiagnosisResult reported = diagnose(model, measured, model.nominal(), s);
+  ASSERT_EQ(without.candidates.size(), reported.candidates.size());
+  std::size_t held_out = 0;
+  for (std::size_t i = 0; i < reported.candidates.size(); ++i) {
+    const Candidate& a = without.candidates[i];
+    const Candidate& b = reported.candidates[i];
+    EXPECT_EQ(a.label, b.label);
+    EXPECT_EQ(a.supported, b.supported) << b.label;
+    EXPECT_EQ(a.fitted, std::isnan(a.heldout_after)) << a.label;
+    held_out += b.fitted && std::isfinite(b.heldout_after) ? 1 : 0;
+  }
+  EXPECT_GT(held_out, 1u);
+  EXPECT_TRUE(std::isfinite(reported.heldout_before));
 }

@@ -124,3 +124,23 @@ TEST(DiagnosisStats, FUpperTailMatchesTablesAndTheChiSquareLimit) {
   EXPECT_NEAR(f_upper_tail(2.0, 3, 1e6), chi_square_upper_tail(6.0, 3), 1e-4);
   EXPECT_DOUBLE_EQ(f_upper_tail(0.0, 3, 7), 1.0);
 }
+
+TEST(DiagnosisStats, LotteryPValueByHand) {
+  // Log objectives 0, 1, 2: mean 1, s = 1. At objective e^-1 the predictive t is
+  // (-1 - 1) / sqrt(1 + 1/3) = -sqrt(3), and Student's t with 2 degrees of freedom has the
+  // closed-form cdf 1/2 + t / (2 sqrt(2 + t^2)) = 1/2 - sqrt(3) / (2 sqrt(5)) = 0.1127017.
+  const std::vector<double> lottery{1.0, std::exp(1.0), std::exp(2.0)};
+  const double one = 0.5 - std::sqrt(3.0) / (2 * std::sqrt(5.0));
+  EXPECT_NEAR(lottery_p_value(lottery, std::exp(-1.0), 1), one, 1e-9);
+  // The best of 10 fills: 1 - (1 - F)^10 = 0.6975.
+  EXPECT_NEAR(lottery_p_value(lottery, std::exp(-1.0), 10), 1 - std::pow(1 - one, 10), 1e-9);
+  // Three fills leave heavy tails (t with 2 degrees of freedom): far below all of them the best
+  // of 30 still has p ~ 0.04. Twelve fills spread over log -1.5..1.5 (s = 1.08) put an
+  // objective e^-8 out of reach of 30 draws.
+  EXPECT_GT(lottery_p_value(lottery, std::exp(-20.0), 30), 0.01);
+  std::vector<double> twelve;
+  for (int i = 0; i < 12; ++i) twelve.push_back(std::exp(-1.5 + 3.0 * i / 11));
+  EXPECT_LT(lottery_p_value(twelve, std::exp(-8.0), 30), 0.01);
+  EXPECT_GT(lottery_p_value(twelve, std::exp(-2.0), 30), 0.5);
+  EXPECT_TRUE(std::isnan(lottery_p_value({1.0, 2.0}, 0.5, 10)));  // two fills give no spread
+}

@@ -343,6 +343,26 @@ TEST(EngineDiagnosisModel, TheNoiseProbeGivesEveryPredictionItsMeasuredBand) {
   const std::size_t last = p_at[0].loading.size() - 1;
   EXPECT_NEAR(p_other[0].loading.scatter_m[last] / peak_other, p_at[0].loading.scatter_m[last] / peak_at, 1e-12);
   EXPECT_NEAR(p_at[0].loading.scatter_m[last] / peak_at, expected, 1e-6);
+  // The packing lottery: the six beds, each the probe's own run with the measured band (its
+  // peak strain that bed's, 1 + 0.02 e_k times the mean).
+  EXPECT_TRUE(EngineDiagnosisModel(job, evaluator).packing_lottery(at).empty());  // no probe, no lottery
+  const std::vector<TestSet> lottery = model.packing_lottery(at);
+  ASSERT_EQ(lottery.size(), 6u);
+  for (std::size_t k = 0; k < lottery.size(); ++k) {
+    ASSERT_EQ(lottery[k].size(), 1u);
+    EXPECT_EQ(lottery[k][0].scatter_dof, 5.0);
+    EXPECT_NEAR(lottery[k][0].observables.at(observable::peak_strain) / lottery[0][0].observables.at(observable::peak_strain),
+                peaks[k] / peaks[0], 1e-6) << k;
+    const double peak_k = std::abs(lottery[k][0].loading.displacement_m.back());
+    EXPECT_NEAR(lottery[k][0].loading.scatter_m[last] / peak_k, expected, 1e-6) << k;
+  }
+  // At other values: the same six beds run there (the spring's stiffness follows G).
+  const std::vector<TestSet> lottery_other = model.packing_lottery(other);
+  ASSERT_EQ(lottery_other.size(), 6u);
+  EXPECT_NEAR(lottery_other[0][0].loading.displacement_m.back(), model.predict(other, {})[0].loading.displacement_m.back(),
+              0.1 * std::abs(lottery_other[0][0].loading.displacement_m.back()));
+  EXPECT_GT(std::abs(lottery_other[0][0].loading.displacement_m.back() - lottery[0][0].loading.displacement_m.back()),
+            0.05 * std::abs(lottery[0][0].loading.displacement_m.back()));
 
   // Bitwise-equal replicates (two seeds, perturbations ignored): two distinct beds, not 12.
   struct Deterministic final : Engine {
@@ -361,7 +381,9 @@ TEST(EngineDiagnosisModel, TheNoiseProbeGivesEveryPredictionItsMeasuredBand) {
   EngineDiagnosisModel model2(job, evaluator2);
   model2.measure_noise(at, 6, EngineDiagnosisModel::NoiseSource::perturbations);
   EXPECT_EQ(model2.noise_dof(0), 0.0);  // not adopted: each prediction keeps its own band
+  EXPECT_TRUE(model2.packing_lottery(at).empty());
   // New packings instead: seeds 2 and 3 (the job's) and 4..7, six distinct beds.
   model2.measure_noise(at, 6, EngineDiagnosisModel::NoiseSource::packings);
   EXPECT_EQ(model2.noise_dof(0), 5.0);
+  EXPECT_EQ(model2.packing_lottery(at).size(), 6u);
 }
