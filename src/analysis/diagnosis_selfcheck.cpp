@@ -52,6 +52,12 @@ unsigned case_noise_seed(unsigned base, const std::string& planted) {
   return base + 1 + static_cast<unsigned>(effects.size());
 }
 
+bool parameter_recovered(const ParamSpec& spec, double fitted, double sigma, double truth) {
+  if (spec.log_scale && fitted > 0 && truth > 0)  // relative error against the log range
+    return std::abs(std::log(fitted / truth)) <= std::max(2 * sigma / fitted, 0.05 * std::log(spec.upper / spec.lower));
+  return std::abs(fitted - truth) <= std::max(2 * sigma, 0.05 * (spec.upper - spec.lower));
+}
+
 void score_case(SelfCheckCase& c, const DiagnosisResult& d, const ParamSpec* spec) {
   const Candidate* best = d.best_candidate();
   // "unexplained gap": flagged, but no candidate explains it (on the null case still a flag).
@@ -66,7 +72,7 @@ void score_case(SelfCheckCase& c, const DiagnosisResult& d, const ParamSpec* spe
     if (spec && p.name == spec->name) {
       c.fitted_value = p.value;
       c.sigma = p.sigma;
-      c.recovered = std::abs(p.value - c.true_value) <= std::max(2 * p.sigma, 0.05 * (spec->upper - spec->lower));
+      c.recovered = parameter_recovered(*spec, p.value, p.sigma, c.true_value);
     }
 }
 

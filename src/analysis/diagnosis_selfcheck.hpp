@@ -68,6 +68,10 @@ unsigned case_noise_seed(unsigned base, const std::string& planted);
 // Fills the diagnosed label, correctness, gap reductions and parameter recovery of a case
 // from its diagnosis (spec: the planted effect's first parameter, null for the null case).
 void score_case(SelfCheckCase& c, const DiagnosisResult& d, const ParamSpec* spec);
+// Whether a fitted extra parameter recovered the planted value: within 2 sigma or 5 % of its
+// range, a log-scale one in ln(value) against its log range (on the linear range of the
+// wall-friction ratio, 0.25-4, the LIGGGHTS fit 0.32 +- 0.03 "recovered" 0.45).
+bool parameter_recovered(const ParamSpec& spec, double fitted, double sigma, double truth);
 
 // Fills the case's objectives at the truth (`truth`: baseline and planted values; `effects`:
 // the planted one, or none) and of the planted effect's refit. One prediction.

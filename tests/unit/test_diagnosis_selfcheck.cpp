@@ -77,3 +77,23 @@ TEST(DiagnosisSelfCheck, AFlaggedGapThatNoCandidateExplainsIsNotANullVerdict) {
             std::string::npos)
       << r.confusion_table();
 }
+
+TEST(DiagnosisSelfCheck, ALogScaleParameterIsJudgedOnItsLogRange) {
+  ParamSpec ratio;
+  ratio.name = "wall_friction_ratio";
+  ratio.lower = 0.25;
+  ratio.upper = 4;
+  ratio.log_scale = true;
+  // The LIGGGHTS wall-friction case: 0.324 +- 0.032 against 0.45. |ln(0.324 / 0.45)| = 0.33,
+  // above both 2 sigma / value = 0.20 and 5 % of ln 16 = 0.139; on the linear range it passed
+  // (|0.126| <= 0.05 * 3.75 = 0.1875).
+  EXPECT_FALSE(parameter_recovered(ratio, 0.324, 0.032, 0.45));
+  EXPECT_TRUE(parameter_recovered(ratio, 0.43, 0.01, 0.45));  // ln 0.956 = -0.045
+  ratio.log_scale = false;
+  EXPECT_TRUE(parameter_recovered(ratio, 0.324, 0.032, 0.45));
+  ParamSpec lambda;  // linear: 0.362 +- 0.012 against 0.35 is within 2 sigma
+  lambda.lower = 0;
+  lambda.upper = 0.7;
+  EXPECT_TRUE(parameter_recovered(lambda, 0.362, 0.012, 0.35));
+  EXPECT_FALSE(parameter_recovered(lambda, 0.45, 0.012, 0.35));  // 0.1 > max(0.024, 0.035)
+}
