@@ -394,6 +394,18 @@ std::string signature_mismatch(const Effect& effect, const WhereAnalysis& where)
   return "its signature touches none of the flagged features (" + join(flagged) + ")";
 }
 
+std::string unexplained_gap_verdict(const std::string& where_text, const std::vector<Candidate>& candidates) {
+  // Named: the supported candidate that comes closest to explaining (the most excess closed),
+  // not the AICc leader (on the example compliance, 33 %, ranked above wall friction, 49 %).
+  const Candidate* closest = nullptr;
+  for (const auto& c : candidates)
+    if (c.supported && (!closest || c.excess_reduction > closest->excess_reduction)) closest = &c;
+  return fmt::format("{}; no candidate effect explains it", where_text.empty() ? "there is a structured gap" : where_text) +
+         (closest ? fmt::format(" (the closest, {}, closes only {:.0f} % of the gap beyond packing noise)", closest->label,
+                                100 * closest->excess_reduction)
+                  : " (none lowers AICc without raising the held-out error or losing the packing lottery)");
+}
+
 DiagnosisResult diagnose(const DiagnosisModel& model, const TestSet& measured, const ParamValues& baseline_start,
                          const DiagnosisSettings& settings) {
   DiagnosisResult d;
@@ -645,13 +657,7 @@ DiagnosisResult diagnose(const DiagnosisModel& model, const TestSet& measured, c
   d.candidates.insert(d.candidates.end(), skipped.begin(), skipped.end());
 
   if (!d.best) {
-    const Candidate* helper = nullptr;
-    for (const auto& c : d.candidates)
-      if (c.supported) { helper = &c; break; }
-    d.verdict = fmt::format("{}; no candidate effect explains it", d.where_text.empty() ? "there is a structured gap" : d.where_text);
-    d.verdict += helper ? fmt::format(" (the best, {}, closes only {:.0f} % of the gap beyond packing noise)",
-                                      helper->label, 100 * helper->excess_reduction)
-                        : " (none lowers AICc without raising the held-out error or losing the packing lottery)";
+    d.verdict = unexplained_gap_verdict(d.where_text, d.candidates);
     return d;
   }
   Candidate& best = d.candidates[*d.best];

@@ -184,6 +184,10 @@ double excess_gap(const std::vector<ResidualEntry>& residuals);
 // Why an effect cannot explain the flagged features (empty: it can), from its signature.
 std::string signature_mismatch(const Effect& effect, const WhereAnalysis& where);
 
+// The verdict when no candidate explains the gap: `where_text` (empty: "there is a structured
+// gap"), then the supported candidate that closes the most of the excess gap, if any.
+std::string unexplained_gap_verdict(const std::string& where_text, const std::vector<Candidate>& candidates);
+
 // The whole diagnosis. `baseline_start` are physical baseline values (the calibration's
 // optimum, or a start point when settings.refit_baseline).
 DiagnosisResult diagnose(const DiagnosisModel& model, const TestSet& measured, const ParamValues& baseline_start,

@@ -73,6 +73,11 @@ SelfCheckResult run_engine_self_check(const CalibrationJob& job, Evaluator& eval
   const EngineDiagnosisModel probe(job, evaluator);
   const std::vector<std::string> planted = planted_cases(probe, settings.effects, settings.include_null);
 
+  // The lab shares the model's packing seed: its noise is the chaos between perturbed runs,
+  // and every test's lab bed is that seed's fill (seeded synthetic_seed + test index, the
+  // second test of a two-height job was a packing the model never filled).
+  const bool shares_model_packing =
+      job.packing_seeds.size() == 1 && settings.synthetic_seed == job.packing_seeds.front();
   SelfCheckResult result;
   for (std::size_t i = 0; i < planted.size(); ++i) {
     SelfCheckCase c;
@@ -100,7 +105,8 @@ SelfCheckResult run_engine_self_check(const CalibrationJob& job, Evaluator& eval
     std::string lab_failure;  // a case whose lab cannot be simulated is reported, not fatal
     for (std::size_t t = 0; t < job.tests.size(); ++t) {
       Scenario s = scen[t].front();
-      s.packing_seed = settings.synthetic_seed + static_cast<std::uint32_t>(t);
+      s.packing_seed = shares_model_packing ? settings.synthetic_seed
+                                            : settings.synthetic_seed + static_cast<std::uint32_t>(t);
       auto outcome = evaluator.run_all({s}).front();
       if (!outcome.result) {
         lab_failure = fmt::format("the synthetic lab run of test {} failed: {}", job.tests[t].name,
@@ -156,12 +162,10 @@ SelfCheckResult run_engine_self_check(const CalibrationJob& job, Evaluator& eval
     ds.refit_baseline = true;
     ParamValues start;
     for (const auto& p : model.baseline_parameters()) start[p.name] = truth.count(p.name) ? truth.at(p.name) : p.absent;
-    // The lab shares the model's packing seed: its noise is the chaos between perturbed runs.
     if (settings.noise_probe_replicates > 0)
       model.measure_noise(start, settings.noise_probe_replicates,
-                          settings.synthetic_seed == job.packing_seeds.front() && job.packing_seeds.size() == 1
-                              ? EngineDiagnosisModel::NoiseSource::perturbations
-                              : EngineDiagnosisModel::NoiseSource::packings);
+                          shares_model_packing ? EngineDiagnosisModel::NoiseSource::perturbations
+                                               : EngineDiagnosisModel::NoiseSource::packings);
     const DiagnosisResult d = diagnose(model, measured, start, ds);
     write_report(d, case_dir / "report");
     score_case(c, d, spec);

@@ -31,7 +31,9 @@ struct EngineSelfCheckSettings {
   DiagnosisSettings diagnosis = dem_diagnosis_settings(8);
   std::vector<std::string> effects;  // empty: every effect the model supports
   bool include_null = true;
-  std::uint32_t synthetic_seed = 9001;  // packing seed of the synthetic lab (+ test index); not a fit seed
+  // Packing seed of the synthetic lab (+ test index), or, equal to the job's only packing seed,
+  // the model's own fill for every test (the lab then differs by chaos alone).
+  std::uint32_t synthetic_seed = 9001;
   std::uint32_t noise_seed = 7;         // of the null case; see case_noise_seed
   std::string command;                  // the command line, written into every synthetic CSV
   // Planted values instead of the effects' examples (which are sized for the 100 mm, 785 N

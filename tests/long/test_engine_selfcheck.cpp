@@ -105,16 +105,13 @@ TEST(EngineSelfCheck, NativeCiScaleComplianceIsRankedFirst) {
   EXPECT_TRUE(csv.synthetic);  // labelled, with the command that made it
 }
 
-// The issue's LIGGGHTS self-check: effects 1 (contact plasticity), 2 (particle-wall friction),
-// 3 (3-sphere clumps) and 5 (machine compliance), plus the null case, in the 60 mm recovery
-// cylinder (about 230 grains; 98 grains in the 40 mm one scatter by +-13 % in displacement
-// from a 0.1 um perturbation alone). The bed is filled by mass (clumps cannot be levelled).
-// Lab and model share packing seed 1, as the CI recovery does: the self-check tests whether
-// the diagnosis names a planted effect, not whether one curve can beat packing noise.
-// Planted values are sized so that each effect moves this bed's curve by more than the
-// chaos between perturbed runs (~1 %): compliance 1e-6 m/N is 0.22 mm at 225 N, ~8 % of the
-// peak displacement. GRAINCAL_SELFCHECK_EFFECTS and GRAINCAL_SELFCHECK_EVALUATIONS as above.
-TEST(EngineSelfCheck, LiggghtsIssueEffects) {
+namespace {
+
+// The 60 mm recovery cylinder, about 230 grains of 50 g (98 grains in the 40 mm one scatter by
+// +-13 % in displacement from a 0.1 um perturbation alone), filled by mass (clumps cannot be
+// levelled). Lab and model share packing seed 1, as the CI recovery does: the self-check tests
+// whether the diagnosis names a planted effect, not whether one curve can beat packing noise.
+CalibrationJob liggghts_60mm_job() {
   CalibrationJob job = ci_job("liggghts");
   job.name = "selfcheck-liggghts-60mm";
   job.packing_seeds = {1};
@@ -123,22 +120,23 @@ TEST(EngineSelfCheck, LiggghtsIssueEffects) {
   job.tests.front().scenario = load_scenario_file(std::string(GRAINCAL_TEST_DATA) + "/ci_recovery/scenario.toml");
   job.tests.front().scenario.sample_mass_kg = 0.05;
   job.tests.front().scenario.numerics.perturbation_replicates = 2;  // half the recovery's 4: ~200 runs a case
+  return job;
+}
+
+// Runs the planted cases of `s` on `job` (cache in the job's run folder, reports under
+// <run_dir>/<folder>), prints the tables and checks the issue's bar: the planted effect
+// diagnosed, closing >= 70 % of the total gap; the null case not flagged.
+void run_liggghts_self_check(const CalibrationJob& job, EngineSelfCheckSettings s, const std::string& folder) {
   const auto engine = make_engine(job.engine, 1, job.run_dir);
   ProgressBoard board(std::cerr);
   Evaluator evaluator(*engine, job.run_dir, job.parallel_runs, &board);
-  EngineSelfCheckSettings s =
-      settings_from_environment({"contact_plasticity", "wall_friction", "particle_shape", "machine_compliance"});
   s.synthetic_seed = 1;
-  s.planted_values = {{"compliance", 1e-6}};
-  // GRAINCAL_SELFCHECK_COMPLIANCE (m/N) plants another compliance: the detection limit.
-  if (const char* c = std::getenv("GRAINCAL_SELFCHECK_COMPLIANCE")) s.planted_values["compliance"] = std::atof(c);
   // An instrumented oedometer: side-wall K and a base load cell, besides the weighed sample's
   // bulk density. With the piston curve alone the baseline refit absorbs wall friction into
   // mu_s and G (it was diagnosed 'none').
   s.measure_wall_forces = true;
-  s.command = "graincal_long_tests --gtest_filter=EngineSelfCheck.LiggghtsIssueEffects";
   const auto r = run_engine_self_check(job, evaluator, {{"shear_modulus_pa", 11e6}, {"static_friction", 0.6}}, s,
-                                       job.run_dir / "selfcheck");
+                                       job.run_dir / folder);
   std::cout << r.confusion_table() << "\n" << r.summary_table() << "\n"
             << evaluator.simulations_run() << " simulations, " << evaluator.cache_hits() << " from cache\n";
   EXPECT_EQ(r.correct(), r.cases.size());
@@ -146,4 +144,41 @@ TEST(EngineSelfCheck, LiggghtsIssueEffects) {
     if (c.planted != "none") {
       EXPECT_GE(c.gap_reduction, 0.7) << c.planted << ": " << c.verdict;
     }
+}
+
+}  // namespace
+
+// The issue's LIGGGHTS self-check on one test: effects 1 (contact plasticity), 2 (particle-wall
+// friction), 3 (3-sphere clumps) and 5 (machine compliance), plus the null case. Planted values
+// are sized so that each effect moves this bed's curve by more than the chaos between perturbed
+// runs (~1 %): compliance 1e-6 m/N is 0.22 mm at 225 N, ~8 % of the peak displacement.
+// GRAINCAL_SELFCHECK_EFFECTS and GRAINCAL_SELFCHECK_EVALUATIONS as above;
+// GRAINCAL_SELFCHECK_COMPLIANCE (m/N) plants another compliance: the detection limit.
+TEST(EngineSelfCheck, LiggghtsIssueEffects) {
+  EngineSelfCheckSettings s = settings_from_environment({"contact_plasticity", "wall_friction", "particle_shape", "machine_compliance"});
+  s.planted_values = {{"compliance", 1e-6}};
+  if (const char* c = std::getenv("GRAINCAL_SELFCHECK_COMPLIANCE")) s.planted_values["compliance"] = std::atof(c);
+  s.command = "graincal_long_tests --gtest_filter=EngineSelfCheck.LiggghtsIssueEffects";
+  run_liggghts_self_check(liggghts_60mm_job(), s, "selfcheck");
+}
+
+// Effect 5 the way a lab separates a series spring from the sample: two fill heights in the
+// same cylinder (50 g and 25 g, the same target force). The bed's travel scales with its
+// height, the machine's does not (1e-6 m/N is 0.22 mm at 225 N: ~8 % of the 50 g bed's peak
+// travel, ~14 % of the 25 g bed's). Measured (see the closing note of issue 5): the 25 g bed is
+// about two grains thick, and its chaos flags the null case (K +2.4 bands on the two tests);
+// kept as the case for a thicker second bed, which the 80 mm cylinder barely holds here.
+TEST(EngineSelfCheck, LiggghtsComplianceTwoFillHeights) {
+  CalibrationJob job = liggghts_60mm_job();
+  job.name = "selfcheck-liggghts-60mm-two-heights";
+  TestCase thin = job.tests.front();
+  thin.name = "d60_25g";
+  thin.scenario.sample_mass_kg = 0.025;
+  thin.scenario.apparatus.fill_height_m = 0.020;  // nominal; the lab measures where the bed settles
+  job.tests.push_back(thin);
+  EngineSelfCheckSettings s = settings_from_environment({"machine_compliance"});
+  s.planted_values = {{"compliance", 1e-6}};
+  if (const char* c = std::getenv("GRAINCAL_SELFCHECK_COMPLIANCE")) s.planted_values["compliance"] = std::atof(c);
+  s.command = "graincal_long_tests --gtest_filter=EngineSelfCheck.LiggghtsComplianceTwoFillHeights";
+  run_liggghts_self_check(job, s, "selfcheck-two-heights");
 }

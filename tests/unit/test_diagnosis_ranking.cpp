@@ -120,6 +120,27 @@ TEST(DiagnosisRanking, AGapNoRegisteredEffectCanMakeIsFlaggedButNotExplained) {
   std::cout << d.verdict << "\n";
 }
 
+// With no candidate explaining, the verdict names the supported one that closes the most of
+// the excess gap, whatever the AICc order (the candidates' order); none supported: says why.
+TEST(DiagnosisRanking, AnUnexplainedGapNamesTheClosestSupportedCandidate) {
+  std::vector<Candidate> ranked(3);
+  ranked[0].label = "machine_compliance";  // AICc leader, 33 % of the excess
+  ranked[0].supported = true;
+  ranked[0].excess_reduction = 0.33;
+  ranked[1].label = "polydispersity";  // closes more but lost the packing lottery
+  ranked[1].excess_reduction = 0.93;
+  ranked[2].label = "wall_friction";
+  ranked[2].supported = true;
+  ranked[2].excess_reduction = 0.49;
+  EXPECT_EQ(unexplained_gap_verdict("the gap lies in the unloading branch", ranked),
+            "the gap lies in the unloading branch; no candidate effect explains it (the closest, wall_friction, "
+            "closes only 49 % of the gap beyond packing noise)");
+  for (auto& c : ranked) c.supported = false;
+  EXPECT_EQ(unexplained_gap_verdict("", ranked),
+            "there is a structured gap; no candidate effect explains it (none lowers AICc without raising the "
+            "held-out error or losing the packing lottery)");
+}
+
 TEST(DiagnosisRanking, HoldoutCanBeSwitchedOffForSlowEngines) {
   const FakeOedometer model(FakeOedometer::default_tests());
   const TestSet measured = synthetic_measurement(

@@ -13,6 +13,7 @@
 #include "core/scenario_json.hpp"
 #include "evaluate/engines.hpp"
 #include "io/config.hpp"
+#include "io/instron.hpp"
 #include "liggghts/deck_writer.hpp"
 #include "native/reference_materials.hpp"
 
@@ -232,6 +233,32 @@ TEST(EngineDiagnosisModel, ImplementsWhatTheEngineCanDo) {
 }
 
 
+namespace {
+
+// A job of one 40 mm test (preload 10 N, 200 N, unload to 5 N; two perturbed replicates) on
+// packing seed 2, G and mu_s free, in a fresh temporary run folder named after it.
+CalibrationJob spring_job(const std::string& name) {
+  CalibrationJob job;
+  job.name = name;
+  job.parallel_runs = 1;
+  job.packing_seeds = {2};
+  job.run_dir = std::filesystem::temp_directory_path() / ("graincal_unit_" + name);
+  std::filesystem::remove_all(job.run_dir);
+  TestCase t;
+  t.name = "d40";
+  t.scenario = base_scenario();
+  t.scenario.protocol.preload_force_n = 10;
+  t.scenario.protocol.target_force_n = 200;
+  t.scenario.protocol.end_force_n = 5;
+  t.scenario.numerics.perturbation_replicates = 2;
+  job.tests = {t};
+  job.free = {{"shear_modulus_pa", {"particle.shear_modulus_pa"}, 2e6, 60e6, 11e6, Scale::log},
+              {"static_friction", {"particle_particle.static_friction"}, 0.1, 1.0, 0.6, Scale::linear}};
+  return job;
+}
+
+}  // namespace
+
 // A stand-in engine whose every (packing seed, perturbation) run is a different bed: a
 // power-law loading d = d_peak (F / F_max)^(2/3) and a linear unloading to 40 % of the peak,
 // with d_peak scaled by 1 + 0.02 e, e a fixed pseudo-random number of (seed, perturbation),
@@ -278,22 +305,7 @@ struct ChaoticSpringEngine final : Engine {
 // without it a prediction's band is its own two replicates'. An engine whose replicates are
 // bitwise equal (the native kernel) gives no probe.
 TEST(EngineDiagnosisModel, TheNoiseProbeGivesEveryPredictionItsMeasuredBand) {
-  CalibrationJob job;
-  job.name = "noise-probe";
-  job.parallel_runs = 1;
-  job.packing_seeds = {2};
-  job.run_dir = std::filesystem::temp_directory_path() / "graincal_unit_noise_probe";
-  std::filesystem::remove_all(job.run_dir);
-  TestCase t;
-  t.name = "d40";
-  t.scenario = base_scenario();
-  t.scenario.protocol.preload_force_n = 10;
-  t.scenario.protocol.target_force_n = 200;
-  t.scenario.protocol.end_force_n = 5;
-  t.scenario.numerics.perturbation_replicates = 2;
-  job.tests = {t};
-  job.free = {{"shear_modulus_pa", {"particle.shear_modulus_pa"}, 2e6, 60e6, 11e6, Scale::log},
-              {"static_friction", {"particle_particle.static_friction"}, 0.1, 1.0, 0.6, Scale::linear}};
+  CalibrationJob job = spring_job("noise-probe");
   ChaoticSpringEngine engine;
   Evaluator evaluator(engine, job.run_dir, job.parallel_runs);
   EngineDiagnosisModel model(job, evaluator);
@@ -386,4 +398,37 @@ TEST(EngineDiagnosisModel, TheNoiseProbeGivesEveryPredictionItsMeasuredBand) {
   model2.measure_noise(at, 6, EngineDiagnosisModel::NoiseSource::packings);
   EXPECT_EQ(model2.noise_dof(0), 5.0);
   EXPECT_EQ(model2.packing_lottery(at).size(), 6u);
+}
+
+// A self-check whose lab shares the model's only packing seed draws every test's lab bed from
+// that seed (the second test of a two-height job was seeded + 1, a bed the model never
+// filled, and its gap was packing noise, not chaos); another lab seed is offset per test.
+TEST(EngineSelfCheck, ALabSharingTheModelsSeedFillsEveryTestFromIt) {
+  CalibrationJob job = spring_job("selfcheck-two-heights");
+  job.tests.front().name = "thick";
+  TestCase thin = job.tests.front();
+  thin.name = "thin";
+  thin.scenario.apparatus.fill_height_m = 0.02;
+  job.tests.push_back(thin);
+  ChaoticSpringEngine engine;
+  Evaluator evaluator(engine, job.run_dir, job.parallel_runs);
+  const auto packing_seed_of = [](const std::filesystem::path& csv) {
+    for (const auto& [key, value] : read_instron_csv(csv).header)
+      if (key == "Packing seed") return value;
+    return std::string("absent");
+  };
+  for (const std::uint32_t lab_seed : {2u, 9u}) {
+    EngineSelfCheckSettings s;
+    s.diagnosis = dem_diagnosis_settings(3);
+    s.effects = {"machine_compliance"};
+    s.include_null = false;
+    s.synthetic_seed = lab_seed;
+    s.noise_probe_replicates = 3;
+    const std::filesystem::path out = job.run_dir / ("lab" + std::to_string(lab_seed));
+    const auto r = run_engine_self_check(job, evaluator, {{"shear_modulus_pa", 11e6}, {"static_friction", 0.6}}, s, out);
+    ASSERT_EQ(r.cases.size(), 1u);
+    const auto dir = out / "machine_compliance";
+    EXPECT_EQ(packing_seed_of(dir / "thick.csv"), std::to_string(lab_seed));
+    EXPECT_EQ(packing_seed_of(dir / "thin.csv"), std::to_string(lab_seed == 2 ? 2 : lab_seed + 1));
+  }
 }
