@@ -166,7 +166,7 @@ TEST(EngineSelfCheck, LiggghtsIssueEffects) {
 // same cylinder (50 g and 25 g, the same target force). The bed's travel scales with its
 // height, the machine's does not (1e-6 m/N is 0.22 mm at 225 N: ~8 % of the 50 g bed's peak
 // travel, ~14 % of the 25 g bed's). Measured (see the closing note of issue 5): the 25 g bed is
-// about two grains thick, and its chaos flags the null case (K +2.4 bands on the two tests);
+// about 25 mm (three grain diameters) thick, and its chaos flags the null case (K +2.4 bands);
 // kept as the case for a thicker second bed, which the 80 mm cylinder barely holds here.
 TEST(EngineSelfCheck, LiggghtsComplianceTwoFillHeights) {
   CalibrationJob job = liggghts_60mm_job();
