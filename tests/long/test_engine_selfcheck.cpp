@@ -131,6 +131,10 @@ void run_liggghts_self_check(const CalibrationJob& job, EngineSelfCheckSettings 
   ProgressBoard board(std::cerr);
   Evaluator evaluator(*engine, job.run_dir, job.parallel_runs, &board);
   s.synthetic_seed = 1;
+  // Compliance 1e-6 m/N is 0.22 mm at 225 N, ~8 % of the 50 g bed's peak displacement;
+  // GRAINCAL_SELFCHECK_COMPLIANCE (m/N) plants another: the detection limit.
+  s.planted_values = {{"compliance", 1e-6}};
+  if (const char* c = std::getenv("GRAINCAL_SELFCHECK_COMPLIANCE")) s.planted_values["compliance"] = std::atof(c);
   // An instrumented oedometer: side-wall K and a base load cell, besides the weighed sample's
   // bulk density. With the piston curve alone the baseline refit absorbs wall friction into
   // mu_s and G (it was diagnosed 'none').
@@ -156,8 +160,6 @@ void run_liggghts_self_check(const CalibrationJob& job, EngineSelfCheckSettings 
 // GRAINCAL_SELFCHECK_COMPLIANCE (m/N) plants another compliance: the detection limit.
 TEST(EngineSelfCheck, LiggghtsIssueEffects) {
   EngineSelfCheckSettings s = settings_from_environment({"contact_plasticity", "wall_friction", "particle_shape", "machine_compliance"});
-  s.planted_values = {{"compliance", 1e-6}};
-  if (const char* c = std::getenv("GRAINCAL_SELFCHECK_COMPLIANCE")) s.planted_values["compliance"] = std::atof(c);
   s.command = "graincal_long_tests --gtest_filter=EngineSelfCheck.LiggghtsIssueEffects";
   run_liggghts_self_check(liggghts_60mm_job(), s, "selfcheck");
 }
@@ -177,8 +179,6 @@ TEST(EngineSelfCheck, LiggghtsComplianceTwoFillHeights) {
   thin.scenario.apparatus.fill_height_m = 0.020;  // nominal; the lab measures where the bed settles
   job.tests.push_back(thin);
   EngineSelfCheckSettings s = settings_from_environment({"machine_compliance"});
-  s.planted_values = {{"compliance", 1e-6}};
-  if (const char* c = std::getenv("GRAINCAL_SELFCHECK_COMPLIANCE")) s.planted_values["compliance"] = std::atof(c);
   s.command = "graincal_long_tests --gtest_filter=EngineSelfCheck.LiggghtsComplianceTwoFillHeights";
   run_liggghts_self_check(job, s, "selfcheck-two-heights");
 }
