@@ -72,6 +72,7 @@ file(GLOB GRAINCAL_UNIT_TESTS CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/unit/*
 add_executable(graincal_tests ${GRAINCAL_UNIT_TESTS})
 target_compile_options(graincal_tests PRIVATE ${GRAINCAL_WARNINGS})
 target_link_libraries(graincal_tests PRIVATE graincal GTest::gtest_main)
+target_include_directories(graincal_tests PRIVATE ${CMAKE_SOURCE_DIR}/tests)
 target_compile_definitions(graincal_tests PRIVATE
   GRAINCAL_TEST_DATA="${CMAKE_SOURCE_DIR}/tests/data"
   GRAINCAL_CALIB_EXE="$<TARGET_FILE:calib>")
@@ -83,6 +84,7 @@ if(GRAINCAL_LONG_TESTS)
   add_executable(graincal_long_tests ${GRAINCAL_LONG_TESTS})
   target_compile_options(graincal_long_tests PRIVATE ${GRAINCAL_WARNINGS})
   target_link_libraries(graincal_long_tests PRIVATE graincal GTest::gtest_main)
+  target_include_directories(graincal_long_tests PRIVATE ${CMAKE_SOURCE_DIR}/tests)
   target_compile_definitions(graincal_long_tests PRIVATE
     GRAINCAL_TEST_DATA="${CMAKE_SOURCE_DIR}/tests/data")
   gtest_discover_tests(graincal_long_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS long)
