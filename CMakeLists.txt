@@ -49,16 +49,36 @@ foreach(git_file IN ITEMS "${GRAINCAL_GIT_HEAD_FILE}" ".git/${GRAINCAL_GIT_BRANC
   endif()
 endforeach()
 
-# All logic lives in the library; new files under src/ join it without editing this file.
-file(GLOB_RECURSE GRAINCAL_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/*.cpp)
+# All logic lives in the library, one static library per layer (src/<layer>/), each linked
+# only to the layers it builds on (cmake/GraincalLayers.cmake); including a header of a
+# higher layer fails this configure step. New files in a layer's folder join it unedited.
+include(${CMAKE_SOURCE_DIR}/cmake/CheckLayers.cmake)
+graincal_check_layers(${CMAKE_SOURCE_DIR})
 configure_file(${CMAKE_SOURCE_DIR}/src/core/version.cpp.in ${CMAKE_BINARY_DIR}/generated/version.cpp @ONLY)
-add_library(graincal STATIC ${GRAINCAL_SOURCES} ${CMAKE_BINARY_DIR}/generated/version.cpp)
-target_include_directories(graincal PUBLIC ${CMAKE_SOURCE_DIR}/src)
-target_compile_options(graincal PRIVATE ${GRAINCAL_WARNINGS})
-target_compile_definitions(graincal PUBLIC GRAINCAL_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
-target_link_libraries(graincal PUBLIC fmt::fmt NLopt::nlopt nlohmann_json::nlohmann_json
-  tomlplusplus::tomlplusplus Eigen3::Eigen tl::expected Threads::Threads
-  VTK::CommonCore VTK::CommonDataModel VTK::IOXML)
+set(GRAINCAL_EXTERNAL_numerics fmt::fmt NLopt::nlopt Eigen3::Eigen)
+set(GRAINCAL_EXTERNAL_core nlohmann_json::nlohmann_json tl::expected)
+set(GRAINCAL_EXTERNAL_io tomlplusplus::tomlplusplus)
+set(GRAINCAL_EXTERNAL_runner Threads::Threads)
+set(GRAINCAL_EXTERNAL_native VTK::CommonCore VTK::CommonDataModel VTK::IOXML)
+set(GRAINCAL_EXTERNAL_evaluate Threads::Threads)
+set(GRAINCAL_EXTERNAL_verify tomlplusplus::tomlplusplus)
+add_library(graincal INTERFACE)
+foreach(layer IN LISTS GRAINCAL_LAYERS)
+  file(GLOB_RECURSE layer_sources CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/${layer}/*.cpp)
+  if(layer STREQUAL "core")
+    list(APPEND layer_sources ${CMAKE_BINARY_DIR}/generated/version.cpp)
+  endif()
+  add_library(graincal_${layer} STATIC ${layer_sources})
+  target_compile_options(graincal_${layer} PRIVATE ${GRAINCAL_WARNINGS})
+  set(layer_links ${GRAINCAL_EXTERNAL_${layer}})
+  foreach(dep IN LISTS GRAINCAL_LAYER_DEPS_${layer})
+    list(APPEND layer_links graincal_${dep})
+  endforeach()
+  target_link_libraries(graincal_${layer} PUBLIC ${layer_links})
+  target_link_libraries(graincal INTERFACE graincal_${layer})
+endforeach()
+target_include_directories(graincal_numerics PUBLIC ${CMAKE_SOURCE_DIR}/src)
+target_compile_definitions(graincal_numerics PUBLIC GRAINCAL_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 
 # The thin CLI: one file per subcommand.
 file(GLOB GRAINCAL_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/calib/*.cpp)
@@ -69,7 +89,9 @@ target_link_libraries(calib PRIVATE graincal CLI11::CLI11)
 enable_testing()
 include(GoogleTest)
 file(GLOB GRAINCAL_UNIT_TESTS CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/unit/*.cpp)
-add_executable(graincal_tests ${GRAINCAL_UNIT_TESTS})
+# Test doubles (the analytic fake oedometer) and shared test helpers.
+file(GLOB GRAINCAL_TEST_SUPPORT CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/support/*.cpp)
+add_executable(graincal_tests ${GRAINCAL_UNIT_TESTS} ${GRAINCAL_TEST_SUPPORT})
 target_compile_options(graincal_tests PRIVATE ${GRAINCAL_WARNINGS})
 target_link_libraries(graincal_tests PRIVATE graincal GTest::gtest_main)
 target_include_directories(graincal_tests PRIVATE ${CMAKE_SOURCE_DIR}/tests)
@@ -77,11 +99,18 @@ target_compile_definitions(graincal_tests PRIVATE
   GRAINCAL_TEST_DATA="${CMAKE_SOURCE_DIR}/tests/data"
   GRAINCAL_CALIB_EXE="$<TARGET_FILE:calib>")
 gtest_discover_tests(graincal_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
+# The layer rule on the tree itself, and on a planted violation, whose exact message it must print.
+add_test(NAME layers.tree COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_SOURCE_DIR} -P ${CMAKE_SOURCE_DIR}/cmake/CheckLayers.cmake)
+add_test(NAME layers.planted_violation COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_SOURCE_DIR}/tests/data/layers
+         -P ${CMAKE_SOURCE_DIR}/cmake/CheckLayers.cmake)
+set_tests_properties(layers.tree layers.planted_violation PROPERTIES LABELS unit)
+set_tests_properties(layers.planted_violation PROPERTIES PASS_REGULAR_EXPRESSION
+  "src/core/uses_study.hpp: layer 'core' includes \"study/calibration.hpp\" of layer 'study' above it \\(it may include: core, numerics\\)")
 
 # Long LIGGGHTS runs: their own label, not in the default suite (ctest -L long).
 file(GLOB GRAINCAL_LONG_TESTS CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/long/*.cpp)
 if(GRAINCAL_LONG_TESTS)
-  add_executable(graincal_long_tests ${GRAINCAL_LONG_TESTS})
+  add_executable(graincal_long_tests ${GRAINCAL_LONG_TESTS} ${GRAINCAL_TEST_SUPPORT})
   target_compile_options(graincal_long_tests PRIVATE ${GRAINCAL_WARNINGS})
   target_link_libraries(graincal_long_tests PRIVATE graincal GTest::gtest_main)
   target_include_directories(graincal_long_tests PRIVATE ${CMAKE_SOURCE_DIR}/tests)

@@ -14,7 +14,7 @@
 #include "commands.hpp"
 #include "core/curve.hpp"
 #include "core/error.hpp"
-#include "fit/objective.hpp"
+#include "analysis/objective.hpp"
 #include "io/config.hpp"
 #include "liggghts/impact_deck.hpp"
 #include "native/impact.hpp"

@@ -10,12 +10,13 @@
 #include <fmt/ranges.h>
 #include <nlohmann/json.hpp>
 
-#include "analysis/diagnosis_report.hpp"
-#include "analysis/engine_diagnosis.hpp"
+#include "report/diagnosis_report.hpp"
+#include "diagnosis/progress_lines.hpp"
+#include "study/engine_diagnosis.hpp"
 #include "commands.hpp"
 #include "core/error.hpp"
 #include "evaluate/engines.hpp"
-#include "fit/calibration.hpp"
+#include "report/calibration_report.hpp"
 #include "io/config.hpp"
 
 namespace graincal::cli {
@@ -82,16 +83,17 @@ void register_diagnose(CLI::App& app) {
                                   options->evaluations, min_evaluations));
         options->evaluations = min_evaluations;
       }
-      diagnosis::DiagnosisSettings settings = diagnosis::dem_diagnosis_settings(options->evaluations);
-      settings.progress = [&board](const std::string& line) { board.message(line); };
+      diagnosis::DiagnosisSettings settings = diagnosis::dem_diagnosis_profile(options->evaluations);
+      diagnosis::ProgressLines progress_lines([&board](const std::string& line) { board.message(line); });
+      settings.observer = &progress_lines;
       const std::string budget_text = fmt::format(
           "DEM budget: {} prediction(s) per candidate fit and {} for the baseline refit (least squares from the "
           "baseline optimum), {} more for each of the {} best candidates' second descent, each running {} test(s) x {} "
           "packing seed(s); held-out fits (baseline and candidate) for at most {} candidate(s) that explain the gap on the fitting data; finite-difference step {} of the unit box; packing-noise band measured "
           "once from {} replicates at the baseline (packings; in a self-check sharing the job's single seed, perturbed "
           "runs of it).",
-          options->evaluations, settings.baseline_max_evaluations, settings.leader_polish_evaluations,
-          settings.leader_polish_count, job.tests.size(), job.packing_seeds.size(), settings.holdout_leaders,
+          options->evaluations, settings.baseline.max_evaluations, settings.polish.evaluations,
+          settings.polish.count, job.tests.size(), job.packing_seeds.size(), settings.holdout.leaders,
           settings.jacobian_step, options->noise_replicates);
 
       if (options->selfcheck) {
@@ -101,6 +103,7 @@ void register_diagnose(CLI::App& app) {
         sc.effects = options->effects;
         sc.include_null = !options->no_null;
         sc.noise_probe_replicates = options->noise_replicates;
+        sc.write_case_report = [](const diagnosis::DiagnosisResult& d, const fs::path& dir) { diagnosis::write_report(d, dir); };
         sc.command = fmt::format("calib diagnose --selfcheck {} --engine {} --evaluations {}{}", options->job_file, job.engine,
                                  options->evaluations,
                                  options->effects.empty() ? "" : fmt::format(" --effects {}", fmt::join(options->effects, ",")));
@@ -126,7 +129,7 @@ void register_diagnose(CLI::App& app) {
       // The baseline is refitted on the diagnosis residuals (which add the observables to the
       // fit's curves) from the fit's optimum with the candidates' budget, so that a candidate
       // is never credited with what the baseline fit left unconverged.
-      ds.refit_baseline = true;
+      ds.baseline.refit = true;
       const diagnosis::DiagnosisResult d = diagnosis::diagnose(model, diagnosis::measured_test_set(job), baseline, ds);
       const fs::path out = options->out_dir.empty() ? job.run_dir / "diagnosis" : fs::path(options->out_dir);
       const auto files = diagnosis::write_report(d, out);

@@ -6,7 +6,7 @@
 #include "commands.hpp"
 #include "core/error.hpp"
 #include "evaluate/engines.hpp"
-#include "fit/calibration.hpp"
+#include "report/calibration_report.hpp"
 #include "io/config.hpp"
 
 namespace graincal::cli {

@@ -8,7 +8,7 @@
 #include "commands.hpp"
 #include "core/error.hpp"
 #include "evaluate/engines.hpp"
-#include "fit/sensitivity_study.hpp"
+#include "report/sensitivity_report.hpp"
 #include "io/config.hpp"
 
 namespace graincal::cli {

@@ -13,7 +13,7 @@
 #include "evaluate/checks.hpp"
 #include "evaluate/engines.hpp"
 #include "evaluate/evaluator.hpp"
-#include "fit/synthetic.hpp"
+#include "analysis/synthetic.hpp"
 #include "io/config.hpp"
 #include "io/instron.hpp"
 

@@ -9,7 +9,7 @@
 #include <Eigen/Dense>
 #include <nlohmann/json_fwd.hpp>
 
-#include "fit/optimizer.hpp"
+#include "numerics/optimizer.hpp"
 
 namespace graincal {
 

@@ -13,7 +13,7 @@
 #include <fmt/ranges.h>
 #include <nlohmann/json.hpp>
 
-#include "analysis/sobol_sequence.hpp"
+#include "numerics/sobol_sequence.hpp"
 
 namespace graincal {
 namespace {

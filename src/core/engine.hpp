@@ -5,6 +5,7 @@
 #include <functional>
 #include <string>
 
+#include "core/engine_capability.hpp"
 #include "core/error.hpp"
 #include "core/result.hpp"
 #include "core/scenario.hpp"
@@ -29,6 +30,9 @@ class Engine {
   // A stable text that changes whenever the simulation of `scenario` would change; the
   // cache key is its hash.
   virtual std::string fingerprint(const Scenario& scenario) const = 0;
+  // Whether the engine can simulate scenarios that need `capability`; an engine that does not
+  // say otherwise has spheres with elastic Hertz-Mindlin contacts only.
+  virtual bool supports(EngineCapability /*capability*/) const { return false; }
   virtual Expected<SimulationResult> run(const Scenario& scenario, const std::filesystem::path& work_dir,
                                          const ProgressFn& progress) const = 0;
 };

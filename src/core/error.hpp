@@ -7,12 +7,9 @@
 
 #include <tl/expected.hpp>
 
-namespace graincal {
+#include "numerics/error.hpp"
 
-class ConfigError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
+namespace graincal {
 
 // A classified failure of a simulation or a parse. `kind` is one short word a report can
 // group by; `message` is for people.

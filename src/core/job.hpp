@@ -9,6 +9,7 @@
 
 #include "core/curve.hpp"
 #include "core/scenario.hpp"
+#include "numerics/optimizer.hpp"
 
 namespace graincal {
 
@@ -54,21 +55,6 @@ struct ObjectiveSettings {
   double base_to_piston_ratio_weight = 1.0;  // the same for a measured base/piston ratio
 };
 
-struct OptimizerSettings {
-  // lm (graincal's noise-robust least squares, the default) | bobyqa | neldermead | sbplx |
-  // cobyla (NLopt local) | crs2 | isres | direct (NLopt global)
-  std::string algorithm = "lm";
-  int max_evaluations = 40;
-  double relative_x_tolerance = 1e-3;  // on the unit box
-  double relative_f_tolerance = 1e-4;
-  double initial_step = 0.15;          // on the unit box
-  unsigned random_seed = 1;
-  // Central-difference step of the identifiability Jacobian, on the unit box: large enough
-  // to rise above the contact-network noise of one packing (0.03). Where the fill follows
-  // the candidate parameters every step also draws a new packing, whose scatter (~3 % of
-  // the peak displacement at 100 mm) needs a step of ~0.1 to rise above.
-  double jacobian_step = 0.03;
-};
 // The [sensitivity] section of a job: a study over the job's [[free]] parameters, in their
 // unit box (bounds and log/linear scale as for the fit). Only the fields of `method` are used.
 struct SensitivitySettings {

@@ -1,5 +1,6 @@
 #include "io/config.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 #include <optional>
@@ -9,13 +10,56 @@
 #include <fmt/ranges.h>
 #include <toml++/toml.h>
 
-#include "analysis/observable_set.hpp"
+#include "core/observable_registry.hpp"
 #include "core/error.hpp"
 #include "io/instron.hpp"
 
 namespace graincal {
 namespace fs = std::filesystem;
 namespace {
+
+// The fields each section accepts. Section::only() checks a table against these lists and
+// config_sections() exposes the same lists (docs/job-reference.md documents every field;
+// tests/unit/test_job_reference.cpp checks it does), so the two cannot diverge.
+using Keys = std::vector<std::string>;
+const Keys kJobKeys = {"name", "engine", "mpi_ranks", "parallel_runs", "run_dir", "material", "apparatus", "protocol",
+                       "particles", "numerics", "test", "free", "objective", "optimizer", "sensitivity"};
+const Keys kScenarioKeys = {"material", "apparatus", "protocol", "particles", "numerics", "packing_seed", "sample_mass_kg"};
+const Keys kApparatusKeys = {"type", "diameter_m", "height_m", "fill_height_m"};
+const Keys kProtocolKeys = {"preload_force_n", "preload_speed_m_s", "target_force_n", "loading_speed_m_s",
+                            "unloading_speed_m_s", "end_force_n"};
+const Keys kParticlesKeys = {"distribution", "radius_m", "mass_fraction", "min_radius_m", "max_radius_m", "classes",
+                             "clump_aspect_ratio"};
+const Keys kNumericsKeys = {"timestep_rayleigh_fraction", "packing_seeds", "perturbation_replicates", "piston_speedup",
+                            "preload_speedup", "output_interval_s", "wall_time_limit_s", "vtk_output", "vtk_interval_s",
+                            "fill"};
+const Keys kFillKeys = {"insertion_height_m", "insertion_time_s", "settle_time_s", "kinetic_energy_settled_j_per_particle",
+                        "fill_with_reference_material"};
+const Keys kTestKeys = {"name", "measurement", "diameter_m", "fill_height_m", "sample_mass_kg", "target_force_n",
+                        "lateral_pressure_ratio", "base_to_piston_ratio"};
+const Keys kFreeKeys = {"name", "targets", "lower", "upper", "start", "scale"};
+const Keys kObjectiveKeys = {"grid_points", "loading_weight", "unloading_weight", "loading_start_fraction",
+                             "lateral_pressure_ratio_weight", "base_to_piston_ratio_weight"};
+const Keys kOptimizerKeys = {"algorithm", "max_evaluations", "relative_x_tolerance", "relative_f_tolerance",
+                             "initial_step", "random_seed", "jacobian_step"};
+const Keys kMaterialKeys = {"name", "source", "particle", "wall", "particle_particle", "particle_wall"};
+const Keys kElasticKeys = {"name", "shear_modulus_pa", "poisson_ratio", "density_kg_m3"};
+const Keys kPairKeys = {"restitution", "static_friction", "rolling_friction"};
+
+// [sensitivity]: the fields of each method; a field of another method is an error.
+const std::map<std::string, std::set<std::string>> kSensitivityFieldsOfMethod = {
+    {"oat", {"center", "step"}},
+    {"morris", {"trajectories", "levels", "seed"}},
+    {"sobol", {"base_samples", "bootstrap", "seed"}},
+    {"grid", {"axes", "points"}},
+    {"profile", {"center", "profile_points", "reoptimize", "reoptimize_evaluations"}},
+};
+// "method", "observables" and every method's fields, in sorted order.
+const Keys kSensitivityKeys = [] {
+  std::set<std::string> all{"method", "observables"};
+  for (const auto& [method, fields] : kSensitivityFieldsOfMethod) all.insert(fields.begin(), fields.end());
+  return Keys(all.begin(), all.end());
+}();
 
 // A TOML table with its file and dotted path, so that every error names file, line, field.
 class Section {
@@ -145,9 +189,9 @@ class Section {
   }
 
   // Unknown keys are errors: a typo must not silently fall back to a default.
-  void only(const std::set<std::string>& allowed) const {
+  void only(const Keys& allowed) const {
     for (const auto& [key, node] : *table_)
-      if (!allowed.count(std::string(key.str())))
+      if (std::find(allowed.begin(), allowed.end(), std::string(key.str())) == allowed.end())
         error_at(&node, std::string(key.str()), "unknown field");
   }
 
@@ -169,7 +213,7 @@ toml::table parse_file(const fs::path& path) {
 }
 
 ElasticMaterial read_elastic(const Section& s) {
-  s.only({"name", "shear_modulus_pa", "poisson_ratio", "density_kg_m3"});
+  s.only(kElasticKeys);
   ElasticMaterial m;
   m.name = s.text("name", "");
   m.shear_modulus_pa = s.positive("shear_modulus_pa");
@@ -179,7 +223,7 @@ ElasticMaterial read_elastic(const Section& s) {
 }
 
 PairProperties read_pair(const Section& s) {
-  s.only({"restitution", "static_friction", "rolling_friction"});
+  s.only(kPairKeys);
   PairProperties p;
   // c_r = 0 makes beta undefined (ln 0); 1 is the elastic limit LIGGGHTS accepts.
   p.restitution = s.in_range("restitution", 1e-3, 1.0);
@@ -189,7 +233,7 @@ PairProperties read_pair(const Section& s) {
 }
 
 MaterialSet read_material(const Section& s) {
-  s.only({"name", "source", "particle", "wall", "particle_particle", "particle_wall"});
+  s.only(kMaterialKeys);
   MaterialSet m;
   m.name = s.text("name");
   m.source = s.text("source");
@@ -201,7 +245,7 @@ MaterialSet read_material(const Section& s) {
 }
 
 Oedometer read_apparatus(const Section& s) {
-  s.only({"type", "diameter_m", "height_m", "fill_height_m"});
+  s.only(kApparatusKeys);
   const std::string type = s.text("type", "cylinder_oedometer");
   if (type != "cylinder_oedometer") s.error_at(nullptr, "type", "only 'cylinder_oedometer' is supported");
   Oedometer o;
@@ -214,8 +258,7 @@ Oedometer read_apparatus(const Section& s) {
 }
 
 Protocol read_protocol(const Section& s) {
-  s.only({"preload_force_n", "preload_speed_m_s", "target_force_n", "loading_speed_m_s", "unloading_speed_m_s",
-          "end_force_n"});
+  s.only(kProtocolKeys);
   Protocol p;
   p.preload_force_n = s.positive("preload_force_n");
   p.preload_speed_m_s = s.positive("preload_speed_m_s");
@@ -230,7 +273,7 @@ Protocol read_protocol(const Section& s) {
 }
 
 SizeDistribution read_particles(const Section& s) {
-  s.only({"distribution", "radius_m", "mass_fraction", "min_radius_m", "max_radius_m", "classes", "clump_aspect_ratio"});
+  s.only(kParticlesKeys);
   SizeDistribution d;
   // 3-sphere clumps (see SizeDistribution); at 3 and above the outer spheres part.
   d.clump_aspect_ratio = s.in_range("clump_aspect_ratio", 1.0, 2.9, 1.0);
@@ -266,8 +309,7 @@ SizeDistribution read_particles(const Section& s) {
 }
 
 Numerics read_numerics(const Section& s, std::vector<std::uint32_t>* seeds) {
-  s.only({"timestep_rayleigh_fraction", "packing_seeds", "perturbation_replicates", "piston_speedup", "preload_speedup",
-          "output_interval_s", "wall_time_limit_s", "vtk_output", "vtk_interval_s", "fill"});
+  s.only(kNumericsKeys);
   Numerics n;
   n.timestep_rayleigh_fraction = s.in_range("timestep_rayleigh_fraction", 0.01, 0.5, 0.25);
   n.piston_speedup = s.positive("piston_speedup", n.piston_speedup);
@@ -285,8 +327,7 @@ Numerics read_numerics(const Section& s, std::vector<std::uint32_t>* seeds) {
     }
   }
   if (auto f = s.sub("fill")) {
-    f->only({"insertion_height_m", "insertion_time_s", "settle_time_s", "kinetic_energy_settled_j_per_particle",
-             "fill_with_reference_material"});
+    f->only(kFillKeys);
     n.fill.insertion_height_m = f->number("insertion_height_m", 0.0);
     n.fill.insertion_time_s = f->positive("insertion_time_s", n.fill.insertion_time_s);
     n.fill.settle_time_s = f->positive("settle_time_s", n.fill.settle_time_s);
@@ -351,23 +392,14 @@ std::vector<double> read_point(const Section& s, const std::string& key, const t
 }
 
 SensitivitySettings read_sensitivity(const Section& s, const std::vector<FreeParameter>& free) {
-  static const std::map<std::string, std::set<std::string>> fields_of_method = {
-      {"oat", {"center", "step"}},
-      {"morris", {"trajectories", "levels", "seed"}},
-      {"sobol", {"base_samples", "bootstrap", "seed"}},
-      {"grid", {"axes", "points"}},
-      {"profile", {"center", "profile_points", "reoptimize", "reoptimize_evaluations"}},
-  };
-  std::set<std::string> all{"method", "observables"};
-  for (const auto& [method, fields] : fields_of_method) all.insert(fields.begin(), fields.end());
-  s.only(all);
+  s.only(kSensitivityKeys);
   SensitivitySettings o;
   o.method = s.text("method");
-  const auto method = fields_of_method.find(o.method);
-  if (method == fields_of_method.end())
+  const auto method = kSensitivityFieldsOfMethod.find(o.method);
+  if (method == kSensitivityFieldsOfMethod.end())
     s.error_at(s.node_of("method"), "method", fmt::format("'{}' is not one of oat, morris, sobol, grid, profile", o.method));
   // A field of another method is a mistake (it would be ignored), not a default.
-  for (const auto& key : all)
+  for (const auto& key : kSensitivityKeys)
     if (s.has(key) && key != "method" && key != "observables" && !method->second.count(key))
       s.error_at(s.node_of(key), key, fmt::format("does not apply to method '{}'", o.method));
 
@@ -375,9 +407,9 @@ SensitivitySettings read_sensitivity(const Section& s, const std::vector<FreePar
     o.observables = s.texts("observables");
     if (o.observables.empty()) s.error_at(s.node_of("observables"), "observables", "must not be empty");
     std::vector<std::string> known;
-    for (const auto& info : known_observables()) known.push_back(info.name);
+    for (const auto& info : sensitivity_observables()) known.push_back(info.name);
     for (const auto& name : o.observables)
-      if (!find_observable(name))
+      if (std::find(known.begin(), known.end(), name) == known.end())
         s.error_at(s.node_of("observables"), "observables",
                    fmt::format("unknown observable '{}' (known: {})", name, fmt::join(known, ", ")));
   }
@@ -421,6 +453,27 @@ SensitivitySettings read_sensitivity(const Section& s, const std::vector<FreePar
 
 }  // namespace
 
+const std::vector<ConfigSection>& config_sections() {
+  static const std::vector<ConfigSection> sections = {
+      {"top level (job file)", kJobKeys},
+      {"[apparatus]", kApparatusKeys},
+      {"[protocol]", kProtocolKeys},
+      {"[particles]", kParticlesKeys},
+      {"[numerics]", kNumericsKeys},
+      {"[numerics.fill]", kFillKeys},
+      {"[[test]]", kTestKeys},
+      {"[[free]]", kFreeKeys},
+      {"[objective]", kObjectiveKeys},
+      {"[optimizer]", kOptimizerKeys},
+      {"[sensitivity]", kSensitivityKeys},
+      {"top level (scenario file)", kScenarioKeys},
+      {"top level (material file)", kMaterialKeys},
+      {"material: [particle] and [wall]", kElasticKeys},
+      {"material: [particle_particle] and [particle_wall]", kPairKeys},
+  };
+  return sections;
+}
+
 MaterialSet load_material_file(const fs::path& path) {
   const toml::table table = parse_file(path);
   return read_material(Section(table, path.string(), ""));
@@ -429,7 +482,7 @@ MaterialSet load_material_file(const fs::path& path) {
 Scenario load_scenario_file(const fs::path& path) {
   const toml::table table = parse_file(path);
   Section root(table, path.string(), "");
-  root.only({"material", "apparatus", "protocol", "particles", "numerics", "packing_seed", "sample_mass_kg"});
+  root.only(kScenarioKeys);
   Scenario s = read_scenario(root, path, nullptr);
   s.packing_seed = static_cast<std::uint32_t>(root.in_range("packing_seed", 1, 1e6, 1));
   s.sample_mass_kg = root.number("sample_mass_kg", 0.0);
@@ -439,8 +492,7 @@ Scenario load_scenario_file(const fs::path& path) {
 CalibrationJob load_job_file(const fs::path& path) {
   const toml::table table = parse_file(path);
   Section root(table, path.string(), "");
-  root.only({"name", "engine", "mpi_ranks", "parallel_runs", "run_dir", "material", "apparatus", "protocol",
-             "particles", "numerics", "test", "free", "objective", "optimizer", "sensitivity"});
+  root.only(kJobKeys);
   CalibrationJob job;
   job.source_path = path;
   job.name = root.text("name");
@@ -455,8 +507,7 @@ CalibrationJob load_job_file(const fs::path& path) {
   const auto tests = root.array_of_tables("test");
   if (tests.empty()) root.error_at(nullptr, "test", "at least one [[test]] with a measurement is needed");
   for (const auto& t : tests) {
-    t.only({"name", "measurement", "diameter_m", "fill_height_m", "sample_mass_kg", "target_force_n",
-            "lateral_pressure_ratio", "base_to_piston_ratio"});
+    t.only(kTestKeys);
     TestCase test;
     test.scenario = base;
     test.name = t.text("name");
@@ -476,7 +527,7 @@ CalibrationJob load_job_file(const fs::path& path) {
   const auto free = root.array_of_tables("free");
   if (free.empty()) root.error_at(nullptr, "free", "at least one [[free]] parameter is needed");
   for (const auto& f : free) {
-    f.only({"name", "targets", "lower", "upper", "start", "scale"});
+    f.only(kFreeKeys);
     FreeParameter p;
     p.name = f.text("name");
     p.targets = f.texts("targets");
@@ -497,8 +548,7 @@ CalibrationJob load_job_file(const fs::path& path) {
   }
 
   if (auto o = root.sub("objective")) {
-    o->only({"grid_points", "loading_weight", "unloading_weight", "loading_start_fraction",
-             "lateral_pressure_ratio_weight", "base_to_piston_ratio_weight"});
+    o->only(kObjectiveKeys);
     job.objective.grid_points = static_cast<int>(o->in_range("grid_points", 5, 1000, 40));
     job.objective.loading_weight = o->in_range("loading_weight", 0, 1e6, 1);
     job.objective.unloading_weight = o->in_range("unloading_weight", 0, 1e6, 1);
@@ -507,8 +557,7 @@ CalibrationJob load_job_file(const fs::path& path) {
     job.objective.base_to_piston_ratio_weight = o->in_range("base_to_piston_ratio_weight", 0, 1e6, 1);
   }
   if (auto o = root.sub("optimizer")) {
-    o->only({"algorithm", "max_evaluations", "relative_x_tolerance", "relative_f_tolerance", "initial_step",
-             "random_seed", "jacobian_step"});
+    o->only(kOptimizerKeys);
     job.optimizer.algorithm = o->text("algorithm", "lm");
     const std::set<std::string> algorithms{"lm", "bobyqa", "neldermead", "sbplx", "cobyla", "crs2", "isres", "direct"};
     if (!algorithms.count(job.optimizer.algorithm))

@@ -20,6 +20,8 @@ class LiggghtsEngine final : public Engine {
   std::string name() const override { return "liggghts"; }
   std::string version() const override;
   std::string fingerprint(const Scenario& scenario) const override;
+  // edinburgh (EEPA) contacts, fix multisphere clumps (serial runs only) and sjkr cohesion.
+  bool supports(EngineCapability /*capability*/) const override { return true; }
   Expected<SimulationResult> run(const Scenario& scenario, const std::filesystem::path& work_dir,
                                  const ProgressFn& progress) const override;
   // The cached fill folder of `scenario` (runs the fill deck when it is not cached); it holds

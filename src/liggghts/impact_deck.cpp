@@ -12,24 +12,23 @@
 
 #include "core/text_file.hpp"
 #include "liggghts/output_parser.hpp"
-#include "native/pair_coefficients.hpp"
+#include "core/pair_coefficients.hpp"
 #include "runner/process.hpp"
 
 namespace graincal::liggghts {
 namespace fs = std::filesystem;
-using native::Vec3;
 namespace {
 
 std::string n(double value) { return number(value, "impact case"); }
 
-double sphere_mass(const native::ImpactSphere& s) {
+double sphere_mass(const ImpactSphere& s) {
   return s.material.density_kg_m3 * 4.0 / 3.0 * std::numbers::pi * std::pow(s.radius_m, 3);
 }
 
 // The upper sphere's start height: touching (z = R), or resting at the Hertz static overlap
 // under its weight, m g = 4/3 E* sqrt(R) delta^(3/2) (Johnson 1985, eq. 4.23), as
 // native::simulate_impact places it.
-double start_z(const native::ImpactCase& c, double youngs_eff) {
+double start_z(const ImpactCase& c, double youngs_eff) {
   double z0 = c.sphere.radius_m;
   if (c.start_at_static_overlap && !c.other)
     z0 -= std::pow(sphere_mass(c.sphere) * c.gravity_m_s2 / (4.0 / 3.0 * youngs_eff * std::sqrt(c.sphere.radius_m)),
@@ -38,7 +37,7 @@ double start_z(const native::ImpactCase& c, double youngs_eff) {
   return z0;
 }
 
-std::string set_atom(int id, const native::ImpactSphere& s) {
+std::string set_atom(int id, const ImpactSphere& s) {
   return fmt::format("set atom {} diameter {} density {} vx {} vy {} vz {} omegax {} omegay {} omegaz {}\n", id,
                      n(2 * s.radius_m), n(s.material.density_kg_m3), n(s.velocity_m_s.x), n(s.velocity_m_s.y),
                      n(s.velocity_m_s.z), n(s.angular_velocity_rad_s.x), n(s.angular_velocity_rad_s.y),
@@ -53,10 +52,10 @@ struct Frame {
 
 }  // namespace
 
-ImpactDeck write_impact_deck(const native::ImpactCase& c) {
+ImpactDeck write_impact_deck(const ImpactCase& c) {
   const bool two = c.other.has_value();
   const ElasticMaterial& partner = two ? c.other->material : c.wall;
-  const native::PairCoefficients coeff = native::mix_pair(c.sphere.material, partner, c.pair);
+  const PairCoefficients coeff = mix_pair(c.sphere.material, partner, c.pair);
   const double ma = sphere_mass(c.sphere);
   const double r1 = c.sphere.radius_m, r2 = two ? c.other->radius_m : 0.0;
   const double reff = two ? r1 * r2 / (r1 + r2) : r1;
@@ -67,7 +66,7 @@ ImpactDeck write_impact_deck(const native::ImpactCase& c) {
   if (deck.timestep_s <= 0) {
     const Vec3 vrel = c.sphere.velocity_m_s - (two ? c.other->velocity_m_s : Vec3{});
     if (std::fabs(vrel.z) <= 0) throw ConfigError("impact deck: give a normal approach speed or a timestep");
-    deck.timestep_s = native::hertz_contact_time_s(meff, reff, coeff.youngs_eff_pa, std::fabs(vrel.z)) /
+    deck.timestep_s = hertz_contact_time_s(meff, reff, coeff.youngs_eff_pa, std::fabs(vrel.z)) /
                       c.steps_per_contact;
   }
   if (c.duration_s > 0) {
@@ -128,7 +127,7 @@ ImpactDeck write_impact_deck(const native::ImpactCase& c) {
   return deck;
 }
 
-Expected<native::ImpactResult> parse_impact_dump(const std::string& text, const native::ImpactCase& c,
+Expected<ImpactResult> parse_impact_dump(const std::string& text, const ImpactCase& c,
                                                  const ImpactDeck& deck, const std::string& source_name) {
   std::vector<Frame> frames;
   std::istringstream in(text);
@@ -171,7 +170,7 @@ Expected<native::ImpactResult> parse_impact_dump(const std::string& text, const 
     return fail(Failure::Kind::parse, fmt::format("{}: {} frames, expected at least 2 with {} atoms", source_name,
                                                   frames.size(), atoms));
 
-  native::ImpactResult r;
+  ImpactResult r;
   r.timestep_s = deck.timestep_s;
   const auto overlap = [&](const Frame& f) {
     const Vec3 x1 = f.xv.at(1).first;
@@ -205,7 +204,7 @@ Expected<native::ImpactResult> parse_impact_dump(const std::string& text, const 
   return r;
 }
 
-Expected<native::ImpactResult> run_impact(const native::ImpactCase& c, const fs::path& dir,
+Expected<ImpactResult> run_impact(const ImpactCase& c, const fs::path& dir,
                                           const std::string& executable) {
   const ImpactDeck deck = write_impact_deck(c);
   fs::create_directories(dir);

@@ -1,6 +1,6 @@
 #pragma once
 // LIGGGHTS decks for the golden single-contact cases (tests/golden/impact/*.toml): the same
-// native::ImpactCase the native kernel runs, as a two-atom deck (sphere-sphere) or a one-atom
+// ImpactCase the native kernel runs, as a two-atom deck (sphere-sphere) or a one-atom
 // deck on a primitive zplane wall of type 2, with the model of the oedometer decks
 // (hertz, tangential history, rolling_friction cdt). The deck dumps id, x, v and omega of
 // every atom with full precision; parse_impact_dump turns the frames into an ImpactResult
@@ -10,7 +10,7 @@
 
 #include "core/error.hpp"
 #include "liggghts/deck_writer.hpp"
-#include "native/impact.hpp"
+#include "core/impact_case.hpp"
 
 namespace graincal::liggghts {
 
@@ -27,16 +27,16 @@ struct ImpactDeck {
 // timestep_s), so that both engines integrate the same contact in the same steps.
 // Impacts (duration_s = 0) run 3 * steps_per_contact steps, i.e. three Hertz contact times:
 // LIGGGHTS has no stop-at-separation, the frames after separation are free flight.
-ImpactDeck write_impact_deck(const native::ImpactCase& c);
+ImpactDeck write_impact_deck(const ImpactCase& c);
 
 // Frames of kImpactDump -> contact duration (steps with overlap > 0 in the first contact,
 // times dt), max overlap, final velocities and the contact impulses (momentum change minus
 // the gravity impulse).
-Expected<native::ImpactResult> parse_impact_dump(const std::string& text, const native::ImpactCase& c,
+Expected<ImpactResult> parse_impact_dump(const std::string& text, const ImpactCase& c,
                                                  const ImpactDeck& deck, const std::string& source_name);
 
 // Writes the deck into `dir`, runs LIGGGHTS there (serial), parses the dump.
-Expected<native::ImpactResult> run_impact(const native::ImpactCase& c, const std::filesystem::path& dir,
+Expected<ImpactResult> run_impact(const ImpactCase& c, const std::filesystem::path& dir,
                                           const std::string& executable = "liggghts");
 
 }  // namespace graincal::liggghts

@@ -3,7 +3,7 @@
 // /usr/include/liggghts/normal_model_hertz.h (NormalModel<HERTZ>::surfacesIntersect).
 #include <cmath>
 
-#include "native/pair_coefficients.hpp"
+#include "core/pair_coefficients.hpp"
 
 namespace graincal::native {
 

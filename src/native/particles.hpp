@@ -3,7 +3,7 @@
 #include <cstddef>
 #include <vector>
 
-#include "native/vec3.hpp"
+#include "numerics/vec3.hpp"
 
 namespace graincal::native {
 

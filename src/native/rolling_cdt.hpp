@@ -1,7 +1,7 @@
 #pragma once
 // Rolling sub-model: constant directional torque (CDT), term by term from
 // /usr/include/liggghts/rolling_model_cdt.h (RollingModel<ROLLING_CDT>::surfacesIntersect).
-#include "native/vec3.hpp"
+#include "numerics/vec3.hpp"
 
 namespace graincal::native {
 

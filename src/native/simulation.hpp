@@ -4,7 +4,7 @@
 #include <vector>
 
 #include "native/neighbor_list.hpp"
-#include "native/pair_coefficients.hpp"
+#include "core/pair_coefficients.hpp"
 #include "native/particles.hpp"
 
 namespace graincal::native {

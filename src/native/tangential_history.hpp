@@ -3,7 +3,7 @@
 // by term from /usr/include/liggghts/tangential_model_history.h
 // (TangentialModel<TANGENTIAL_HISTORY>::surfacesIntersect).
 #include "native/normal_hertz.hpp"
-#include "native/vec3.hpp"
+#include "numerics/vec3.hpp"
 
 namespace graincal::native {
 

@@ -9,7 +9,7 @@
 #include "core/text_file.hpp"
 #include "core/version.hpp"
 #include "core/scenario_json.hpp"
-#include "fit/calibration.hpp"
+#include "report/calibration_report.hpp"
 #include "report/plot.hpp"
 
 namespace graincal {

@@ -5,7 +5,7 @@
 // profile likelihoods with the 95 % threshold.
 #include <filesystem>
 
-#include "fit/sensitivity_study.hpp"
+#include "study/sensitivity_study.hpp"
 
 namespace graincal {
 

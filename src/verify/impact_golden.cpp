@@ -8,7 +8,6 @@
 #include <toml++/toml.h>
 
 namespace graincal::verify {
-using native::Vec3;
 namespace {
 
 double need(const toml::table& t, const char* key) {
@@ -29,7 +28,7 @@ ElasticMaterial material(const toml::table& t) {
   return {"golden", e / (2 * (1 + nu)), nu, t["density_kg_m3"].value_or(1.0)};
 }
 
-native::ImpactSphere sphere(const toml::table& t) {
+ImpactSphere sphere(const toml::table& t) {
   return {need(t, "radius_m"), material(t), vec(t, "velocity_m_s"), vec(t, "angular_velocity_rad_s")};
 }
 
@@ -59,7 +58,7 @@ GoldenCase load_golden_case(const std::filesystem::path& file) {
   GoldenCase gc;
   gc.name = file.stem().string();
   gc.description = doc["description"].value_or(std::string{});
-  native::ImpactCase& c = gc.input;
+  ImpactCase& c = gc.input;
   const toml::table* s = doc["sphere"].as_table();
   const toml::table* p = doc["pair"].as_table();
   if (!s || !p) throw std::runtime_error(file.string() + ": needs [sphere] and [pair]");
@@ -82,7 +81,7 @@ GoldenCase load_golden_case(const std::filesystem::path& file) {
   return gc;
 }
 
-std::map<std::string, double> measure_impact(const native::ImpactCase& c, const native::ImpactResult& r) {
+std::map<std::string, double> measure_impact(const ImpactCase& c, const ImpactResult& r) {
   const Vec3 v0 = c.sphere.velocity_m_s - (c.other ? c.other->velocity_m_s : Vec3{});
   const Vec3 v1 = r.velocity_m_s - (c.other ? r.other_velocity_m_s : Vec3{});
   const double vt0 = std::hypot(v0.x, v0.y), vt1 = std::hypot(v1.x, v1.y);

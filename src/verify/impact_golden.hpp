@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "native/impact.hpp"
+#include "core/impact_case.hpp"
 
 namespace graincal::verify {
 
@@ -21,7 +21,7 @@ std::vector<std::string> golden_impact_cases();
 struct GoldenCase {
   std::string name;
   std::string description;
-  native::ImpactCase input;
+  ImpactCase input;
   std::map<std::string, double> expected, tolerance, lower_bound, upper_bound;
 };
 
@@ -31,7 +31,7 @@ GoldenCase load_golden_case(const std::filesystem::path& file);
 // contact_duration_s, max_overlap_m, restitution, tangential_restitution, rebound_angle_deg,
 // angular_velocity_y_rad_s, friction_impulse_ratio, final_velocity_x_m_s,
 // final_angular_velocity_y_rad_s, separated.
-std::map<std::string, double> measure_impact(const native::ImpactCase& c, const native::ImpactResult& r);
+std::map<std::string, double> measure_impact(const ImpactCase& c, const ImpactResult& r);
 
 struct GoldenCheck {
   std::string quantity;

@@ -5,7 +5,7 @@
 #include <fmt/format.h>
 
 #include "core/job.hpp"
-#include "fit/objective.hpp"
+#include "analysis/objective.hpp"
 #include "liggghts/deck_writer.hpp"
 #include "native/oedometer.hpp"
 

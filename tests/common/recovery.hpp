@@ -11,8 +11,8 @@
 
 #include "core/text_file.hpp"
 #include "evaluate/engines.hpp"
-#include "fit/calibration.hpp"
-#include "fit/synthetic.hpp"
+#include "report/calibration_report.hpp"
+#include "analysis/synthetic.hpp"
 #include "io/config.hpp"
 #include "io/instron.hpp"
 

@@ -5,7 +5,7 @@
 #include <string>
 
 #include "evaluate/engines.hpp"
-#include "fit/sensitivity_study.hpp"
+#include "study/sensitivity_study.hpp"
 #include "io/config.hpp"
 
 namespace graincal::study_test {

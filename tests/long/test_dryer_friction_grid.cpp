@@ -10,7 +10,7 @@
 #include <sstream>
 
 #include "evaluate/engines.hpp"
-#include "fit/sensitivity_study.hpp"
+#include "study/sensitivity_study.hpp"
 #include "io/config.hpp"
 
 using namespace graincal;
@@ -24,7 +24,7 @@ TEST(DryerFrictionGrid, BaseShareFollowsJanssen) {
   ASSERT_EQ(r.points.size(), 27u);
   std::size_t ratio = 0, k_col = 0;
   for (std::size_t j = 0; j < r.columns.size(); ++j) {
-    if (r.columns[j].name == "base_piston_ratio") ratio = j;
+    if (r.columns[j].name == "base_piston_ratio_at_peak") ratio = j;
     if (r.columns[j].name == "lateral_ratio_k") k_col = j;
   }
   const double h_over_d = job.tests[0].scenario.apparatus.fill_height_m / job.tests[0].scenario.apparatus.diameter_m;

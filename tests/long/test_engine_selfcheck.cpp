@@ -9,7 +9,9 @@
 #include <iostream>
 #include <sstream>
 
-#include "analysis/engine_diagnosis.hpp"
+#include "diagnosis/progress_lines.hpp"
+#include "report/diagnosis_report.hpp"
+#include "study/engine_diagnosis.hpp"
 #include "evaluate/engines.hpp"
 #include "io/config.hpp"
 #include "io/instron.hpp"
@@ -40,8 +42,10 @@ CalibrationJob ci_job(const std::string& engine) {
 EngineSelfCheckSettings settings_from_environment(std::vector<std::string> effects) {
   EngineSelfCheckSettings s;
   const char* evals = std::getenv("GRAINCAL_SELFCHECK_EVALUATIONS");
-  s.diagnosis = dem_diagnosis_settings(evals ? std::atoi(evals) : 8);
-  s.diagnosis.progress = [](const std::string& line) { std::cerr << line << "\n"; };
+  s.diagnosis = dem_diagnosis_profile(evals ? std::atoi(evals) : 8);
+  static ProgressLines progress_lines([](const std::string& line) { std::cerr << line << "\n"; });
+  s.diagnosis.observer = &progress_lines;
+  s.write_case_report = [](const DiagnosisResult& d, const std::filesystem::path& dir) { write_report(d, dir); };
   s.effects = std::move(effects);
   if (const char* e = std::getenv("GRAINCAL_SELFCHECK_EFFECTS")) {
     s.effects.clear();
@@ -88,7 +92,7 @@ TEST(EngineSelfCheck, NativeCiScaleComplianceIsRankedFirst) {
   const auto engine = make_engine("native", 1, job.run_dir);
   Evaluator evaluator(*engine, job.run_dir, job.parallel_runs);
   EngineSelfCheckSettings s;
-  s.diagnosis = dem_diagnosis_settings(20);
+  s.diagnosis = dem_diagnosis_profile(20);
   s.effects = {"machine_compliance"};
   s.include_null = false;
   s.synthetic_seed = 2;

@@ -7,8 +7,8 @@
 
 #include <fmt/format.h>
 
-#include "analysis/effects/registry.hpp"
-#include "analysis/engine_diagnosis_model.hpp"
+#include "diagnosis/effects/registry.hpp"
+#include "study/engine_diagnosis_model.hpp"
 #include "core/scenario.hpp"
 
 namespace graincal::test_support {
@@ -21,8 +21,8 @@ struct DeckVariant {
 
 inline std::vector<DeckVariant> effect_deck_variants(const Scenario& base) {
   std::vector<DeckVariant> out;
-  for (const auto& effect : diagnosis::effect_registry()) {
-    if (effect.exact_transform) continue;
+  for (const diagnosis::Effect& effect : diagnosis::effect_registry()) {
+    if (effect.exact()) continue;
     const auto& p = effect.parameters.front();
     for (double value : {p.example, p.absent + 1.5 * (p.example - p.absent)}) {
       Scenario s = base;

@@ -29,7 +29,7 @@
 #include "liggghts/impact_deck.hpp"
 #include "native/engine.hpp"
 #include "support/deck_variants.hpp"
-#include "fit/parameter_space.hpp"
+#include "core/parameter_space.hpp"
 #include "verify/impact_golden.hpp"
 
 using namespace graincal;

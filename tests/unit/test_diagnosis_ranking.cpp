@@ -6,11 +6,12 @@
 #include <cstdlib>
 #include <iostream>
 
-#include "analysis/diagnosis_report.hpp"
-#include "analysis/diagnosis_selfcheck.hpp"
-#include "analysis/effects/registry.hpp"
-#include "analysis/fake_oedometer.hpp"
+#include "report/diagnosis_report.hpp"
+#include "diagnosis/selfcheck.hpp"
+#include "diagnosis/effects/registry.hpp"
+#include "support/fake_oedometer.hpp"
 
+using namespace graincal;
 using namespace graincal::diagnosis;
 
 namespace {
@@ -37,7 +38,7 @@ TEST(DiagnosisRanking, TwoPlantedEffectsAreFoundAsAPairWhenNoSingleClosesTheGap)
   double best_single = 0;
   for (const auto& c : d.candidates)
     if (c.fitted && c.effects.size() == 1) best_single = std::max(best_single, c.excess_reduction);
-  EXPECT_LT(best_single, DiagnosisSettings{}.pair_threshold);
+  EXPECT_LT(best_single, DiagnosisSettings{}.pairs.threshold);
   EXPECT_NE(d.verdict.find("together with"), std::string::npos) << d.verdict;
 }
 
@@ -146,7 +147,7 @@ TEST(DiagnosisRanking, HoldoutCanBeSwitchedOffForSlowEngines) {
   const TestSet measured = synthetic_measurement(
       model, with_examples(FakeOedometer::reference_truth(), {"contact_plasticity"}), {"contact_plasticity"}, 9);
   DiagnosisSettings settings;
-  settings.holdout = HoldoutMode::none;
+  settings.holdout.mode = HoldoutMode::none;
   const DiagnosisResult d = diagnose(model, measured, model.nominal(), settings);
   ASSERT_NE(d.best_candidate(), nullptr) << d.verdict;
   EXPECT_EQ(d.best_candidate()->label, "contact_plasticity");
@@ -190,7 +191,7 @@ TEST(DiagnosisRanking, APackingChangingEffectStartsFromTheBestOfAScan) {
       fake, with_examples(FakeOedometer::reference_truth(), {"particle_shape"}), {"particle_shape"}, 5);
   const RecordingOedometer model(fake);
   DiagnosisSettings s;
-  s.packing_effect_scan_points = 4;
+  s.candidates.scan_points = 4;
   const FitResult fit = fit_model(model, measured, {"particle_shape"}, FakeOedometer::reference_truth(),
                                   [](const ResidualEntry&) { return true; }, s);
   // The scan: the sphere (the start), then (i - 1/2) / 4 of the unit range [1, 2.5], before
@@ -212,7 +213,7 @@ TEST(DiagnosisRanking, AScannedRefitNeverEndsAboveTheBaseline) {
   const TestSet measured = synthetic_measurement(fake, FakeOedometer::reference_truth(), {}, 5);
   const RecordingOedometer model(fake);
   DiagnosisSettings s;
-  s.packing_effect_scan_points = 4;
+  s.candidates.scan_points = 4;
   const std::function<bool(const ResidualEntry&)> all = [](const ResidualEntry&) { return true; };
   const FitResult baseline = fit_model(model, measured, {}, FakeOedometer::reference_truth(), all, s);
   const FitResult shape = fit_model(model, measured, {"particle_shape"}, baseline.values, all, s);
@@ -232,13 +233,13 @@ TEST(DiagnosisRanking, ACandidateThatOnlyFinishesTheBaselineFitIsNotCredited) {
   ParamValues start = FakeOedometer::reference_truth();
   start["shear_modulus"] *= 1.6;
   DiagnosisSettings s;
-  s.baseline_max_evaluations = 2;
-  s.prune_by_signature = false;
-  s.holdout = HoldoutMode::none;
+  s.baseline.max_evaluations = 2;
+  s.candidates.prune_by_signature = false;
+  s.holdout.mode = HoldoutMode::none;
   const DiagnosisResult stuck = diagnose(fake, measured, start, s);
   ASSERT_FALSE(stuck.null_verdict());
   EXPECT_TRUE(stuck.best.has_value()) << stuck.verdict;
-  s.project_candidates_on_baseline = true;
+  s.projection.project = true;
   const DiagnosisResult projected = diagnose(fake, measured, start, s);
   EXPECT_FALSE(projected.baseline_projected_from.empty());
   EXPECT_LT(projected.baseline.objective, projected.baseline_fit_objective);
@@ -254,11 +255,11 @@ TEST(DiagnosisRanking, EveryEffectCanStartFromAScan) {
       fake, with_examples(FakeOedometer::reference_truth(), {"wall_friction"}), {"wall_friction"}, 5);
   const std::function<bool(const ResidualEntry&)> all = [](const ResidualEntry&) { return true; };
   DiagnosisSettings s;
-  s.packing_effect_scan_points = 4;
+  s.candidates.scan_points = 4;
   s.optimizer.max_evaluations = 1;  // the fit reports its start
   const FitResult unscanned = fit_model(fake, measured, {"wall_friction"}, FakeOedometer::reference_truth(), all, s);
   EXPECT_DOUBLE_EQ(unscanned.values.at("wall_friction_ratio"), 1.0);
-  s.scan_every_effect = true;
+  s.candidates.scan_every_effect = true;
   const FitResult scanned = fit_model(fake, measured, {"wall_friction"}, FakeOedometer::reference_truth(), all, s);
   // Log scale over [0.25, 4]: the scan values 0.25 * 16^((i - 1/2) / 4), of which 0.354 is
   // nearest the planted 0.45. BOBYQA moves a start closer to a bound than its initial step
@@ -280,12 +281,12 @@ TEST(DiagnosisRanking, AScanThatStepsTheBaselineLetsAClumpBedBeatTheSphere) {
   const TestSet measured = synthetic_measurement(fake, planted, {"particle_shape"}, 5);
   const std::function<bool(const ResidualEntry&)> all = [](const ResidualEntry&) { return true; };
   DiagnosisSettings s;
-  s.packing_effect_scan_points = 4;
+  s.candidates.scan_points = 4;
   s.jacobian_step = 0.01;
   const FitResult baseline = fit_model(fake, measured, {}, truth, all, s);
   s.optimizer.max_evaluations = 1;
   const FitResult held = fit_model(fake, measured, {"particle_shape"}, baseline.values, all, s);
-  s.scan_steps_baseline = true;
+  s.candidates.scan_steps_baseline = true;
   const FitResult stepped = fit_model(fake, measured, {"particle_shape"}, baseline.values, all, s);
   EXPECT_DOUBLE_EQ(held.values.at("aspect_ratio"), 1.0);  // held at the baseline optimum, the sphere wins
   // Stepped, a clump wins the scan, and the fit starts from it with a lower objective (one
@@ -307,16 +308,16 @@ TEST(DiagnosisRanking, TheLeadingCandidatesGetASecondDescent) {
   DiagnosisSettings s;
   s.optimizer.algorithm = "lm";
   s.optimizer.max_evaluations = 8;
-  s.prune_by_signature = false;
-  s.holdout = HoldoutMode::none;
-  s.pair_pool = 0;
-  s.refit_baseline = false;
+  s.candidates.prune_by_signature = false;
+  s.holdout.mode = HoldoutMode::none;
+  s.pairs.pool = 0;
+  s.baseline.refit = false;
   const auto candidate = [](const DiagnosisResult& d, const std::string& label) {
     return *std::find_if(d.candidates.begin(), d.candidates.end(), [&](const Candidate& c) { return c.label == label; });
   };
   const DiagnosisResult once = diagnose(fake, measured, FakeOedometer::reference_truth(), s);
-  s.leader_polish_count = 2;
-  s.leader_polish_evaluations = 8;
+  s.polish.count = 2;
+  s.polish.evaluations = 8;
   const DiagnosisResult twice = diagnose(fake, measured, FakeOedometer::reference_truth(), s);
   ASSERT_EQ(once.candidates.front().label, "wall_friction") << once.verdict;
   ASSERT_EQ(twice.candidates.front().label, "wall_friction") << twice.verdict;
@@ -368,7 +369,7 @@ TEST(DiagnosisRanking, ACandidateThatRefillsTheBedMustBeatThePackingLottery) {
   const TestSet shape_lab = synthetic_measurement(
       fake, with_examples(FakeOedometer::reference_truth(), {"particle_shape"}), {"particle_shape"}, 5);
   DiagnosisSettings s;
-  s.packing_effect_scan_points = 4;
+  s.candidates.scan_points = 4;
   const auto shape_of = [](const DiagnosisResult& d) {
     return *std::find_if(d.candidates.begin(), d.candidates.end(), [](const Candidate& c) { return c.label == "particle_shape"; });
   };
@@ -420,7 +421,7 @@ TEST(DiagnosisRanking, HeldOutFitsCanBeLimitedToTheLeader) {
       model, with_examples(FakeOedometer::reference_truth(), {"machine_compliance"}), {"machine_compliance"}, 3);
   DiagnosisSettings s;
   const DiagnosisResult all = diagnose(model, measured, model.nominal(), s);
-  s.holdout_leaders = 1;
+  s.holdout.leaders = 1;
   const DiagnosisResult leader = diagnose(model, measured, model.nominal(), s);
   ASSERT_NE(leader.best_candidate(), nullptr) << leader.verdict;
   ASSERT_NE(all.best_candidate(), nullptr) << all.verdict;
@@ -447,10 +448,10 @@ TEST(DiagnosisRanking, HeldOutFiguresCanBeReportedWithoutDeciding) {
   const TestSet measured = synthetic_measurement(
       model, with_examples(FakeOedometer::reference_truth(), {"contact_plasticity"}), {"contact_plasticity"}, 4);
   DiagnosisSettings s;
-  s.holdout = HoldoutMode::none;
+  s.holdout.mode = HoldoutMode::none;
   const DiagnosisResult without = diagnose(model, measured, model.nominal(), s);
-  s.holdout = HoldoutMode::by_branch;
-  s.holdout_vetoes = false;
+  s.holdout.mode = HoldoutMode::by_branch;
+  s.holdout.vetoes = false;
   const DiagnosisResult reported = diagnose(model, measured, model.nominal(), s);
   ASSERT_EQ(without.candidates.size(), reported.candidates.size());
   std::size_t held_out = 0;

@@ -14,11 +14,12 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
-#include "analysis/diagnosis_report.hpp"
-#include "analysis/diagnosis_selfcheck.hpp"
-#include "analysis/effects/registry.hpp"
-#include "analysis/fake_oedometer.hpp"
+#include "report/diagnosis_report.hpp"
+#include "diagnosis/selfcheck.hpp"
+#include "diagnosis/effects/registry.hpp"
+#include "support/fake_oedometer.hpp"
 
+using namespace graincal;
 using namespace graincal::diagnosis;
 namespace fs = std::filesystem;
 

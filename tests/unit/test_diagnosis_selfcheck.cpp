@@ -6,9 +6,10 @@
 
 #include <fmt/format.h>
 
-#include "analysis/diagnosis_selfcheck.hpp"
-#include "analysis/fake_oedometer.hpp"
+#include "diagnosis/selfcheck.hpp"
+#include "support/fake_oedometer.hpp"
 
+using namespace graincal;
 using namespace graincal::diagnosis;
 
 TEST(DiagnosisSelfCheck, FakeRanksEveryPlantedEffectFirstAndFlagsNothingInTheNullCase) {

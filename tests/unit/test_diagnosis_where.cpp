@@ -5,10 +5,11 @@
 #include <limits>
 #include <random>
 
-#include "analysis/diagnosis.hpp"
-#include "analysis/effects/registry.hpp"
+#include "diagnosis/diagnosis.hpp"
+#include "diagnosis/effects/registry.hpp"
 #include "core/error.hpp"
 
+using namespace graincal;
 using namespace graincal::diagnosis;
 
 namespace {
@@ -89,9 +90,9 @@ TEST(DiagnosisWhere, MachineComplianceIsTheExactSeriesSpring) {
   TestCurves t = linear_test();
   const double c = 4e-7;
   const Effect& compliance = find_effect("machine_compliance");
-  ASSERT_TRUE(compliance.exact_transform);
+  ASSERT_TRUE(compliance.exact());
   const TestCurves before = t;
-  compliance.exact_transform(t, {{"compliance", c}});
+  compliance.transform(t, {{"compliance", c}});
   for (std::size_t i = 0; i < t.loading.size(); ++i)
     EXPECT_DOUBLE_EQ(t.loading.displacement_m[i], before.loading.displacement_m[i] + c * (t.loading.force_n[i] - 100));
   // In series: 1/k' = 1/k + C for the unloading stiffness k = 1 / 5e-6 N/m.

@@ -7,7 +7,7 @@
 #include <numbers>
 #include <regex>
 
-#include "analysis/engine_diagnosis.hpp"
+#include "study/engine_diagnosis.hpp"
 #include "core/error.hpp"
 #include "core/packing.hpp"
 #include "core/scenario_json.hpp"
@@ -184,9 +184,13 @@ TEST(EngineDiagnosisModel, ImplementsWhatTheEngineCanDo) {
   test.name = "d40";
   test.scenario = base_scenario();
   job.tests = {test};
+  // Engines that support what the two real ones do: the native kernel the base model only,
+  // LIGGGHTS plastic contacts and clumps too.
   struct Fake final : Engine {
     std::string engine_name;
+    bool full_model = false;
     std::string name() const override { return engine_name; }
+    bool supports(EngineCapability) const override { return full_model; }
     std::string version() const override { return "0"; }
     std::string fingerprint(const Scenario& s) const override { return to_json(s).dump(); }
     Expected<SimulationResult> run(const Scenario&, const std::filesystem::path&, const ProgressFn&) const override {
@@ -196,6 +200,7 @@ TEST(EngineDiagnosisModel, ImplementsWhatTheEngineCanDo) {
   Fake native_engine, liggghts_engine;
   native_engine.engine_name = "native";
   liggghts_engine.engine_name = "liggghts";
+  liggghts_engine.full_model = true;
   Evaluator en(native_engine, std::filesystem::temp_directory_path() / "graincal_edm_n", 1);
   Evaluator el(liggghts_engine, std::filesystem::temp_directory_path() / "graincal_edm_l", 1);
   const EngineDiagnosisModel mn(job, en), ml(job, el);
@@ -419,7 +424,7 @@ TEST(EngineSelfCheck, ALabSharingTheModelsSeedFillsEveryTestFromIt) {
   };
   for (const std::uint32_t lab_seed : {2u, 9u}) {
     EngineSelfCheckSettings s;
-    s.diagnosis = dem_diagnosis_settings(3);
+    s.diagnosis = dem_diagnosis_profile(3);
     s.effects = {"machine_compliance"};
     s.include_null = false;
     s.synthetic_seed = lab_seed;

@@ -4,10 +4,11 @@
 
 #include <cmath>
 
-#include "analysis/diagnosis_residuals.hpp"
-#include "analysis/effects/registry.hpp"
-#include "analysis/fake_oedometer.hpp"
+#include "diagnosis/residuals.hpp"
+#include "diagnosis/effects/registry.hpp"
+#include "support/fake_oedometer.hpp"
 
+using namespace graincal;
 using namespace graincal::diagnosis;
 
 namespace {

@@ -6,8 +6,8 @@
 #include <sstream>
 
 #include "analytic_engine.hpp"
-#include "fit/calibration.hpp"
-#include "fit/synthetic.hpp"
+#include "study/calibration.hpp"
+#include "analysis/synthetic.hpp"
 #include "io/config.hpp"
 #include "io/instron.hpp"
 

@@ -6,7 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include "analysis/identifiability.hpp"
-#include "fit/optimizer.hpp"
+#include "numerics/optimizer.hpp"
 
 using namespace graincal;
 

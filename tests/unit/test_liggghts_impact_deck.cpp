@@ -12,8 +12,8 @@ using namespace graincal;
 
 namespace {
 
-native::ImpactCase wall_case() {
-  native::ImpactCase c;
+ImpactCase wall_case() {
+  ImpactCase c;
   c.sphere = {0.01, {"a", 20e9, 0.25, 2000}, {0, 0, -1}, {}};
   c.wall = {"w", 20e9, 0.25, 2000};
   c.pair = {0.9, 0.0, 0.0};

@@ -6,7 +6,7 @@
 #include "core/text_file.hpp"
 #include "evaluate/checks.hpp"
 #include "liggghts/deck_writer.hpp"
-#include "fit/objective.hpp"
+#include "analysis/objective.hpp"
 #include "io/config.hpp"
 #include "liggghts/engine.hpp"
 

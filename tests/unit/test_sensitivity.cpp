@@ -9,7 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "analysis/sensitivity.hpp"
-#include "analysis/sobol_sequence.hpp"
+#include "numerics/sobol_sequence.hpp"
 
 using namespace graincal;
 

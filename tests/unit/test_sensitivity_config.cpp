@@ -95,8 +95,8 @@ TEST(SensitivityConfig, ExactErrorTexts) {
        "31: field 'sensitivity.bootstraps': unknown field"},
       {"obs", "[sensitivity]\nmethod = 'oat'\nobservables = ['nrmse', 'stiffness']\n",
        "31: field 'sensitivity.observables': unknown observable 'stiffness' (known: nrmse, peak_displacement_m, "
-       "peak_strain, secant_modulus_pa, unloading_modulus_pa, incremental_modulus_pa, residual_strain, "
-       "hysteresis_area_j, lateral_ratio_k, base_piston_ratio, porosity, bulk_density_kg_m3)"},
+       "peak_strain_at_target, secant_modulus_pa, unloading_modulus_pa, incremental_modulus_pa, residual_strain_at_end, "
+       "hysteresis_area_j, lateral_ratio_k, base_piston_ratio_at_peak, porosity, bulk_density_kg_m3)"},
       {"noobs", "[sensitivity]\nmethod = 'oat'\nobservables = []\n",
        "31: field 'sensitivity.observables': must not be empty"},
       {"axes", "[sensitivity]\nmethod = 'grid'\naxes = [9, 3, 2]\n",

@@ -14,8 +14,8 @@
 #include "evaluate/engines.hpp"
 #include "core/text_file.hpp"
 #include "evaluate/evaluator.hpp"
-#include "fit/sensitivity_study.hpp"
-#include "fit/synthetic.hpp"
+#include "report/sensitivity_report.hpp"
+#include "analysis/synthetic.hpp"
 #include "io/config.hpp"
 #include "io/instron.hpp"
 
@@ -98,7 +98,7 @@ const Timed& morris_run() {
   static const Timed t = run(make_job("morris", "[2]",
                                       std::string(kGAndFriction) +
                                           "[sensitivity]\nmethod = 'morris'\ntrajectories = 3\nlevels = 4\nseed = 3\n"
-                                          "observables = ['nrmse', 'secant_modulus_pa', 'peak_strain', 'porosity']\n"));
+                                          "observables = ['nrmse', 'secant_modulus_pa', 'peak_strain_at_target', 'porosity']\n"));
   return t;
 }
 
@@ -110,7 +110,7 @@ TEST(SensitivityNative, MorrisRanksShearModulusFirstForStiffness) {
   ASSERT_TRUE(r.morris.has_value());
   EXPECT_EQ(r.points.size(), 3u * (2 + 1));  // r (k + 1)
   for (const auto& p : r.points) EXPECT_FALSE(p.failed);
-  const std::size_t secant = column(r, "secant_modulus_pa"), strain = column(r, "peak_strain");
+  const std::size_t secant = column(r, "secant_modulus_pa"), strain = column(r, "peak_strain_at_target");
   // Hertz: at a fixed force the contact overlaps scale as E^(-2/3), so over the G bounds
   // (x30) the bed's secant modulus changes by about 30^(2/3) = 9.7; friction over 0.1..0.9
   // changes it by rearrangement only. Stiffer grains: higher modulus, smaller strain.
@@ -153,7 +153,7 @@ TEST(SensitivityNative, SobolTotalIndexOfShearModulusDominatesWithIntervals) {
   const Timed t = run(make_job("sobol", "[2]",
                                std::string(kGAndFriction) +
                                    "[sensitivity]\nmethod = 'sobol'\nbase_samples = 8\nbootstrap = 200\nseed = 2\n"
-                                   "observables = ['secant_modulus_pa', 'peak_strain']\n"));
+                                   "observables = ['secant_modulus_pa', 'peak_strain_at_target']\n"));
   const SensitivityReport& r = t.report;
   ASSERT_TRUE(r.sobol.has_value());
   EXPECT_EQ(r.points.size(), 8u * (2 + 2));  // n (k + 2)

@@ -6,8 +6,8 @@
 
 #include "analytic_engine.hpp"
 #include "core/wall_pressure.hpp"
-#include "fit/objective.hpp"
-#include "fit/synthetic.hpp"
+#include "analysis/objective.hpp"
+#include "analysis/synthetic.hpp"
 
 using namespace graincal;
 

@@ -1,0 +1,45 @@
+# Fails when a file under <SOURCE_DIR>/src includes a header of a layer its own layer does not
+# build on (cmake/GraincalLayers.cmake), or when src/ holds a folder that is no layer.
+# Run at configure time by CMakeLists.txt, and as `cmake -DSOURCE_DIR=<dir> -P CheckLayers.cmake`
+# by the `layers` tests (on the tree itself, and on a planted violation that must fail).
+cmake_minimum_required(VERSION 3.25)
+include(${CMAKE_CURRENT_LIST_DIR}/GraincalLayers.cmake)
+
+function(graincal_check_layers source_dir)
+  set(problems 0)
+  file(GLOB folders LIST_DIRECTORIES true RELATIVE ${source_dir}/src ${source_dir}/src/*)
+  foreach(folder IN LISTS folders)
+    if(IS_DIRECTORY ${source_dir}/src/${folder} AND NOT folder IN_LIST GRAINCAL_LAYERS)
+      message(NOTICE "src/${folder}/ is not a layer: add it to GRAINCAL_LAYERS in cmake/GraincalLayers.cmake")
+      math(EXPR problems "${problems} + 1")
+    endif()
+  endforeach()
+  foreach(layer IN LISTS GRAINCAL_LAYERS)
+    file(GLOB_RECURSE files RELATIVE ${source_dir} ${source_dir}/src/${layer}/*.hpp ${source_dir}/src/${layer}/*.cpp
+         ${source_dir}/src/${layer}/*.in)
+    foreach(file IN LISTS files)
+      file(STRINGS ${source_dir}/${file} lines REGEX "^[ \t]*#[ \t]*include[ \t]*\"[a-z_]+/")
+      foreach(line IN LISTS lines)
+        string(REGEX MATCH "\"([a-z_]+)/[^\"]*\"" header "${line}")
+        set(target_layer ${CMAKE_MATCH_1})
+        if(target_layer IN_LIST GRAINCAL_LAYERS AND NOT target_layer IN_LIST GRAINCAL_LAYER_ALLOWED_${layer})
+          string(REPLACE ";" ", " allowed "${GRAINCAL_LAYER_ALLOWED_${layer}}")
+          # NOTICE prints the line unwrapped (an error message would be wrapped at 80 columns).
+          message(NOTICE "${file}: layer '${layer}' includes ${header} of layer '${target_layer}' above it (it may include: ${allowed})")
+          math(EXPR problems "${problems} + 1")
+        endif()
+      endforeach()
+    endforeach()
+  endforeach()
+  if(problems GREATER 0)
+    message(FATAL_ERROR "layer check failed: ${problems} problem(s), listed above")
+  endif()
+endfunction()
+
+if(CMAKE_SCRIPT_MODE_FILE)
+  if(NOT SOURCE_DIR)
+    message(FATAL_ERROR "usage: cmake -DSOURCE_DIR=<repository root> -P CheckLayers.cmake")
+  endif()
+  graincal_check_layers(${SOURCE_DIR})
+  message(STATUS "layer check passed: ${SOURCE_DIR}/src")
+endif()

@@ -1,0 +1,28 @@
+#pragma once
+// Per-material-pair contact coefficients, mixed and validated once before a run (the Yade
+// Ip2/Law2 split: this file is the "Ip2" step; contact.hpp is the "Law2" step). The hot loop
+// reads only these numbers.
+#include "core/scenario.hpp"
+
+namespace graincal {
+
+struct PairCoefficients {
+  double youngs_eff_pa = 0;  // E* (LIGGGHTS Yeff)
+  double shear_eff_pa = 0;   // G* (LIGGGHTS Geff)
+  double beta = 0;           // ln(e) / sqrt(ln^2(e) + pi^2), <= 0
+  double friction = 0;       // mu_s (coefficientFriction)
+  double rolling_friction = 0;  // mu_r (coefficientRollingFriction)
+  // The damping coefficients of normal_model_hertz.h, gamma = -2 sqrt(5/6) beta sqrt(S m*), with
+  // S = 2 E* sqrt(R* delta) (normal) or 8 G* sqrt(R* delta) (tangential), factor as
+  // gamma = factor sqrt(m* sqrt(R* delta)): one square root per contact instead of two.
+  double normal_damping_factor = 0;      // -2 sqrt(5/6) beta sqrt(2 E*)
+  double tangential_damping_factor = 0;  // -2 sqrt(5/6) beta sqrt(8 G*)
+};
+
+// Mixes two materials and a pair's properties as LIGGGHTS 3.8 does
+// (src/global_properties.cpp: createYeff, createGeff, createBetaEff). Throws ConfigError for
+// values LIGGGHTS rejects (0.05 < e <= 1, 0 <= nu <= 0.5) or that make no physical sense.
+PairCoefficients mix_pair(const ElasticMaterial& a, const ElasticMaterial& b,
+                          const PairProperties& pair);
+
+}  // namespace graincal

@@ -1,0 +1,54 @@
+#include "diagnosis/diagnosis.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+
+#include "diagnosis/stages/stages.hpp"
+
+namespace graincal::diagnosis {
+
+double excess_gap(const std::vector<ResidualEntry>& r) {
+  std::map<std::pair<std::size_t, std::string>, std::pair<double, double>> by_feature;  // misfit, floor
+  for (const auto& e : r) {
+    auto& [misfit, floor] = by_feature[{e.test, e.feature}];
+    misfit += e.weight * e.value * e.value;
+    floor += e.weight * e.band * e.band;
+  }
+  double excess = 0;
+  for (const auto& [key, part] : by_feature) excess += std::max(0.0, part.first - part.second);
+  return std::sqrt(excess);
+}
+
+std::string signature_mismatch(const Effect& effect, const WhereAnalysis& where) {
+  std::vector<std::string> flagged, wrong_way;
+  for (const auto& f : where.pooled) {
+    if (!f.flagged()) continue;
+    flagged.push_back(f.feature);
+    // residual = sim - meas < 0: the model is too low there, the effect must raise it.
+    const Direction needed = f.mean < 0 ? Direction::raises : Direction::lowers;
+    if (effect.can_move(f.feature, needed)) return "";
+    if (effect.moves(f.feature)) wrong_way.push_back(f.feature);
+  }
+  auto join = [](const std::vector<std::string>& v) {
+    std::string s;
+    for (const auto& x : v) s += (s.empty() ? "" : ", ") + x;
+    return s;
+  };
+  if (!wrong_way.empty()) return "moves " + join(wrong_way) + " only in the direction opposite to the residual";
+  return "its signature touches none of the flagged features (" + join(flagged) + ")";
+}
+
+DiagnosisResult diagnose(const DiagnosisModel& model, const TestSet& measured, const ParamValues& baseline_start,
+                         const DiagnosisSettings& settings) {
+  DiagnosisState state(model, measured, settings);
+  fit_baseline(state, baseline_start);
+  for (const auto stage : {fit_single_candidates, project_candidates_on_baseline, polish_leaders, fit_pairs,
+                           rank_by_information_criteria, play_packing_lottery, check_holdout, reach_verdict}) {
+    if (state.finished) break;
+    stage(state);
+  }
+  return std::move(state.result);
+}
+
+}  // namespace graincal::diagnosis

@@ -1,0 +1,26 @@
+#pragma once
+// The diagnosis's events as the text lines `calib diagnose` prints ("diagnosis: ...").
+#include <functional>
+#include <string>
+
+#include "diagnosis/observer.hpp"
+
+namespace graincal::diagnosis {
+
+class ProgressLines final : public DiagnosisObserver {
+ public:
+  explicit ProgressLines(std::function<void(const std::string&)> sink) : sink_(std::move(sink)) {}
+  void baseline_fitted(const DiagnosisResult& d) override;
+  void scan_point(const ScanPointEvent& e) override;
+  void fit_finished(const FitEvent& e) override;
+  void baseline_projected(const DiagnosisResult& d) override;
+  void lottery_drawn(const Candidate& c) override;
+  void holdout_baseline_started() override;
+  void holdout_fitted(const Candidate& c, double heldout_before) override;
+
+ private:
+  void say(const std::string& line) const { sink_("diagnosis: " + line); }
+  std::function<void(const std::string&)> sink_;
+};
+
+}  // namespace graincal::diagnosis

@@ -1,0 +1,32 @@
+#pragma once
+// A Levenberg-Marquardt fit of a residual vector over the unit box, built for noisy,
+// expensive simulations: finite-difference Jacobians with steps well above the noise, taken
+// in parallel batches, and two trial steps (two damping values) per iteration, also batched.
+//
+// Why not BOBYQA by default: DEM curves carry ~1-2 % chaotic noise (two runs whose G differs
+// in the 15th digit differ by that much), and BOBYQA's interpolation models fit that noise
+// once its trust region shrinks. Least squares on the whole residual vector with large
+// difference steps averages it out. NLopt's methods remain available (algorithm = ...).
+#include <functional>
+#include <vector>
+
+#include "numerics/optimizer.hpp"
+
+namespace graincal {
+
+// Residual vectors for a batch of unit-box points; an empty vector marks a failed point.
+using BatchResiduals = std::function<std::vector<std::vector<double>>(const std::vector<std::vector<double>>& unit_points)>;
+
+struct LeastSquaresSettings {
+  int max_evaluations = 40;
+  double initial_difference_step = 0.08;  // unit box; shrinks towards min_difference_step
+  double min_difference_step = 0.02;
+  double step_tolerance = 0.005;          // stop when accepted steps are shorter (unit box, max norm)
+  double initial_damping = 1e-3;
+  bool polish = true;  // finish with a regression Gauss-Newton step over nearby runs
+};
+
+OptimizationResult minimize_least_squares(const BatchResiduals& residuals, const std::vector<double>& start_unit_x,
+                                          const LeastSquaresSettings& settings);
+
+}  // namespace graincal

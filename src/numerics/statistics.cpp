@@ -1,0 +1,149 @@
+#include "numerics/statistics.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numbers>
+
+#include <boost/math/distributions/binomial.hpp>
+#include <boost/math/distributions/fisher_f.hpp>
+#include <boost/math/distributions/students_t.hpp>
+
+namespace graincal {
+
+double durbin_watson(const std::vector<double>& e) {
+  double num = 0, den = 0;
+  for (std::size_t t = 0; t < e.size(); ++t) {
+    den += e[t] * e[t];
+    if (t > 0) num += (e[t] - e[t - 1]) * (e[t] - e[t - 1]);
+  }
+  return den > 0 ? num / den : std::numeric_limits<double>::quiet_NaN();
+}
+
+namespace {
+// ln C(n, k), k <= n.
+double log_choose(double n, double k) {
+  return std::lgamma(n + 1) - std::lgamma(k + 1) - std::lgamma(n - k + 1);
+}
+
+// P(R = r) for n1 items of one kind and n2 of the other in random order
+// (Swed & Eisenhart 1943): r = 2s: 2 C(n1-1,s-1) C(n2-1,s-1) / C(n,n1);
+// r = 2s+1: [C(n1-1,s-1) C(n2-1,s) + C(n1-1,s) C(n2-1,s-1)] / C(n,n1).
+double runs_probability(std::size_t r, std::size_t n1, std::size_t n2) {
+  const double a = static_cast<double>(n1) - 1, b = static_cast<double>(n2) - 1;
+  const double total = log_choose(static_cast<double>(n1 + n2), static_cast<double>(n1));
+  auto term = [&](double i, double j) {
+    if (i < 0 || j < 0 || i > a || j > b) return 0.0;
+    return std::exp(log_choose(a, i) + log_choose(b, j) - total);
+  };
+  const double s = static_cast<double>(r / 2);
+  if (r % 2 == 0) return 2 * term(s - 1, s - 1);
+  return term(s - 1, s) + term(s, s - 1);
+}
+}  // namespace
+
+RunsTest runs_test(const std::vector<double>& residuals) {
+  RunsTest result;
+  int previous = 0;
+  for (double v : residuals) {
+    if (v == 0) continue;
+    const int sign = v > 0 ? 1 : -1;
+    (sign > 0 ? result.positives : result.negatives)++;
+    if (sign != previous) ++result.runs;
+    previous = sign;
+  }
+  if (result.positives == 0 || result.negatives == 0) return result;
+  double p = 0;
+  for (std::size_t r = 2; r <= result.runs; ++r) p += runs_probability(r, result.positives, result.negatives);
+  result.p_value = std::min(1.0, p);
+  return result;
+}
+
+RunsTest runs_test(const std::vector<double>& residuals, double noise_rho1) {
+  RunsTest result = runs_test(residuals);
+  if (!(noise_rho1 > 0) || result.positives == 0 || result.negatives == 0) return result;
+  const double q = std::acos(std::min(noise_rho1, 1.0)) / std::numbers::pi;
+  const auto pairs = static_cast<double>(result.positives + result.negatives - 1);
+  const auto changes = static_cast<double>(result.runs - 1);
+  result.p_value = q > 0 ? boost::math::cdf(boost::math::binomial_distribution<double>(pairs, q), changes) : 1.0;
+  return result;
+}
+
+double lag1_autocorrelation(const std::vector<double>& e, const std::vector<std::size_t>& block_starts) {
+  double num = 0, den = 0;
+  for (std::size_t t = 0; t < e.size(); ++t) {
+    den += e[t] * e[t];
+    const bool new_block = std::find(block_starts.begin(), block_starts.end(), t) != block_starts.end();
+    if (t > 0 && !new_block) num += e[t] * e[t - 1];
+  }
+  return den > 0 ? num / den : 0;
+}
+
+double effective_sample_size(double n, double rho1) { return n * (1 - rho1) / (1 + rho1); }
+
+double aicc(double rss, double n, std::size_t k) {
+  const double kk = static_cast<double>(k);
+  if (n <= kk + 1) return std::numeric_limits<double>::infinity();
+  return n * std::log(rss / n) + 2 * kk + 2 * kk * (kk + 1) / (n - kk - 1);
+}
+
+double bic(double rss, double n, std::size_t k) {
+  return n * std::log(rss / n) + static_cast<double>(k) * std::log(n);
+}
+
+double chi_square_upper_tail(double x, double dof) {
+  const double a = dof / 2, z = x / 2;
+  if (z <= 0) return 1;
+  const double log_prefactor = -z + a * std::log(z) - std::lgamma(a);
+  constexpr double kEps = 1e-14;
+  constexpr int kMaxIterations = 1000;
+  if (z < a + 1) {  // series for the lower P(a, z); Q = 1 - P
+    double term = 1 / a, sum = term;
+    for (int i = 1; i < kMaxIterations && std::abs(term) > std::abs(sum) * kEps; ++i) {
+      term *= z / (a + i);
+      sum += term;
+    }
+    return std::clamp(1 - sum * std::exp(log_prefactor), 0.0, 1.0);
+  }
+  // Lentz continued fraction for Q(a, z).
+  constexpr double kTiny = 1e-300;
+  double b = z + 1 - a, c = 1 / kTiny, d = 1 / b, h = d;
+  for (int i = 1; i < kMaxIterations; ++i) {
+    const double an = -i * (i - a);
+    b += 2;
+    d = an * d + b;
+    if (std::abs(d) < kTiny) d = kTiny;
+    c = b + an / c;
+    if (std::abs(c) < kTiny) c = kTiny;
+    d = 1 / d;
+    const double delta = d * c;
+    h *= delta;
+    if (std::abs(delta - 1) < kEps) break;
+  }
+  return std::clamp(std::exp(log_prefactor) * h, 0.0, 1.0);
+}
+
+double f_upper_tail(double x, double dof1, double dof2) {
+  if (!(x > 0)) return 1;
+  if (!std::isfinite(dof2)) return chi_square_upper_tail(dof1 * x, dof1);
+  if (!std::isfinite(x)) return 0;
+  return boost::math::cdf(boost::math::complement(boost::math::fisher_f_distribution<double>(dof1, dof2), x));
+}
+
+double lottery_p_value(const std::vector<double>& lottery, double objective, double draws) {
+  std::vector<double> logs;
+  for (double f : lottery)
+    if (f > 0) logs.push_back(std::log(f));
+  if (logs.size() < 3 || !(objective > 0)) return std::numeric_limits<double>::quiet_NaN();
+  const double m = static_cast<double>(logs.size());
+  double mean = 0, ss = 0;
+  for (double x : logs) mean += x / m;
+  for (double x : logs) ss += (x - mean) * (x - mean);
+  const double s = std::sqrt(ss / (m - 1));
+  if (!(s > 0)) return std::log(objective) <= mean ? 1.0 : 0.0;
+  const double t = (std::log(objective) - mean) / (s * std::sqrt(1 + 1 / m));
+  const double one = boost::math::cdf(boost::math::students_t_distribution<double>(m - 1), t);
+  return 1 - std::pow(1 - one, std::max(1.0, draws));
+}
+
+}  // namespace graincal

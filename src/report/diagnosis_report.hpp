@@ -1,0 +1,36 @@
+#pragma once
+// The diagnosis report: Markdown for people, JSON for tools, CSV of the residuals and the
+// per-feature gap, and gnuplot PNGs drawn from those CSVs.
+#include <filesystem>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "diagnosis/diagnosis.hpp"
+
+namespace graincal::diagnosis {
+
+struct ReportSettings {
+  std::string gnuplot = "gnuplot";  // executable; empty: write the scripts, draw nothing
+  std::string title = "Diagnosis of the sim-to-real gap";
+};
+
+struct ReportFiles {
+  std::filesystem::path markdown, json, residuals_csv, features_csv, features_png, residuals_png;
+  bool plots_drawn = false;
+  std::string plot_message;  // why plots are missing, when they are
+};
+
+nlohmann::json to_json(const DiagnosisResult& d);
+
+// The ranked candidate table (Markdown): one row per fitted candidate in rank order,
+// then the candidates not fitted with the reason.
+std::string candidate_table_markdown(const DiagnosisResult& d);
+
+std::string report_markdown(const DiagnosisResult& d, const ReportSettings& settings, const ReportFiles& files);
+
+// Writes everything into `directory` (created if needed).
+ReportFiles write_report(const DiagnosisResult& d, const std::filesystem::path& directory,
+                         const ReportSettings& settings = {});
+
+}  // namespace graincal::diagnosis

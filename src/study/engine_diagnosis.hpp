@@ -1,0 +1,56 @@
+#pragma once
+// `calib diagnose` as a library: the diagnosis of a calibration job on its engine, and the
+// self-check on synthetic measurements made by the synth machinery (laboratory_curve +
+// add_instron_noise, written as labelled Instron CSVs and read back).
+#include <filesystem>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "diagnosis/selfcheck.hpp"
+#include "study/engine_diagnosis_model.hpp"
+
+namespace graincal::diagnosis {
+
+// Replicates of the noise probe that measures the packing-noise band once per diagnosis (11
+// degrees of freedom: a standard deviation known to about +-21 %; on the 60 mm LIGGGHTS bed
+// 10 runs more than the first prediction, ~30 s on 2 cores).
+inline constexpr int kNoiseProbeReplicates = 12;
+
+// The baseline: the fit's result.json ("parameters": [{name, value}]) when `result_json`
+// exists, else empty.
+ParamValues read_baseline(const std::filesystem::path& result_json);
+
+struct EngineSelfCheckSettings {
+  DiagnosisSettings diagnosis = dem_diagnosis_profile(8);
+  std::vector<std::string> effects;  // empty: every effect the model supports
+  bool include_null = true;
+  // Packing seed of the synthetic lab (+ test index), or, equal to the job's only packing seed,
+  // the model's own fill for every test (the lab then differs by chaos alone).
+  std::uint32_t synthetic_seed = 9001;
+  std::uint32_t noise_seed = 7;         // of the null case; see case_noise_seed
+  std::string command;                  // the command line, written into every synthetic CSV
+  // Planted values instead of the effects' examples (which are sized for the 100 mm, 785 N
+  // test: 4e-7 m/N of compliance is 1.7 % of the CI-scale peak displacement, inside the
+  // packing noise).
+  ParamValues planted_values;
+  // The synthetic lab also reads K on an instrumented side wall and the base/piston force
+  // ratio on a base load cell (noise-free, as `calib synth` writes them), and the diagnosis
+  // compares them; off: the piston curve only.
+  bool measure_wall_forces = false;
+  // Perturbed replicates of the noise probe at the baseline start (EngineDiagnosisModel::
+  // measure_noise); 0: each prediction's own replicates give its band.
+  int noise_probe_replicates = kNoiseProbeReplicates;
+  // Writes a case's report into the folder given (report/diagnosis_report.hpp write_report);
+  // empty: no per-case report.
+  std::function<void(const DiagnosisResult&, const std::filesystem::path&)> write_case_report;
+};
+
+// For each planted effect (at its example value, on top of `truth`), makes a synthetic
+// measured set into out_dir/<case>/<test>.csv, diagnoses it with the effect withheld
+// (baseline refitted from `truth`) and collects the confusion table. Writes each case's
+// report into out_dir/<case>/report through settings.write_case_report.
+SelfCheckResult run_engine_self_check(const CalibrationJob& job, Evaluator& evaluator, const ParamValues& truth,
+                                      const EngineSelfCheckSettings& settings, const std::filesystem::path& out_dir);
+
+}  // namespace graincal::diagnosis

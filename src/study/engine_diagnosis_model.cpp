@@ -1,0 +1,420 @@
+#include "study/engine_diagnosis_model.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numbers>
+
+#include <fmt/format.h>
+
+#include "core/error.hpp"
+#include "diagnosis/effects/registry.hpp"
+#include "core/wall_pressure.hpp"
+#include "study/calibration.hpp"
+#include "analysis/objective.hpp"
+
+namespace graincal::diagnosis {
+namespace {
+
+// Values reach scenarios rounded to 10 significant digits: the optimizer's unit-box round
+// trip (log scale) changes the last bits, and a DEM run whose G differs in the 15th digit
+// differs by 1-2 % (least_squares.hpp). Rounded, a candidate's start is bitwise the
+// baseline optimum, hits its cache entry, and no candidate can end worse than the baseline.
+double rounded(double v) {
+  if (v == 0 || !std::isfinite(v)) return v;
+  const double scale = std::pow(10.0, 9 - std::floor(std::log10(std::abs(v))));
+  return std::round(v * scale) / scale;
+}
+
+double value_of(const ParamValues& values, const std::string& name, double fallback) {
+  const auto it = values.find(name);
+  return rounded(it == values.end() ? fallback : it->second);
+}
+
+// The force grids of a test: from the preload to just below the target (a measured peak may
+// fall short of the target by the load noise, 0.5 %), and back to just above the end force.
+std::vector<double> loading_grid(const Protocol& p, std::size_t n) {
+  return force_grid(p.preload_force_n, p.preload_force_n + 0.99 * (p.target_force_n - p.preload_force_n), n);
+}
+std::vector<double> unloading_grid(const Protocol& p, std::size_t n) {
+  const double top = p.preload_force_n + 0.99 * (p.target_force_n - p.preload_force_n);
+  return force_grid(top, p.end_force_n + 0.01 * (p.target_force_n - p.end_force_n), n);
+}
+
+TestCurves curves_of(const std::string& name, const Curve& curve, const Scenario& s, double bed_height_m,
+                     const EngineModelSettings& settings) {
+  const Branches b = split_branches(curve, s.protocol.preload_force_n);
+  TestCurves t;
+  t.name = name;
+  t.bed_height_m = bed_height_m;
+  t.piston_area_m2 = std::numbers::pi * s.apparatus.diameter_m * s.apparatus.diameter_m / 4;
+  t.zero_force_n = s.protocol.preload_force_n;
+  t.loading.force_n = loading_grid(s.protocol, settings.loading_points);
+  t.unloading.force_n = unloading_grid(s.protocol, settings.unloading_points);
+  // The fit's noise-robust resampling (averages samples near each grid force).
+  t.loading.displacement_m = displacement_at_forces(b.loading, t.loading.force_n);
+  t.unloading.displacement_m = displacement_at_forces(b.unloading, t.unloading.force_n);
+  derive_curve_observables(t);
+  return t;
+}
+
+// Wall and base readings over the upper loading, and the bulk density of the fill.
+void add_simulation_observables(TestCurves& t, const SimulationResult& r, const Scenario& s) {
+  // As the lab's instrumented wall and base load cell read them ([[test]]
+  // lateral_pressure_ratio, base_to_piston_ratio): one definition for lab and model.
+  const double k = lateral_pressure_ratio_loading(r.series, s.apparatus);
+  const double base = base_to_piston_ratio_loading(r.series);
+  if (std::isfinite(k)) t.observables[observable::lateral_stress_ratio] = k;
+  if (std::isfinite(base)) t.observables[observable::base_piston_ratio] = base;
+  if (t.bed_height_m > 0) t.observables[observable::bulk_density] = r.particle_mass_kg / (t.piston_area_m2 * t.bed_height_m);
+}
+
+// Raises every entry to at least `fraction` of the entries' RMS: no grid point gets a
+// near-zero band by chance.
+void floor_at_fraction_of_pooled(std::vector<double>& scatter, double fraction) {
+  double pooled = 0;
+  for (double s : scatter) pooled += s * s;
+  pooled = scatter.empty() ? 0 : std::sqrt(pooled / static_cast<double>(scatter.size()));
+  for (double& s : scatter) s = std::max(s, fraction * pooled);
+}
+
+// Mean over replicates point by point, scatter = sample standard deviation (floored).
+void average_branch(BranchCurve& out, const std::vector<const BranchCurve*>& reps, double single_band,
+                    double floor_fraction) {
+  const std::size_t n = out.force_n.size();
+  out.displacement_m.assign(n, 0);
+  out.scatter_m.assign(n, 0);
+  const double m = static_cast<double>(reps.size());
+  for (std::size_t i = 0; i < n; ++i) {
+    for (const auto* r : reps) out.displacement_m[i] += r->displacement_m[i] / m;
+    if (reps.size() >= 2) {
+      double ss = 0;
+      for (const auto* r : reps) ss += (r->displacement_m[i] - out.displacement_m[i]) * (r->displacement_m[i] - out.displacement_m[i]);
+      out.scatter_m[i] = std::sqrt(ss / (m - 1));
+    }
+  }
+  if (reps.size() < 2) {
+    out.scatter_m.assign(n, single_band);
+    return;
+  }
+  floor_at_fraction_of_pooled(out.scatter_m, floor_fraction);
+}
+
+}  // namespace
+
+void apply_effects(Scenario& s, const ParamValues& values, const std::vector<std::string>& effects) {
+  ParamValues at;
+  for (const auto& [name, value] : values) at[name] = rounded(value);
+  for (const auto& name : effects) find_effect(name).apply(s, at);
+}
+
+TestSet measured_test_set(const CalibrationJob& job, const EngineModelSettings& settings) {
+  TestSet out;
+  for (const auto& test : job.tests) {
+    out.push_back(curves_of(test.name, test.measured, test.scenario, test.scenario.apparatus.fill_height_m, settings));
+    // Wall readings where the lab measured them; their band is then the model's seed scatter.
+    if (test.measured_lateral_pressure_ratio > 0)
+      out.back().observables[observable::lateral_stress_ratio] = test.measured_lateral_pressure_ratio;
+    if (test.measured_base_to_piston_ratio > 0)
+      out.back().observables[observable::base_piston_ratio] = test.measured_base_to_piston_ratio;
+    // A weighed sample in a bed of measured height: its bulk density.
+    if (test.measured_bulk_density_kg_m3 > 0)
+      out.back().observables[observable::bulk_density] = test.measured_bulk_density_kg_m3;
+    else if (test.scenario.sample_mass_kg > 0 && out.back().bed_height_m > 0)
+      out.back().observables[observable::bulk_density] =
+          test.scenario.sample_mass_kg / (out.back().piston_area_m2 * out.back().bed_height_m);
+  }
+  return out;
+}
+
+EngineDiagnosisModel::EngineDiagnosisModel(const CalibrationJob& job, Evaluator& evaluator, EngineModelSettings settings)
+    : job_(job), evaluator_(evaluator), settings_(settings) {}
+
+std::string EngineDiagnosisModel::name() const {
+  return fmt::format("{} engine, job '{}' ({} test(s) x {} packing seed(s))", evaluator_.engine().name(), job_.name,
+                     job_.tests.size(), job_.packing_seeds.size());
+}
+
+std::vector<ParamSpec> EngineDiagnosisModel::baseline_parameters() const {
+  std::vector<ParamSpec> out;
+  for (const auto& p : job_.free) {
+    ParamSpec spec;
+    spec.name = p.name;
+    const std::string& target = p.targets.empty() ? p.name : p.targets.front();
+    spec.unit = target.ends_with("_pa") ? "Pa" : target.ends_with("_m_per_n") ? "m/N" : target.ends_with("_kg_m3") ? "kg/m3" : "1";
+    spec.lower = p.lower;
+    spec.upper = p.upper;
+    spec.log_scale = p.scale == Scale::log;
+    spec.absent = p.start;
+    spec.example = p.start;
+    spec.description = "baseline: " + target;
+    out.push_back(spec);
+  }
+  return out;
+}
+
+ParamValues EngineDiagnosisModel::nominal() const {
+  ParamValues v;
+  for (const auto& p : job_.free) v[p.name] = p.start;
+  return v;
+}
+
+bool EngineDiagnosisModel::implements(const std::string& effect_name) const {
+  const Effect& effect = find_effect(effect_name);
+  if (effect.exact()) return false;  // the diagnosis applies it to the predictions
+  const auto needs = effect.required_capabilities();
+  return std::all_of(needs.begin(), needs.end(), [&](EngineCapability c) { return evaluator_.engine().supports(c); });
+}
+
+std::vector<std::vector<Scenario>> EngineDiagnosisModel::scenarios(const ParamValues& values,
+                                                                   const std::vector<std::string>& effects) const {
+  const ParameterSpace space(job_.free);
+  std::vector<double> physical;
+  for (const auto& p : job_.free) physical.push_back(value_of(values, p.name, p.start));
+  std::vector<std::vector<Scenario>> out;
+  for (const auto& test : job_.tests) {
+    std::vector<Scenario> row;
+    for (std::uint32_t seed : job_.packing_seeds) {
+      Scenario s = space.apply(test.scenario, physical);
+      apply_effects(s, values, effects);
+      s.packing_seed = seed;
+      row.push_back(std::move(s));
+    }
+    out.push_back(std::move(row));
+  }
+  return out;
+}
+
+void EngineDiagnosisModel::prefetch(const std::vector<ParamValues>& values,
+                                    const std::vector<std::string>& effects) const {
+  // The scenarios FitProblem::evaluate will ask for: every test x seed x perturbation.
+  std::vector<Scenario> batch;
+  for (const auto& v : values)
+    for (const auto& row : scenarios(v, effects))
+      for (const Scenario& s : row)
+        for (int r = 0; r < s.numerics.perturbation_replicates; ++r) {
+          Scenario replicate = s;
+          replicate.perturbation = static_cast<std::uint32_t>(r);
+          batch.push_back(std::move(replicate));
+        }
+  evaluator_.run_all(batch);  // failures are reported again, from the cache, by predict
+}
+
+std::vector<std::vector<TestCurves>> EngineDiagnosisModel::replicate_curves(
+    const CalibrationJob& job, const ParamValues& values, const std::vector<std::string>& effects) const {
+  FitProblem problem(job, evaluator_, [&](Scenario& s) { apply_effects(s, values, effects); });
+  std::vector<double> physical;
+  for (const auto& p : job.free) physical.push_back(value_of(values, p.name, p.start));
+  const Evaluation e = problem.evaluate({problem.space().to_unit(physical)}).front();
+  const auto scen = scenarios(values, effects);
+  std::vector<std::vector<TestCurves>> out(job.tests.size());
+  for (std::size_t t = 0; t < job.tests.size(); ++t) {
+    const Scenario& s = scen[t].front();
+    for (const auto& r : e.replicates[t]) {
+      try {
+        const double h = r.bed_height_after_fill_m > 0 ? r.bed_height_after_fill_m : s.apparatus.fill_height_m;
+        TestCurves c = curves_of(job.tests[t].name, simulated_curve(r, s.compliance_m_per_n), s, h, settings_);
+        add_simulation_observables(c, r, s);
+        out[t].push_back(std::move(c));
+      } catch (const ConfigError&) {
+        // a replicate that never reached a grid force counts as failed
+      }
+    }
+  }
+  return out;
+}
+
+namespace {
+
+// Point-wise sample standard deviation of the replicates' displacements, as a fraction of
+// their mean peak displacement.
+std::vector<double> relative_scatter(const std::vector<const BranchCurve*>& reps, double peak) {
+  const std::size_t n = reps.front()->size();
+  const double m = static_cast<double>(reps.size());
+  std::vector<double> out(n, 0);
+  for (std::size_t i = 0; i < n; ++i) {
+    double mean = 0, ss = 0;
+    for (const auto* r : reps) mean += r->displacement_m[i] / m;
+    for (const auto* r : reps) ss += (r->displacement_m[i] - mean) * (r->displacement_m[i] - mean);
+    out[i] = std::sqrt(ss / (m - 1)) / peak;
+  }
+  return out;
+}
+
+// Only distinct beds count: an engine that ignores the perturbation (the native kernel)
+// repeats each seed's run bitwise, and its copies carry no degree of freedom.
+std::vector<TestCurves> distinct_beds(const std::vector<TestCurves>& runs) {
+  std::vector<TestCurves> out;
+  for (const auto& r : runs)
+    if (std::none_of(out.begin(), out.end(), [&](const TestCurves& d) {
+          return d.loading.displacement_m == r.loading.displacement_m &&
+                 d.unloading.displacement_m == r.unloading.displacement_m;
+        }))
+      out.push_back(r);
+  return out;
+}
+
+}  // namespace
+
+void EngineDiagnosisModel::measure_noise(const ParamValues& values, int replicates, NoiseSource source) {
+  if (replicates < 3) throw ConfigError(fmt::format("noise probe: {} replicates give no usable scatter; use 3 or more", replicates));
+  CalibrationJob probe = job_;
+  if (source == NoiseSource::perturbations) {
+    for (auto& t : probe.tests) t.scenario.numerics.perturbation_replicates = replicates;
+  } else {
+    // The job's seeds first (their fills are cached), then new ones, one unperturbed run each.
+    std::uint32_t next = 1;
+    for (std::uint32_t seed : probe.packing_seeds) next = std::max(next, seed + 1);
+    while (probe.packing_seeds.size() < static_cast<std::size_t>(replicates)) probe.packing_seeds.push_back(next++);
+    for (auto& t : probe.tests) t.scenario.numerics.perturbation_replicates = 1;
+  }
+  const auto all = replicate_curves(probe, values, {});
+  noise_.assign(job_.tests.size(), {});
+  for (std::size_t t = 0; t < all.size(); ++t) {
+    const std::vector<TestCurves> reps = distinct_beds(all[t]);
+    if (reps.size() < 3) continue;  // this test keeps per-prediction bands
+    NoiseModel& nm = noise_[t];
+    std::vector<const BranchCurve*> load, unload;
+    double peak = 0;
+    for (const auto& r : reps) {
+      load.push_back(&r.loading);
+      unload.push_back(&r.unloading);
+      peak += std::abs(r.loading.displacement_m.back()) / static_cast<double>(reps.size());
+    }
+    nm.loading_fraction = relative_scatter(load, peak);
+    nm.unloading_fraction = relative_scatter(unload, peak);
+    // The same floor as a prediction's own band.
+    floor_at_fraction_of_pooled(nm.loading_fraction, settings_.band_floor_of_pooled);
+    floor_at_fraction_of_pooled(nm.unloading_fraction, settings_.band_floor_of_pooled);
+    for (const auto& [obs, unused] : reps.front().observables) {
+      std::vector<double> v;
+      for (const auto& r : reps)
+        if (auto it = r.observables.find(obs); it != r.observables.end()) v.push_back(it->second);
+      if (v.size() < 3) continue;
+      double mean = 0, ss = 0;
+      for (double x : v) mean += x / static_cast<double>(v.size());
+      for (double x : v) ss += (x - mean) * (x - mean);
+      if (mean != 0) nm.observable_fraction[obs] = std::sqrt(ss / static_cast<double>(v.size() - 1)) / std::abs(mean);
+      (void)unused;
+    }
+    nm.dof = static_cast<double>(reps.size() - 1);
+    nm.lag1_correlation = replicate_lag1_correlation({load, unload});
+  }
+  probe_ = probe;
+}
+
+void EngineDiagnosisModel::apply_noise_model(TestCurves& c, std::size_t t) const {
+  // A measured noise model replaces the few replicates' scatter (see measure_noise).
+  if (t >= noise_.size() || !(noise_[t].dof > 0)) return;
+  const NoiseModel& nm = noise_[t];
+  const double peak = std::abs(c.loading.displacement_m.back());
+  c.loading.scatter_m.resize(c.loading.size());
+  c.unloading.scatter_m.resize(c.unloading.size());
+  for (std::size_t i = 0; i < c.loading.size() && i < nm.loading_fraction.size(); ++i)
+    c.loading.scatter_m[i] = nm.loading_fraction[i] * peak;
+  for (std::size_t i = 0; i < c.unloading.size() && i < nm.unloading_fraction.size(); ++i)
+    c.unloading.scatter_m[i] = nm.unloading_fraction[i] * peak;
+  for (const auto& [obs, fraction] : nm.observable_fraction)
+    if (c.observables.count(obs)) c.observable_scatter[obs] = fraction * std::abs(c.observables[obs]);
+  c.scatter_dof = nm.dof;
+  c.scatter_lag1_correlation = nm.lag1_correlation;
+}
+
+std::vector<TestSet> EngineDiagnosisModel::packing_lottery(const ParamValues& values) const {
+  if (!probe_) return {};
+  const auto all = replicate_curves(*probe_, values, {});
+  std::vector<std::vector<TestCurves>> beds;
+  std::size_t n_beds = std::numeric_limits<std::size_t>::max();
+  for (std::size_t t = 0; t < all.size(); ++t) {
+    if (!(t < noise_.size() && noise_[t].dof > 0)) return {};  // a test without a measured band
+    beds.push_back(distinct_beds(all[t]));
+    n_beds = std::min(n_beds, beds.back().size());
+  }
+  std::vector<TestSet> out(beds.empty() ? 0 : n_beds);
+  for (std::size_t b = 0; b < out.size(); ++b)
+    for (std::size_t t = 0; t < beds.size(); ++t) {
+      out[b].push_back(beds[t][b]);
+      apply_noise_model(out[b].back(), t);
+    }
+  return out;
+}
+
+bool EngineDiagnosisModel::refills(const std::string& effect_name) const {
+  const Effect& effect = find_effect(effect_name);
+  return std::any_of(job_.tests.begin(), job_.tests.end(),
+                     [&](const TestCase& t) { return effect.refills(t.scenario.numerics.fill); });
+}
+
+TestSet EngineDiagnosisModel::predict(const ParamValues& values, const std::vector<std::string>& effects) const {
+  ++predictions_;
+  const auto all = replicate_curves(job_, values, effects);
+  const auto scen = scenarios(values, effects);
+
+  TestSet out;
+  for (std::size_t t = 0; t < job_.tests.size(); ++t) {
+    const Scenario& s = scen[t].front();
+    const std::vector<TestCurves>& reps = all[t];
+    TestCurves mean;
+    mean.name = job_.tests[t].name;
+    mean.piston_area_m2 = std::numbers::pi * s.apparatus.diameter_m * s.apparatus.diameter_m / 4;
+    mean.zero_force_n = s.protocol.preload_force_n;
+    mean.loading.force_n = loading_grid(s.protocol, settings_.loading_points);
+    mean.unloading.force_n = unloading_grid(s.protocol, settings_.unloading_points);
+    if (reps.empty()) {
+      // Every replicate failed: predict a bed compressed to nothing (strain 1), a misfit far
+      // worse than any simulated curve's, as FitProblem's failure penalty does for the fit.
+      ++failed_;
+      mean.bed_height_m = s.apparatus.fill_height_m;
+      mean.loading.displacement_m.assign(mean.loading.size(), mean.bed_height_m);
+      mean.unloading.displacement_m.assign(mean.unloading.size(), mean.bed_height_m);
+      mean.loading.scatter_m.assign(mean.loading.size(), 0.015 * mean.bed_height_m);
+      mean.unloading.scatter_m.assign(mean.unloading.size(), 0.015 * mean.bed_height_m);
+      derive_curve_observables(mean);
+      out.push_back(std::move(mean));
+      continue;
+    }
+    double h = 0;
+    for (const auto& r : reps) h += r.bed_height_m / static_cast<double>(reps.size());
+    mean.bed_height_m = h;
+    std::vector<const BranchCurve*> load, unload;
+    for (const auto& r : reps) {
+      load.push_back(&r.loading);
+      unload.push_back(&r.unloading);
+    }
+    const double peak = std::abs(reps.front().loading.displacement_m.back());
+    const double single = settings_.single_seed_band_fraction * peak;
+    average_branch(mean.loading, load, single, settings_.band_floor_of_pooled);
+    average_branch(mean.unloading, unload, single, settings_.band_floor_of_pooled);
+    derive_curve_observables(mean);
+    // Simulation-only observables are averaged; every observable's band is its seed scatter.
+    for (const auto& [obs, unused] : reps.front().observables) {
+      double sum = 0, ss = 0;
+      std::size_t count = 0;
+      for (const auto& r : reps)
+        if (auto it = r.observables.find(obs); it != r.observables.end()) {
+          sum += it->second;
+          ++count;
+        }
+      if (!count) continue;
+      const double m = sum / static_cast<double>(count);
+      for (const auto& r : reps)
+        if (auto it = r.observables.find(obs); it != r.observables.end()) ss += (it->second - m) * (it->second - m);
+      if (!mean.observables.count(obs)) mean.observables[obs] = m;
+      // One seed: the residual strain (and the hysteresis it sets) scattered by ~15 % over
+      // three fills in the notes, the rest by ~1.5 %.
+      const bool residual_like = obs == observable::residual_strain || obs == observable::hysteresis_area;
+      // Two or three replicates can agree by chance (a sample sd below a tenth of the true
+      // one has odds of ~8 % for two): then the single-seed fraction is the floor.
+      const double single_band = settings_.single_seed_band_fraction * std::abs(mean.observables[obs]);
+      mean.observable_scatter[obs] = count >= 2 ? std::max(std::sqrt(ss / static_cast<double>(count - 1)),
+                                                           count < 4 ? single_band : 0.0)
+                                                : (residual_like ? 10.0 : 1.0) * single_band;
+      (void)unused;
+    }
+    apply_noise_model(mean, t);
+    out.push_back(std::move(mean));
+  }
+  return out;
+}
+
+}  // namespace graincal::diagnosis
