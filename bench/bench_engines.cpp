@@ -1,12 +1,12 @@
-// LIGGGHTS against the native kernel on the sunflower oedometer of
-// /work/shared/notes/liggghts-3.8-debian.md: 100 mm cylinder, about 1000 spheres
+// LIGGGHTS against the native kernel on the sunflower oedometer
+// (native::sunflower_benchmark_scenario): 100 mm cylinder, about 1000 spheres
 // r = 3.5-4.5 mm, G = 11 MPa, nu = 0.4, rho = 759 kg/m3. One LIGGGHTS fill (cached under the
 // work folder) is compressed, side by side in this one run, by LIGGGHTS serial, by the native
 // kernel (one core; PackingSettle::like_liggghts_deck, so both do the same work), and by
 // LIGGGHTS under mpirun -np 2. Prints particle-steps per second of each compression and the
 // ratios. A benchmark target, never a timed test.
 // The three runs are repeated, interleaved, and each engine's best rate is kept: on a shared
-// machine one run of the same deck varied by 40 % (10.9 s and 15.5 s for LIGGGHTS serial).
+// machine one run of the same deck can vary by 40 %.
 // Usage: bench_engines [work_dir] [target_force_n] [repeats (default 3)]
 #include <cstdio>
 #include <algorithm>

@@ -1,6 +1,6 @@
 // Throughput of the native kernel on the sunflower oedometer: 100 mm cylinder, about 1000
-// spheres r = 3.5-4.5 mm, G = 11 MPa, nu = 0.4, rho = 759 kg/m3 (the case of
-// /work/shared/notes/liggghts-3.8-debian.md). Prints particle-steps per second, serial.
+// spheres r = 3.5-4.5 mm, G = 11 MPa, nu = 0.4, rho = 759 kg/m3
+// (native::sunflower_benchmark_scenario). Prints particle-steps per second, serial.
 // Usage: bench_native_oedometer [target_force_n]
 #include <cstdio>
 #include <cstdlib>

@@ -4,8 +4,10 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "analysis/force_grid.hpp"
 #include "core/observable_registry.hpp"
 #include "core/wall_pressure.hpp"
+#include "numerics/statistics.hpp"
 
 namespace graincal {
 
@@ -58,23 +60,6 @@ std::vector<double> displacement_at_forces(const Curve& branch, const std::vecto
     if (std::isnan(out[g]) && count > 0) out[g] = sum / count;
   }
   return out;
-}
-
-ForceGrid make_force_grid(const Branches& measured, const Protocol& protocol, const ObjectiveSettings& settings) {
-  ForceGrid grid;
-  const int n = settings.grid_points;
-  // Stop just short of the measured peak: the last samples before the reversal are few.
-  const double top = 0.995 * std::min(measured.peak_force_n, protocol.target_force_n);
-  const double bottom_load = protocol.preload_force_n + settings.loading_start_fraction * (top - protocol.preload_force_n);
-  double min_unload = top;
-  for (double f : measured.unloading.force_n) min_unload = std::min(min_unload, f);
-  const double bottom_unload = std::max(protocol.end_force_n, min_unload) + 0.02 * (top - protocol.end_force_n);
-  for (int k = 0; k < n; ++k) {
-    const double w = static_cast<double>(k) / (n - 1);
-    grid.loading_force_n.push_back(bottom_load + w * (top - bottom_load));
-    grid.unloading_force_n.push_back(top - w * (top - bottom_unload));
-  }
-  return grid;
 }
 
 namespace {
@@ -179,10 +164,8 @@ ObjectiveValue evaluate_objective(const std::vector<TestCase>& tests,
         const double v = simulated_of(result);
         reps.push_back(std::isfinite(v) ? v : 0.0);  // no loading rows: as far off as it can be
       }
-      double mean = 0, ss = 0;
-      for (double v : reps) mean += v / static_cast<double>(reps.size());
-      for (double v : reps) ss += (v - mean) * (v - mean);
-      const double scatter = reps.size() > 1 ? std::sqrt(ss / static_cast<double>(reps.size() - 1)) : 0.0;
+      const auto [mean, deviation] = mean_and_deviation(reps);
+      const double scatter = reps.size() > 1 ? deviation : 0.0;
       cmp.scalars.push_back({name, measured_value, mean, scatter});
       out.scalar_residuals.push_back(out.residuals.size());
       out.residuals.push_back(w * (mean - measured_value) / measured_value);

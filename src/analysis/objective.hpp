@@ -23,12 +23,6 @@ Curve simulated_curve(const SimulationResult& result, double compliance_m_per_n 
 // spacing (noise-robust for dense data), else interpolated at the first crossing.
 std::vector<double> displacement_at_forces(const Curve& branch, const std::vector<double>& forces);
 
-struct ForceGrid {
-  std::vector<double> loading_force_n;    // increasing
-  std::vector<double> unloading_force_n;  // decreasing
-};
-
-ForceGrid make_force_grid(const Branches& measured, const Protocol& protocol, const ObjectiveSettings& settings);
 
 struct BranchComparison {
   std::vector<double> force_n;

@@ -10,22 +10,24 @@ namespace {
 
 using Accessor = std::function<double&(Scenario&)>;
 
-const std::map<std::string, Accessor>& accessors() {
-  static const std::map<std::string, Accessor> table = {
-      {"particle.shear_modulus_pa", [](Scenario& s) -> double& { return s.material.particle.shear_modulus_pa; }},
-      {"particle.poisson_ratio", [](Scenario& s) -> double& { return s.material.particle.poisson_ratio; }},
-      {"particle.density_kg_m3", [](Scenario& s) -> double& { return s.material.particle.density_kg_m3; }},
-      {"particle_particle.restitution", [](Scenario& s) -> double& { return s.material.particle_particle.restitution; }},
-      {"particle_particle.static_friction",
-       [](Scenario& s) -> double& { return s.material.particle_particle.static_friction; }},
-      {"particle_particle.rolling_friction",
-       [](Scenario& s) -> double& { return s.material.particle_particle.rolling_friction; }},
-      {"particle_wall.restitution", [](Scenario& s) -> double& { return s.material.particle_wall.restitution; }},
-      {"particle_wall.static_friction", [](Scenario& s) -> double& { return s.material.particle_wall.static_friction; }},
-      {"particle_wall.rolling_friction",
-       [](Scenario& s) -> double& { return s.material.particle_wall.rolling_friction; }},
-      {"compliance_m_per_n", [](Scenario& s) -> double& { return s.compliance_m_per_n; }},
-      {"contact_plasticity_ratio", [](Scenario& s) -> double& { return s.contact_plasticity_ratio; }},
+struct Target {
+  Accessor field;
+  const char* unit;  // SI
+};
+
+const std::map<std::string, Target>& accessors() {
+  static const std::map<std::string, Target> table = {
+      {"particle.shear_modulus_pa", {[](Scenario& s) -> double& { return s.material.particle.shear_modulus_pa; }, "Pa"}},
+      {"particle.poisson_ratio", {[](Scenario& s) -> double& { return s.material.particle.poisson_ratio; }, "1"}},
+      {"particle.density_kg_m3", {[](Scenario& s) -> double& { return s.material.particle.density_kg_m3; }, "kg/m3"}},
+      {"particle_particle.restitution", {[](Scenario& s) -> double& { return s.material.particle_particle.restitution; }, "1"}},
+      {"particle_particle.static_friction", {[](Scenario& s) -> double& { return s.material.particle_particle.static_friction; }, "1"}},
+      {"particle_particle.rolling_friction", {[](Scenario& s) -> double& { return s.material.particle_particle.rolling_friction; }, "1"}},
+      {"particle_wall.restitution", {[](Scenario& s) -> double& { return s.material.particle_wall.restitution; }, "1"}},
+      {"particle_wall.static_friction", {[](Scenario& s) -> double& { return s.material.particle_wall.static_friction; }, "1"}},
+      {"particle_wall.rolling_friction", {[](Scenario& s) -> double& { return s.material.particle_wall.rolling_friction; }, "1"}},
+      {"compliance_m_per_n", {[](Scenario& s) -> double& { return s.compliance_m_per_n; }, "m/N"}},
+      {"contact_plasticity_ratio", {[](Scenario& s) -> double& { return s.contact_plasticity_ratio; }, "1"}},
   };
   return table;
 }
@@ -35,7 +37,7 @@ const std::map<std::string, Accessor>& accessors() {
 const std::vector<std::string>& known_targets() {
   static const std::vector<std::string> names = [] {
     std::vector<std::string> out;
-    for (const auto& [name, accessor] : accessors()) out.push_back(name);
+    for (const auto& [name, target] : accessors()) out.push_back(name);
     return out;
   }();
   return names;
@@ -44,7 +46,7 @@ const std::vector<std::string>& known_targets() {
 void set_target(Scenario& scenario, const std::string& target, double value) {
   const auto it = accessors().find(target);
   if (it == accessors().end()) throw ConfigError("unknown parameter target '" + target + "'");
-  it->second(scenario) = value;
+  it->second.field(scenario) = value;
   // The fill uses the candidate material unless the job fills with the reference material.
   if (!scenario.numerics.fill.fill_with_reference_material) scenario.fill_material = scenario.material;
 }
@@ -52,7 +54,13 @@ void set_target(Scenario& scenario, const std::string& target, double value) {
 double get_target(const Scenario& scenario, const std::string& target) {
   const auto it = accessors().find(target);
   if (it == accessors().end()) throw ConfigError("unknown parameter target '" + target + "'");
-  return it->second(const_cast<Scenario&>(scenario));
+  return it->second.field(const_cast<Scenario&>(scenario));
+}
+
+std::string target_unit(const std::string& target) {
+  const auto it = accessors().find(target);
+  if (it == accessors().end()) throw ConfigError("unknown parameter target '" + target + "'");
+  return it->second.unit;
 }
 
 }  // namespace graincal

@@ -3,6 +3,7 @@
 // objective and optimizer settings. Loaded from TOML by io/config.
 #include <cstdint>
 #include <filesystem>
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -74,6 +75,24 @@ struct SensitivitySettings {
   int reoptimize_evaluations = 20;       // profile: budget of each inner fit
 };
 
+// The [diagnosis] table of a job: the budget of `calib diagnose` (its options override each)
+// and, in [diagnosis.selfcheck], the planted cases of `calib diagnose --selfcheck`.
+struct DiagnosisJobSettings {
+  int evaluations = 8;            // predictions per candidate fit (each runs tests x seeds simulations)
+  int baseline_evaluations = 12;  // the baseline fit's budget when the run folder has no result.json
+  int noise_replicates = 12;      // replicates of the packing-noise band (0: each prediction's own)
+  struct SelfCheck {
+    std::vector<std::string> effects;  // planted cases (empty: every effect the engine supports)
+    bool include_null = true;
+    // Packing seed of the synthetic lab (+ test index), or, equal to the job's only packing
+    // seed, the model's own fill for every test.
+    std::uint32_t lab_packing_seed = 9001;
+    // The lab also reads K on an instrumented side wall and the base/piston force ratio.
+    bool measure_wall_forces = false;
+    std::map<std::string, double> planted;  // effect parameter -> planted value (else its example)
+  } selfcheck;
+};
+
 struct CalibrationJob {
   std::string name;
   std::filesystem::path source_path;
@@ -87,12 +106,16 @@ struct CalibrationJob {
   ObjectiveSettings objective;
   OptimizerSettings optimizer;
   std::optional<SensitivitySettings> sensitivity;  // present when the job has [sensitivity]
+  DiagnosisJobSettings diagnosis;
+  bool has_selfcheck = false;  // the job has [diagnosis.selfcheck]: its tests may omit `measurement`
 };
 
 // Sets the scenario field a target names ("particle.shear_modulus_pa",
 // "particle_particle.static_friction", ...); throws ConfigError for an unknown target.
 void set_target(Scenario& scenario, const std::string& target, double value);
 double get_target(const Scenario& scenario, const std::string& target);
+// The SI unit of a target ("Pa", "m/N", "kg/m3", or "1" for a ratio or coefficient).
+std::string target_unit(const std::string& target);
 const std::vector<std::string>& known_targets();
 
 }  // namespace graincal

@@ -1,30 +1,24 @@
 #include "core/parameter_space.hpp"
 
-#include <algorithm>
-#include <cmath>
+#include "numerics/unit_box.hpp"
 
 namespace graincal {
 
 ParameterSpace::ParameterSpace(std::vector<FreeParameter> parameters) : parameters_(std::move(parameters)) {}
 
+namespace {
+UnitAxis axis_of(const FreeParameter& p) { return {p.lower, p.upper, p.scale == Scale::log}; }
+}  // namespace
+
 std::vector<double> ParameterSpace::to_physical(const std::vector<double>& unit_x) const {
   std::vector<double> out(parameters_.size());
-  for (std::size_t k = 0; k < parameters_.size(); ++k) {
-    const auto& p = parameters_[k];
-    const double u = std::clamp(unit_x[k], 0.0, 1.0);
-    out[k] = p.scale == Scale::log ? std::exp(std::log(p.lower) + u * (std::log(p.upper) - std::log(p.lower)))
-                                   : p.lower + u * (p.upper - p.lower);
-  }
+  for (std::size_t k = 0; k < parameters_.size(); ++k) out[k] = value_at_unit(axis_of(parameters_[k]), unit_x[k]);
   return out;
 }
 
 std::vector<double> ParameterSpace::to_unit(const std::vector<double>& physical) const {
   std::vector<double> out(parameters_.size());
-  for (std::size_t k = 0; k < parameters_.size(); ++k) {
-    const auto& p = parameters_[k];
-    out[k] = p.scale == Scale::log ? (std::log(physical[k]) - std::log(p.lower)) / (std::log(p.upper) - std::log(p.lower))
-                                   : (physical[k] - p.lower) / (p.upper - p.lower);
-  }
+  for (std::size_t k = 0; k < parameters_.size(); ++k) out[k] = unit_of(axis_of(parameters_[k]), physical[k]);
   return out;
 }
 

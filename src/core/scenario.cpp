@@ -42,9 +42,7 @@ double SizeDistribution::member_radius_factor() const {
 namespace {
 
 // A neighbour can touch all three members of a near-spherical clump at once: three contacts in
-// parallel on one body, sqrt(3) times the contact frequency. Measured: a bed of
-// aspect-ratio-1.12 clumps at 0.25 T_R of the member radius exploded while unloading
-// (kinetic energy 147 J, lost atoms).
+// parallel on one body, sqrt(3) times the contact frequency (docs/decisions/0004-liggghts-contact-laws-and-clumps.md).
 double clump_contact_factor(const SizeDistribution& sizes) { return sizes.clumps() ? 1 / std::sqrt(3.0) : 1.0; }
 
 }  // namespace

@@ -36,12 +36,13 @@ double replicate_lag1_correlation(const std::vector<std::vector<const BranchCurv
   for (const auto& reps : branch_sets) {
     if (reps.size() < 3) continue;
     const std::size_t n = reps.front()->displacement_m.size();
-    const double m = static_cast<double>(reps.size());
     std::vector<double> mean(n, 0), sd(n, 0);
     for (std::size_t i = 0; i < n; ++i) {
-      for (const auto* r : reps) mean[i] += r->displacement_m[i] / m;
-      for (const auto* r : reps) sd[i] += (r->displacement_m[i] - mean[i]) * (r->displacement_m[i] - mean[i]);
-      sd[i] = std::sqrt(sd[i] / (m - 1));
+      std::vector<double> at_point;
+      for (const auto* r : reps) at_point.push_back(r->displacement_m[i]);
+      const auto stats = mean_and_deviation(at_point);
+      mean[i] = stats.mean;
+      sd[i] = stats.standard_deviation;
     }
     for (const auto* r : reps) {
       block_starts.push_back(z.size());
@@ -88,14 +89,6 @@ void derive_curve_observables(TestCurves& test) {
     area += 0.5 * (ga + gb) * (fa - fb);
   }
   test.observables[observable::hysteresis_area] = area;
-}
-
-std::vector<double> force_grid(double from_n, double to_n, std::size_t count) {
-  if (count == 0) throw ConfigError("a force grid needs at least one point");
-  std::vector<double> grid(count);
-  for (std::size_t i = 0; i < count; ++i)
-    grid[i] = from_n + (to_n - from_n) * static_cast<double>(i + 1) / static_cast<double>(count);
-  return grid;
 }
 
 namespace {

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "analysis/force_grid.hpp"
 #include "core/curve.hpp"
 #include "core/observable_registry.hpp"
 
@@ -64,8 +65,5 @@ TestCurves resample_branches(const std::string& name, const Branches& branches,
                              const std::vector<double>& unloading_grid_n, double bed_height_m,
                              double piston_area_m2, double preload_force_n);
 
-// Evenly spaced grid of `count` forces from just above `from_n` up to and including `to_n`
-// (the zero point itself carries no information: both curves are zero there).
-std::vector<double> force_grid(double from_n, double to_n, std::size_t count);
 
 }  // namespace graincal::diagnosis

@@ -11,7 +11,7 @@
 #include "diagnosis/effects/registry.hpp"
 #include "diagnosis/observer.hpp"
 #include "diagnosis/stages/stages.hpp"
-#include "numerics/least_squares.hpp"
+#include "numerics/optimize.hpp"
 
 // The search of one model fit: the scan of an effect's parameter, least squares (or NLopt)
 // and the parameters' uncertainty at the optimum.
@@ -134,11 +134,9 @@ FitResult fit_model(const DiagnosisModel& model, const TestSet& measured, const 
   }
   int scan_evaluations = 0;
   // The scan's best point away from the absent value is where the descent starts; the absent
-  // value (the baseline optimum) stays the fallback. Started from the absent value whenever it
-  // scored best, the LIGGGHTS wall-friction refit returned there with 0 % every time: on a
-  // chaotic objective the optimum a baseline fit selected scores better than any nearby
-  // point of a steep effect (ratio 0.71 scored 0.24 and after one Gauss-Newton step 0.084,
-  // against the baseline's 0.030), and a difference step from it sees noise.
+  // value (the baseline optimum) stays the fallback: on a chaotic objective the optimum a
+  // baseline fit selected scores better than any nearby point of a steep effect, and a
+  // difference step from it sees noise (docs/decisions/0002-dem-diagnosis-profile.md).
   std::optional<std::pair<std::vector<double>, double>> absent_point;
   if (settings.candidates.scan_points > 0)
     for (const auto& name : effects) {
@@ -153,7 +151,7 @@ FitResult fit_model(const DiagnosisModel& model, const TestSet& measured, const 
       if (p == result.free_parameters.size()) continue;
       const int n = settings.candidates.scan_points;
       // The start itself (the absent value: the baseline optimum) is kept as the fallback, so
-      // that a refit never ends above the baseline (the null case's shape refit did, by 146 %).
+      // that a refit never ends above the baseline.
       std::vector<std::vector<double>> grid{start_unit};
       std::vector<ParamValues> batch{values_at(result.free_parameters, start_unit)};
       for (int i = 1; i <= n; ++i) {
@@ -187,33 +185,28 @@ FitResult fit_model(const DiagnosisModel& model, const TestSet& measured, const 
         }
       }
     }
-  OptimizationResult opt;
-  if (settings.optimizer.algorithm == "lm") {
-    // Least squares on sqrt(weight) * residual: its sum of squares is the scalar objective
-    // below, and LM's large batched difference steps average DEM noise (least_squares.hpp).
-    const BatchResiduals residuals = [&](const std::vector<std::vector<double>>& points) {
-      std::vector<ParamValues> batch;
-      for (const auto& u : points) batch.push_back(values_at(result.free_parameters, u));
-      prefetch_with_effects(model, batch, effects);  // a DEM model runs the batch in parallel
-      std::vector<std::vector<double>> out;
-      for (const auto& u : points)
-        out.push_back(weighted_residuals(model, measured, effects, values_at(result.free_parameters, u), keep,
-                                         settings.segments));
-      return out;
-    };
-    LeastSquaresSettings ls;
-    ls.max_evaluations = settings.optimizer.max_evaluations;
-    // No regression polish: its point may score above the start, and a candidate refit starts
-    // at the baseline optimum, so keeping the best run keeps every candidate at or below it.
-    ls.polish = false;
-    opt = minimize_least_squares(residuals, start_unit, ls);
-  } else {
-    const auto objective = [&](const std::vector<double>& u) {
-      const auto r = residuals_at(model, measured, effects, values_at(result.free_parameters, u), settings.segments);
-      return weighted_sum_of_squares(r, keep);
-    };
-    opt = minimize(objective, start_unit, settings.optimizer);
-  }
+  // Least squares on sqrt(weight) * residual: its sum of squares is the scalar objective, and
+  // LM's large batched difference steps average DEM noise (numerics/least_squares.hpp).
+  Objective objective;
+  objective.residuals = [&](const std::vector<std::vector<double>>& points) {
+    std::vector<ParamValues> batch;
+    for (const auto& u : points) batch.push_back(values_at(result.free_parameters, u));
+    prefetch_with_effects(model, batch, effects);  // a DEM model runs the batch in parallel
+    std::vector<std::vector<double>> out;
+    for (const auto& u : points)
+      out.push_back(weighted_residuals(model, measured, effects, values_at(result.free_parameters, u), keep,
+                                       settings.segments));
+    return out;
+  };
+  objective.scalar = [&](const std::vector<double>& u) {
+    const auto r = residuals_at(model, measured, effects, values_at(result.free_parameters, u), settings.segments);
+    return weighted_sum_of_squares(r, keep);
+  };
+  LeastSquaresSettings ls;
+  // No regression polish: its point may score above the start, and a candidate refit starts
+  // at the baseline optimum, so keeping the best run keeps every candidate at or below it.
+  ls.polish = false;
+  const OptimizationResult opt = optimize(objective, start_unit, settings.optimizer, ls);
   result.unit_x = opt.best_unit_x;
   result.objective = opt.best_objective;
   if (absent_point && !(result.objective <= absent_point->second)) {

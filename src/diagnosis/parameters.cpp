@@ -1,9 +1,9 @@
 #include "diagnosis/parameters.hpp"
 
-#include <algorithm>
 #include <cmath>
 
 #include "core/error.hpp"
+#include "numerics/unit_box.hpp"
 
 namespace graincal::diagnosis {
 namespace {
@@ -14,24 +14,13 @@ void check_log_bounds(const ParamSpec& spec) {
 }  // namespace
 
 double to_unit(const ParamSpec& spec, double value) {
-  double u = 0;
-  if (spec.log_scale) {
-    check_log_bounds(spec);
-    u = (std::log(std::max(value, spec.lower)) - std::log(spec.lower)) /
-        (std::log(spec.upper) - std::log(spec.lower));
-  } else {
-    u = (value - spec.lower) / (spec.upper - spec.lower);
-  }
-  return std::clamp(u, 0.0, 1.0);
+  if (spec.log_scale) check_log_bounds(spec);
+  return clamped_unit_of({spec.lower, spec.upper, spec.log_scale}, value);
 }
 
 double from_unit(const ParamSpec& spec, double unit_value) {
-  const double u = std::clamp(unit_value, 0.0, 1.0);
-  if (spec.log_scale) {
-    check_log_bounds(spec);
-    return std::exp(std::log(spec.lower) + u * (std::log(spec.upper) - std::log(spec.lower)));
-  }
-  return spec.lower + u * (spec.upper - spec.lower);
+  if (spec.log_scale) check_log_bounds(spec);
+  return value_at_unit({spec.lower, spec.upper, spec.log_scale}, unit_value);
 }
 
 double unit_sigma_to_physical(const ParamSpec& spec, double value, double unit_sigma) {

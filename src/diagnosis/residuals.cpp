@@ -147,8 +147,7 @@ std::vector<ResidualEntry> compute_residuals(const TestSet& predicted, const Tes
       r.band_dof = combined_dof(scatter(p), p.scatter_dof, scatter(m), m.scatter_dof);
       r.weight = settings.observable_weight;
       // A noisier observable counts for less, by its variance against a curve point's (a
-      // Gaussian likelihood's 1 / band^2): unweighted, the residual strain (seed scatter ~15 %)
-      // outweighed the whole curve in the LIGGGHTS wall-friction case.
+      // Gaussian likelihood's 1 / band^2).
       // A precise one counts for more, up to max_observable_noise_weight and never more than
       // the whole curve of its test (its points are correlated along a branch; one scalar
       // outweighing all of them would leave the curve unfitted).

@@ -24,9 +24,7 @@ struct SegmentSettings {
   // number of curve points) (see compute_residuals).
   bool weigh_observables_by_noise = false;
   // 1: a precise observable weighs as one curve point. Above 1 it weighs by its band like a
-  // Gaussian likelihood, up to its test's whole curve: the LIGGGHTS shape case's bulk density,
-  // 48 bands off, weighed like one curve point (4.8 % of the objective) and the aspect-ratio
-  // scan was not drawn to the fill that matched it.
+  // Gaussian likelihood, up to its test's whole curve (docs/decisions/0002-dem-diagnosis-profile.md).
   double max_observable_noise_weight = 1.0;
 };
 

@@ -61,8 +61,7 @@ std::vector<std::string> planted_cases(const DiagnosisModel& model, const std::v
 
 // The noise seed of a planted case: `base` for the null case, base + 1 + the effect's place in
 // the registry otherwise, so that a case's synthetic data do not depend on which other cases
-// run with it (seeded by position in the list, the LIGGGHTS wall-friction case changed its
-// data, and every fit, when the shape case was put before it).
+// run with it.
 unsigned case_noise_seed(unsigned base, const std::string& planted);
 
 // Fills the diagnosed label, correctness, gap reductions and parameter recovery of a case

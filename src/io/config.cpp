@@ -23,7 +23,8 @@ namespace {
 // tests/unit/test_job_reference.cpp checks it does), so the two cannot diverge.
 using Keys = std::vector<std::string>;
 const Keys kJobKeys = {"name", "engine", "mpi_ranks", "parallel_runs", "run_dir", "material", "apparatus", "protocol",
-                       "particles", "numerics", "test", "free", "objective", "optimizer", "sensitivity"};
+                       "particles", "numerics", "test", "free", "objective", "optimizer", "sensitivity",
+                       "diagnosis"};
 const Keys kScenarioKeys = {"material", "apparatus", "protocol", "particles", "numerics", "packing_seed", "sample_mass_kg"};
 const Keys kApparatusKeys = {"type", "diameter_m", "height_m", "fill_height_m"};
 const Keys kProtocolKeys = {"preload_force_n", "preload_speed_m_s", "target_force_n", "loading_speed_m_s",
@@ -42,6 +43,8 @@ const Keys kObjectiveKeys = {"grid_points", "loading_weight", "unloading_weight"
                              "lateral_pressure_ratio_weight", "base_to_piston_ratio_weight"};
 const Keys kOptimizerKeys = {"algorithm", "max_evaluations", "relative_x_tolerance", "relative_f_tolerance",
                              "initial_step", "random_seed", "jacobian_step"};
+const Keys kDiagnosisKeys = {"evaluations", "baseline_evaluations", "noise_replicates", "selfcheck"};
+const Keys kSelfCheckKeys = {"effects", "include_null", "lab_packing_seed", "measure_wall_forces", "planted"};
 const Keys kMaterialKeys = {"name", "source", "particle", "wall", "particle_particle", "particle_wall"};
 const Keys kElasticKeys = {"name", "shear_modulus_pa", "poisson_ratio", "density_kg_m3"};
 const Keys kPairKeys = {"restitution", "static_friction", "rolling_friction"};
@@ -77,6 +80,12 @@ class Section {
   }
 
   bool has(const std::string& key) const { return table_->contains(key); }
+
+  std::vector<std::string> keys() const {
+    std::vector<std::string> out;
+    for (const auto& [key, node] : *table_) out.emplace_back(key.str());
+    return out;
+  }
 
   double number(const std::string& key, std::optional<double> fallback = std::nullopt) const {
     const toml::node* node = table_->get(key);
@@ -451,6 +460,26 @@ SensitivitySettings read_sensitivity(const Section& s, const std::vector<FreePar
   return o;
 }
 
+DiagnosisJobSettings read_diagnosis(const Section& s) {
+  s.only(kDiagnosisKeys);
+  DiagnosisJobSettings d;
+  d.evaluations = static_cast<int>(s.integer("evaluations", 1, 10000, d.evaluations));
+  d.baseline_evaluations = static_cast<int>(s.integer("baseline_evaluations", 1, 10000, d.baseline_evaluations));
+  d.noise_replicates = static_cast<int>(s.integer("noise_replicates", 0, 1000, d.noise_replicates));
+  if (d.noise_replicates > 0 && d.noise_replicates < 3)
+    s.error_at(s.node_of("noise_replicates"), "noise_replicates", "give 3 or more replicates (or 0: no noise probe)");
+  if (auto c = s.sub("selfcheck")) {
+    c->only(kSelfCheckKeys);
+    d.selfcheck.effects = c->texts("effects");
+    d.selfcheck.include_null = c->boolean("include_null", true);
+    d.selfcheck.lab_packing_seed = static_cast<std::uint32_t>(c->integer("lab_packing_seed", 1, 1000000, 9001));
+    d.selfcheck.measure_wall_forces = c->boolean("measure_wall_forces", false);
+    if (auto planted = c->sub("planted"))
+      for (const auto& key : planted->keys()) d.selfcheck.planted[key] = planted->number(key);
+  }
+  return d;
+}
+
 }  // namespace
 
 const std::vector<ConfigSection>& config_sections() {
@@ -466,6 +495,8 @@ const std::vector<ConfigSection>& config_sections() {
       {"[objective]", kObjectiveKeys},
       {"[optimizer]", kOptimizerKeys},
       {"[sensitivity]", kSensitivityKeys},
+      {"[diagnosis]", kDiagnosisKeys},
+      {"[diagnosis.selfcheck]", kSelfCheckKeys},
       {"top level (scenario file)", kScenarioKeys},
       {"top level (material file)", kMaterialKeys},
       {"material: [particle] and [wall]", kElasticKeys},
@@ -503,6 +534,10 @@ CalibrationJob load_job_file(const fs::path& path) {
   job.parallel_runs = static_cast<int>(root.in_range("parallel_runs", 1, 64, 2));
   job.run_dir = resolve(path, root.text("run_dir", "runs/" + job.name));
   const Scenario base = read_scenario(root, path, &job.packing_seeds);
+  if (auto d = root.sub("diagnosis")) {
+    job.diagnosis = read_diagnosis(*d);
+    job.has_selfcheck = d->has("selfcheck");
+  }
 
   const auto tests = root.array_of_tables("test");
   if (tests.empty()) root.error_at(nullptr, "test", "at least one [[test]] with a measurement is needed");
@@ -511,16 +546,20 @@ CalibrationJob load_job_file(const fs::path& path) {
     TestCase test;
     test.scenario = base;
     test.name = t.text("name");
-    test.measurement_path = resolve(path, t.text("measurement"));
+    // A self-check makes its own (synthetic) measurements.
+    const bool measured = !job.has_selfcheck || t.has("measurement");
+    if (measured) test.measurement_path = resolve(path, t.text("measurement"));
     if (t.has("diameter_m")) test.scenario.apparatus.diameter_m = t.positive("diameter_m");
     if (t.has("fill_height_m")) test.scenario.apparatus.fill_height_m = t.positive("fill_height_m");
     if (t.has("target_force_n")) test.scenario.protocol.target_force_n = t.positive("target_force_n");
     test.scenario.sample_mass_kg = t.number("sample_mass_kg", 0.0);
     if (t.has("lateral_pressure_ratio")) test.measured_lateral_pressure_ratio = t.in_range("lateral_pressure_ratio", 0.01, 2.0);
     if (t.has("base_to_piston_ratio")) test.measured_base_to_piston_ratio = t.in_range("base_to_piston_ratio", 0.01, 1.0);
-    const InstronData data = read_instron_csv(test.measurement_path);
-    test.measured = data.curve;
-    test.measured_is_synthetic = data.synthetic;
+    if (measured) {
+      const InstronData data = read_instron_csv(test.measurement_path);
+      test.measured = data.curve;
+      test.measured_is_synthetic = data.synthetic;
+    }
     job.tests.push_back(std::move(test));
   }
 

@@ -13,8 +13,8 @@ namespace graincal::liggghts {
 namespace {
 
 constexpr double kPi = std::numbers::pi;
-// The side wall's STL-free primitive cylinder and base plane are used (the notes measured
-// them 1.7x faster than a mesh); only the piston is a mesh, because it must move.
+// The side wall and the base are primitives (a 3840-triangle STL side wall ran 1.7 times slower
+// on the 100 mm bed); only the piston is a mesh, because it must move.
 constexpr int kPistonSegments = 48;
 constexpr double kPerturbationStep_m = 1e-7;  // a perturbation replicate's higher piston start
 
@@ -46,7 +46,7 @@ std::string preamble(const Scenario& s, double box_top_m, bool create_box) {
   out += "newton off\n";
   out += "communicate single vel yes\n";
   out += "units si\n";
-  out += "processors * * 1\n";  // pitfall 11: never split the tall axis
+  out += "processors * * 1\n";  // liggghts_inputs/README.md pitfall 11: never split the tall axis
   if (create_box) {
     out += fmt::format("region domain block {} {} {} {} {} {} units box\n", n(-half), n(half), n(-half), n(half),
                        n(bottom), n(box_top_m));
@@ -56,7 +56,7 @@ std::string preamble(const Scenario& s, double box_top_m, bool create_box) {
   }
   out += fmt::format("neighbor {} bin\n", n(0.25 * s.sizes.min_radius_m()));
   out += "neigh_modify delay 0\n";
-  out += "hard_particles yes\n";  // pitfall 1: steel walls exceed the soft-particle limit
+  out += "hard_particles yes\n";  // liggghts_inputs/README.md pitfall 1: steel walls exceed the soft-particle limit
   return out;
 }
 
@@ -120,7 +120,7 @@ std::string gravity_and_walls(const Scenario& s, double plasticity_ratio = 0) {
 // Diagnostics common to both stages.
 std::string computes_block() {
   std::string out;
-  out += "compute rad all property/atom radius\n";  // pitfall 3: radius is not an atom variable
+  out += "compute rad all property/atom radius\n";  // liggghts_inputs/README.md pitfall 3: radius is not an atom variable
   out += "variable ztop atom z+c_rad\n";
   out += "compute bedtop all reduce max v_ztop\n";
   out += "compute fbase all reduce sum f_force_base[3]\n";
@@ -339,9 +339,8 @@ std::string compression_commands(const Scenario& s, const std::string& piston_st
   const double lambda_p = s.contact_plasticity_ratio;
   d += material_block(s.material, dt, lambda_p, kEepaReferenceOverlapRatio * s.sizes.mean_radius_m());
   if (clumps) {
-    // The fill's walls and gravity stay: LIGGGHTS 3.8 crashes (SIGSEGV in
-    // FixWallGran::settings) when a wall/gran fix is redefined, so the walls keep the fill's
-    // contact model, and clumps cannot take plastic contacts.
+    // The fill's walls and gravity stay: LIGGGHTS 3.8 cannot redefine a wall/gran fix, so
+    // clumps take no plastic contacts (docs/decisions/0004-liggghts-contact-laws-and-clumps.md).
     if (lambda_p > 0) throw ConfigError("clumps with contact plasticity are not supported: LIGGGHTS cannot redefine the walls");
   } else {
     d += gravity_and_walls(s, lambda_p);
@@ -373,7 +372,7 @@ std::string compression_commands(const Scenario& s, const std::string& piston_st
     std::string out;
     out += fmt::format("variable stage equal {}\n", stage_id);
     out += fmt::format("fix pmove all move/mesh mesh pmesh linear 0.0 0.0 {}\n", n(velocity_z));
-    out += "run 0\n";  // pitfall 9: a fresh move/mesh needs a set-up run
+    out += "run 0\n";  // liggghts_inputs/README.md pitfall 9: a fresh move/mesh needs a set-up run
     out += run_until(label, check_steps(speed), max_checks(speed), condition);
     out += "unfix pmove\n";
     return out;

@@ -43,16 +43,9 @@ DeckFiles write_clump_deck(const Scenario& scenario);
 // type, radius, v, omega, f and c_coord (compute contact/atom: particle neighbours only).
 std::string vtk_dump_commands(long every_steps);
 // Contact plasticity (Scenario::contact_plasticity_ratio > 0) runs the compression with the
-// `edinburgh` (EEPA) normal model; validated on a single 1 m/s impact of an 8 mm grain on the
-// base plane before use (no lost particles, rebound below the elastic one, a residual overlap).
-// Its damping is gamma = sqrt(4 m kn / (1 + (pi / ln e)^2)) with kn = 4/3 Y sqrt(R) in N/m^1.5,
-// over ten times Hertz's at the overlaps of an oedometer: with the material's restitution (0.5)
-// the impact rebounded at 0.018 m/s against Hertz's 0.52 m/s, heavily overdamped, which is
-// a likely cause of the lost particles the notes met (and UnloadingStiffness = 1, lambda_p = 0,
-// divides 0 by 0 in its adhesion branch, so lambda_p = 0 must write Hertz, as here).
-// The deck therefore passes the restitution that gives Hertz's
-// normal damping at a reference overlap of this fraction of the mean radius (a typical
-// overlap at peak load in the CI-scale test: 0.1-0.5 %).
+// `edinburgh` (EEPA) normal model, whose damping is over ten times Hertz's at oedometer
+// overlaps; the deck passes the restitution that gives Hertz's normal damping at a reference
+// overlap of this fraction of the mean radius (docs/decisions/0004-liggghts-contact-laws-and-clumps.md).
 inline constexpr double kEepaReferenceOverlapRatio = 0.002;
 double edinburgh_restitution(double restitution, double reference_overlap_m);
 

@@ -17,8 +17,8 @@ inline MaterialSet sunflower_on_steel() {
   return m;
 }
 
-// The benchmark oedometer of the notes (liggghts-3.8-debian.md): 100 mm cylinder, fill height
-// 60 mm (about 1000 spheres after levelling), r = 3.5, 4.0, 4.5 mm in equal mass fractions.
+// The benchmark oedometer (bench/): 100 mm cylinder, fill height 60 mm (about 1000 spheres
+// after levelling), r = 3.5, 4.0, 4.5 mm in equal mass fractions.
 inline Scenario sunflower_benchmark_scenario(double target_force_n) {
   Scenario s;
   s.material = sunflower_on_steel();

@@ -3,10 +3,9 @@
 // expensive simulations: finite-difference Jacobians with steps well above the noise, taken
 // in parallel batches, and two trial steps (two damping values) per iteration, also batched.
 //
-// Why not BOBYQA by default: DEM curves carry ~1-2 % chaotic noise (two runs whose G differs
-// in the 15th digit differ by that much), and BOBYQA's interpolation models fit that noise
-// once its trust region shrinks. Least squares on the whole residual vector with large
-// difference steps averages it out. NLopt's methods remain available (algorithm = ...).
+// The default fit: DEM curves carry ~1-2 % chaotic noise, which BOBYQA's interpolation models
+// fit once its trust region shrinks; least squares on the whole residual vector with large
+// difference steps averages it out (docs/decisions/0003-least-squares-and-the-cache-on-dem-noise.md).
 #include <functional>
 #include <vector>
 

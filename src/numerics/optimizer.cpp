@@ -11,7 +11,7 @@ namespace graincal {
 namespace {
 
 nlopt::algorithm algorithm_from_name(const std::string& name) {
-  // "lm" needs residual vectors (fit/least_squares.hpp); a scalar objective uses BOBYQA.
+  // "lm" needs residual vectors (numerics/optimize.hpp); a scalar objective uses BOBYQA.
   if (name == "bobyqa" || name == "lm") return nlopt::LN_BOBYQA;
   if (name == "neldermead") return nlopt::LN_NELDERMEAD;
   if (name == "sbplx") return nlopt::LN_SBPLX;

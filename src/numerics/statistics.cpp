@@ -130,16 +130,23 @@ double f_upper_tail(double x, double dof1, double dof2) {
   return boost::math::cdf(boost::math::complement(boost::math::fisher_f_distribution<double>(dof1, dof2), x));
 }
 
+MeanAndDeviation mean_and_deviation(const std::vector<double>& values) {
+  const double n = static_cast<double>(values.size());
+  MeanAndDeviation out;
+  for (double x : values) out.mean += x / n;
+  double ss = 0;
+  for (double x : values) ss += (x - out.mean) * (x - out.mean);
+  out.standard_deviation = values.size() >= 2 ? std::sqrt(ss / (n - 1)) : std::numeric_limits<double>::quiet_NaN();
+  return out;
+}
+
 double lottery_p_value(const std::vector<double>& lottery, double objective, double draws) {
   std::vector<double> logs;
   for (double f : lottery)
     if (f > 0) logs.push_back(std::log(f));
   if (logs.size() < 3 || !(objective > 0)) return std::numeric_limits<double>::quiet_NaN();
   const double m = static_cast<double>(logs.size());
-  double mean = 0, ss = 0;
-  for (double x : logs) mean += x / m;
-  for (double x : logs) ss += (x - mean) * (x - mean);
-  const double s = std::sqrt(ss / (m - 1));
+  const auto [mean, s] = mean_and_deviation(logs);
   if (!(s > 0)) return std::log(objective) <= mean ? 1.0 : 0.0;
   const double t = (std::log(objective) - mean) / (s * std::sqrt(1 + 1 / m));
   const double one = boost::math::cdf(boost::math::students_t_distribution<double>(m - 1), t);

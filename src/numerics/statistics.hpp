@@ -1,9 +1,18 @@
 #pragma once
-// Residual statistics for telling structured misfit from noise, and information criteria.
+// Sample statistics, residual statistics for telling structured misfit from noise, and
+// information criteria.
 #include <cstddef>
 #include <vector>
 
 namespace graincal {
+
+// The sample mean, summed as x_i / n, and the sample standard deviation (n - 1) about it,
+// two-pass; the deviation is NaN for fewer than two values.
+struct MeanAndDeviation {
+  double mean = 0;
+  double standard_deviation = 0;
+};
+MeanAndDeviation mean_and_deviation(const std::vector<double>& values);
 
 // Durbin-Watson statistic d = sum_{t>=2} (e_t - e_{t-1})^2 / sum_t e_t^2
 // (Durbin & Watson 1950, Biometrika 37:409). d ~ 2 for uncorrelated residuals, -> 0 for
@@ -28,10 +37,9 @@ RunsTest runs_test(const std::vector<double>& residuals);
 // correlation noise_rho1 > 0 (a DEM curve's chaos shifts a stretch of a branch, not one
 // point): two neighbours of a zero-mean bivariate normal with correlation rho differ in sign
 // with probability q = arccos(rho) / pi (Sheppard 1899, Phil. Trans. A 192:101), and the
-// n - 1 sign changes are taken as Binomial(n - 1, q); p = P(changes <= observed). Against
-// the Wald-Wolfowitz test (independent points) the LIGGGHTS null case, whose perturbed runs
-// correlate at rho ~ 0.8 along a branch, flagged its unloading tail. noise_rho1 <= 0: the
-// exact test above.
+// n - 1 sign changes are taken as Binomial(n - 1, q); p = P(changes <= observed). Perturbed
+// DEM runs correlate at rho ~ 0.8 along a branch (docs/decisions/0002-dem-diagnosis-profile.md).
+// noise_rho1 <= 0: the exact test above.
 RunsTest runs_test(const std::vector<double>& residuals, double noise_rho1);
 
 // Lag-1 autocorrelation rho1 = sum e_t e_{t-1} / sum e_t^2, summed within blocks only

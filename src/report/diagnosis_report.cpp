@@ -312,4 +312,35 @@ ReportFiles write_report(const DiagnosisResult& d, const std::filesystem::path& 
   return files;
 }
 
+std::string write_diagnose_job_outputs(const CalibrationJob& job, const DiagnoseJobResult& r, const RunCounts& counts,
+                                       const std::filesystem::path& out_dir) {
+  if (r.selfcheck) {
+    const SelfCheckResult& sc = *r.selfcheck;
+    std::string md = "# Diagnosis self-check (synthetic data)\n\n";
+    md += fmt::format("Engine {}; baseline truth from {}. {}\n\n", job.engine, r.baseline_source, r.budget_text);
+    md += "## Confusion table\n\n" + sc.confusion_table() + "\n## Cases\n\n" + sc.summary_table();
+    md += fmt::format("\n{} of {} correct; {} simulations run, {} from cache; wall time {:.0f} s.\n", sc.correct(),
+                      sc.cases.size(), counts.simulations_run, counts.cache_hits, counts.wall_time_s);
+    std::filesystem::create_directories(out_dir);
+    std::ofstream(out_dir / "selfcheck.md") << md;
+    return md;
+  }
+  const DiagnosisResult& d = *r.diagnosis;
+  const auto files = write_report(d, out_dir);
+  const std::string budget_md = fmt::format(
+      "\n## Evaluation budget\n\n{}\nBaseline from {}. {} predictions ({} failed), {} simulations run, {} from "
+      "cache, wall time {:.0f} s.\n",
+      r.budget_text, r.baseline_source, r.predictions, r.failed_predictions, counts.simulations_run, counts.cache_hits,
+      counts.wall_time_s);
+  std::ofstream(files.markdown, std::ios::app) << budget_md;
+  nlohmann::json j = to_json(d);
+  j["budget"] = {{"evaluations_per_fit", r.evaluations}, {"tests", job.tests.size()},
+                 {"packing_seeds", job.packing_seeds}, {"predictions", r.predictions},
+                 {"failed_predictions", r.failed_predictions}, {"simulations_run", counts.simulations_run},
+                 {"cache_hits", counts.cache_hits}, {"wall_time_s", counts.wall_time_s},
+                 {"baseline_source", r.baseline_source}};
+  std::ofstream(files.json) << j.dump(2) << "\n";
+  return d.verdict + "\n\n" + candidate_table_markdown(d) + budget_md + fmt::format("report in {}\n", files.markdown.string());
+}
+
 }  // namespace graincal::diagnosis

@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "diagnosis/diagnosis.hpp"
+#include "study/diagnose_job.hpp"
 
 namespace graincal::diagnosis {
 
@@ -32,5 +33,15 @@ std::string report_markdown(const DiagnosisResult& d, const ReportSettings& sett
 // Writes everything into `directory` (created if needed).
 ReportFiles write_report(const DiagnosisResult& d, const std::filesystem::path& directory,
                          const ReportSettings& settings = {});
+
+// What `calib diagnose` leaves: the report (with the evaluation budget and the run counts) as
+// Markdown and JSON in `out_dir`, or, for a self-check, selfcheck.md there. Returns the text
+// the command prints.
+struct RunCounts {
+  int simulations_run = 0, cache_hits = 0;
+  double wall_time_s = 0;
+};
+std::string write_diagnose_job_outputs(const CalibrationJob& job, const DiagnoseJobResult& result, const RunCounts& counts,
+                                       const std::filesystem::path& out_dir);
 
 }  // namespace graincal::diagnosis

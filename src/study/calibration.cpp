@@ -12,7 +12,7 @@
 
 #include "analysis/identifiability.hpp"
 #include "core/scenario_json.hpp"
-#include "numerics/least_squares.hpp"
+#include "numerics/optimize.hpp"
 
 namespace graincal {
 namespace fs = std::filesystem;
@@ -20,20 +20,35 @@ namespace fs = std::filesystem;
 FitProblem::FitProblem(const CalibrationJob& job, Evaluator& evaluator, ScenarioAdjust adjust)
     : job_(job), evaluator_(evaluator), space_(job.free), adjust_(std::move(adjust)) {}
 
+Scenario replicate_scenario(const Scenario& base, const ParameterSpace& space, const std::vector<double>& physical,
+                            const ScenarioAdjust& adjust, std::uint32_t packing_seed, std::uint32_t perturbation) {
+  Scenario s = space.apply(base, physical);
+  if (adjust) adjust(s);
+  s.packing_seed = packing_seed;
+  s.perturbation = perturbation;
+  return s;
+}
+
+std::vector<Scenario> replicate_scenarios(const CalibrationJob& job, const ParameterSpace& space,
+                                          const std::vector<double>& physical, const ScenarioAdjust& adjust) {
+  std::vector<Scenario> out;
+  for (const auto& test : job.tests)
+    for (std::uint32_t seed : job.packing_seeds)
+      for (int r = 0; r < test.scenario.numerics.perturbation_replicates; ++r)
+        out.push_back(replicate_scenario(test.scenario, space, physical, adjust, seed, static_cast<std::uint32_t>(r)));
+  return out;
+}
+
+std::vector<Scenario> FitProblem::scenarios(const std::vector<double>& unit_x) const {
+  return replicate_scenarios(job_, space_, space_.to_physical(unit_x), adjust_);
+}
+
 std::vector<Evaluation> FitProblem::evaluate(const std::vector<std::vector<double>>& unit_points) {
   // One batch: every point x test x seed, so that the evaluator can run them all in parallel.
   std::vector<Scenario> scenarios;
   for (const auto& unit_x : unit_points) {
-    const auto physical = space_.to_physical(unit_x);
-    for (const auto& test : job_.tests)
-      for (std::uint32_t seed : job_.packing_seeds)
-        for (int r = 0; r < test.scenario.numerics.perturbation_replicates; ++r) {
-          Scenario s = space_.apply(test.scenario, physical);
-          if (adjust_) adjust_(s);
-          s.packing_seed = seed;
-          s.perturbation = static_cast<std::uint32_t>(r);
-          scenarios.push_back(std::move(s));
-        }
+    const auto point = this->scenarios(unit_x);
+    scenarios.insert(scenarios.end(), point.begin(), point.end());
   }
   const auto outcomes = evaluator_.run_all(scenarios);
   std::vector<Evaluation> out;
@@ -211,7 +226,16 @@ LocalIdentifiability local_identifiability(FitProblem& problem, const Evaluation
   return out;
 }
 
+void require_measurements(const CalibrationJob& job) {
+  for (const auto& test : job.tests)
+    if (test.measured.size() == 0)
+      throw ConfigError(fmt::format("{}: test '{}' has no measurement (a job without measurements only runs "
+                                    "`calib diagnose --selfcheck`)",
+                                    job.source_path.string(), test.name));
+}
+
 CalibrationResult calibrate(const CalibrationJob& job, Evaluator& evaluator, ProgressBoard& board) {
+  require_measurements(job);
   const auto start = std::chrono::steady_clock::now();
   FitProblem problem(job, evaluator);
   const ParameterSpace& space = problem.space();
@@ -239,29 +263,24 @@ CalibrationResult calibrate(const CalibrationJob& job, Evaluator& evaluator, Pro
     board.evaluation_done(index, e.nrmse, describe(space, e.physical), is_best);
     result.history.push_back(std::move(e));
   };
-  if (job.optimizer.algorithm == "lm") {
-    LeastSquaresSettings ls;
-    ls.max_evaluations = job.optimizer.max_evaluations;
-    const BatchResiduals residuals = [&](const std::vector<std::vector<double>>& points) {
-      std::vector<std::vector<double>> out;
-      for (auto& e : problem.evaluate(points)) {
-        out.push_back(e.failed ? std::vector<double>{} : e.detail.residuals);
-        record(std::move(e));
-      }
-      return out;
-    };
-    result.optimization = minimize_least_squares(residuals, space.start_unit(), ls);
-    // The polished point (the last evaluation) is the estimate; see least_squares.hpp.
-    if (result.optimization.polished && !result.history.back().failed) result.best = result.history.back();
-  } else {
-    const ScalarObjective objective = [&](const std::vector<double>& unit_x) {
-      Evaluation e = problem.evaluate({unit_x}).front();
-      const double value = e.objective;
+  Objective objective;
+  objective.residuals = [&](const std::vector<std::vector<double>>& points) {
+    std::vector<std::vector<double>> out;
+    for (auto& e : problem.evaluate(points)) {
+      out.push_back(e.failed ? std::vector<double>{} : e.detail.residuals);
       record(std::move(e));
-      return value;
-    };
-    result.optimization = minimize(objective, space.start_unit(), job.optimizer);
-  }
+    }
+    return out;
+  };
+  objective.scalar = [&](const std::vector<double>& unit_x) {
+    Evaluation e = problem.evaluate({unit_x}).front();
+    const double value = e.objective;
+    record(std::move(e));
+    return value;
+  };
+  result.optimization = optimize(objective, space.start_unit(), job.optimizer);
+  // A polished least-squares estimate (the last evaluation) is the estimate; see least_squares.hpp.
+  if (result.optimization.polished && !result.history.back().failed) result.best = result.history.back();
   board.message(fmt::format("optimizer stopped: {} after {} evaluations", result.optimization.stop_reason,
                             result.optimization.evaluations));
 

@@ -37,11 +37,23 @@ struct Evaluation {
 // seed is set (the diagnosis adds its effects this way); empty: nothing changes.
 using ScenarioAdjust = std::function<void(Scenario&)>;
 
+// One replicate of a test at physical parameter values: the parameters applied to `base`,
+// then `adjust`, then the packing seed and perturbation.
+Scenario replicate_scenario(const Scenario& base, const ParameterSpace& space, const std::vector<double>& physical,
+                            const ScenarioAdjust& adjust, std::uint32_t packing_seed, std::uint32_t perturbation);
+// Every replicate a parameter vector runs, in evaluation order: test x packing seed x
+// perturbation. Whatever runs or prefetches a job's replicates builds them here, so that the
+// cache keys agree.
+std::vector<Scenario> replicate_scenarios(const CalibrationJob& job, const ParameterSpace& space,
+                                          const std::vector<double>& physical, const ScenarioAdjust& adjust = {});
+
 // Evaluates parameter vectors through the evaluator; one batch runs in parallel.
 class FitProblem {
  public:
   FitProblem(const CalibrationJob& job, Evaluator& evaluator, ScenarioAdjust adjust = {});
   std::vector<Evaluation> evaluate(const std::vector<std::vector<double>>& unit_points);
+  // The replicate scenarios evaluate() runs for one point.
+  std::vector<Scenario> scenarios(const std::vector<double>& unit_x) const;
   const ParameterSpace& space() const { return space_; }
   const CalibrationJob& job() const { return job_; }
   // Value assigned to an evaluation whose replicates all failed: worse than any curve.
@@ -92,6 +104,9 @@ struct LocalIdentifiability {
 // The residual covariance Sigma at an evaluated point (seed scatter plus a misfit floor).
 Eigen::MatrixXd residual_covariance(const Evaluation& best);
 LocalIdentifiability local_identifiability(FitProblem& problem, const Evaluation& best);
+
+// Throws ConfigError naming the first test without a measured curve.
+void require_measurements(const CalibrationJob& job);
 
 CalibrationResult calibrate(const CalibrationJob& job, Evaluator& evaluator, ProgressBoard& board);
 

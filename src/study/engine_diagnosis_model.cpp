@@ -10,16 +10,15 @@
 #include "core/error.hpp"
 #include "diagnosis/effects/registry.hpp"
 #include "core/wall_pressure.hpp"
+#include "numerics/statistics.hpp"
 #include "study/calibration.hpp"
 #include "analysis/objective.hpp"
 
 namespace graincal::diagnosis {
 namespace {
 
-// Values reach scenarios rounded to 10 significant digits: the optimizer's unit-box round
-// trip (log scale) changes the last bits, and a DEM run whose G differs in the 15th digit
-// differs by 1-2 % (least_squares.hpp). Rounded, a candidate's start is bitwise the
-// baseline optimum, hits its cache entry, and no candidate can end worse than the baseline.
+// Values reach scenarios rounded to 10 significant digits, so that a candidate's start is
+// bitwise the baseline optimum and hits its cache entry (docs/decisions/0003-least-squares-and-the-cache-on-dem-noise.md).
 double rounded(double v) {
   if (v == 0 || !std::isfinite(v)) return v;
   const double scale = std::pow(10.0, 9 - std::floor(std::log10(std::abs(v))));
@@ -31,16 +30,6 @@ double value_of(const ParamValues& values, const std::string& name, double fallb
   return rounded(it == values.end() ? fallback : it->second);
 }
 
-// The force grids of a test: from the preload to just below the target (a measured peak may
-// fall short of the target by the load noise, 0.5 %), and back to just above the end force.
-std::vector<double> loading_grid(const Protocol& p, std::size_t n) {
-  return force_grid(p.preload_force_n, p.preload_force_n + 0.99 * (p.target_force_n - p.preload_force_n), n);
-}
-std::vector<double> unloading_grid(const Protocol& p, std::size_t n) {
-  const double top = p.preload_force_n + 0.99 * (p.target_force_n - p.preload_force_n);
-  return force_grid(top, p.end_force_n + 0.01 * (p.target_force_n - p.end_force_n), n);
-}
-
 TestCurves curves_of(const std::string& name, const Curve& curve, const Scenario& s, double bed_height_m,
                      const EngineModelSettings& settings) {
   const Branches b = split_branches(curve, s.protocol.preload_force_n);
@@ -49,8 +38,8 @@ TestCurves curves_of(const std::string& name, const Curve& curve, const Scenario
   t.bed_height_m = bed_height_m;
   t.piston_area_m2 = std::numbers::pi * s.apparatus.diameter_m * s.apparatus.diameter_m / 4;
   t.zero_force_n = s.protocol.preload_force_n;
-  t.loading.force_n = loading_grid(s.protocol, settings.loading_points);
-  t.unloading.force_n = unloading_grid(s.protocol, settings.unloading_points);
+  t.loading.force_n = diagnosis_loading_grid(s.protocol, settings.loading_points);
+  t.unloading.force_n = diagnosis_unloading_grid(s.protocol, settings.unloading_points);
   // The fit's noise-robust resampling (averages samples near each grid force).
   t.loading.displacement_m = displacement_at_forces(b.loading, t.loading.force_n);
   t.unloading.displacement_m = displacement_at_forces(b.unloading, t.unloading.force_n);
@@ -78,20 +67,23 @@ void floor_at_fraction_of_pooled(std::vector<double>& scatter, double fraction) 
   for (double& s : scatter) s = std::max(s, fraction * pooled);
 }
 
+// The replicates' displacements at grid point i.
+std::vector<double> at_point(const std::vector<const BranchCurve*>& reps, std::size_t i) {
+  std::vector<double> out;
+  for (const auto* r : reps) out.push_back(r->displacement_m[i]);
+  return out;
+}
+
 // Mean over replicates point by point, scatter = sample standard deviation (floored).
 void average_branch(BranchCurve& out, const std::vector<const BranchCurve*>& reps, double single_band,
                     double floor_fraction) {
   const std::size_t n = out.force_n.size();
   out.displacement_m.assign(n, 0);
   out.scatter_m.assign(n, 0);
-  const double m = static_cast<double>(reps.size());
   for (std::size_t i = 0; i < n; ++i) {
-    for (const auto* r : reps) out.displacement_m[i] += r->displacement_m[i] / m;
-    if (reps.size() >= 2) {
-      double ss = 0;
-      for (const auto* r : reps) ss += (r->displacement_m[i] - out.displacement_m[i]) * (r->displacement_m[i] - out.displacement_m[i]);
-      out.scatter_m[i] = std::sqrt(ss / (m - 1));
-    }
+    const auto [mean, deviation] = mean_and_deviation(at_point(reps, i));
+    out.displacement_m[i] = mean;
+    if (reps.size() >= 2) out.scatter_m[i] = deviation;
   }
   if (reps.size() < 2) {
     out.scatter_m.assign(n, single_band);
@@ -141,7 +133,7 @@ std::vector<ParamSpec> EngineDiagnosisModel::baseline_parameters() const {
     ParamSpec spec;
     spec.name = p.name;
     const std::string& target = p.targets.empty() ? p.name : p.targets.front();
-    spec.unit = target.ends_with("_pa") ? "Pa" : target.ends_with("_m_per_n") ? "m/N" : target.ends_with("_kg_m3") ? "kg/m3" : "1";
+    spec.unit = target_unit(target);
     spec.lower = p.lower;
     spec.upper = p.upper;
     spec.log_scale = p.scale == Scale::log;
@@ -166,20 +158,22 @@ bool EngineDiagnosisModel::implements(const std::string& effect_name) const {
   return std::all_of(needs.begin(), needs.end(), [&](EngineCapability c) { return evaluator_.engine().supports(c); });
 }
 
+std::vector<double> EngineDiagnosisModel::physical_values(const CalibrationJob& job, const ParamValues& values) {
+  std::vector<double> physical;
+  for (const auto& p : job.free) physical.push_back(value_of(values, p.name, p.start));
+  return physical;
+}
+
 std::vector<std::vector<Scenario>> EngineDiagnosisModel::scenarios(const ParamValues& values,
                                                                    const std::vector<std::string>& effects) const {
   const ParameterSpace space(job_.free);
-  std::vector<double> physical;
-  for (const auto& p : job_.free) physical.push_back(value_of(values, p.name, p.start));
+  const std::vector<double> physical = physical_values(job_, values);
+  const ScenarioAdjust add_effects = [&](Scenario& s) { apply_effects(s, values, effects); };
   std::vector<std::vector<Scenario>> out;
   for (const auto& test : job_.tests) {
     std::vector<Scenario> row;
-    for (std::uint32_t seed : job_.packing_seeds) {
-      Scenario s = space.apply(test.scenario, physical);
-      apply_effects(s, values, effects);
-      s.packing_seed = seed;
-      row.push_back(std::move(s));
-    }
+    for (std::uint32_t seed : job_.packing_seeds)
+      row.push_back(replicate_scenario(test.scenario, space, physical, add_effects, seed, 0));
     out.push_back(std::move(row));
   }
   return out;
@@ -187,25 +181,20 @@ std::vector<std::vector<Scenario>> EngineDiagnosisModel::scenarios(const ParamVa
 
 void EngineDiagnosisModel::prefetch(const std::vector<ParamValues>& values,
                                     const std::vector<std::string>& effects) const {
-  // The scenarios FitProblem::evaluate will ask for: every test x seed x perturbation.
+  // Exactly the scenarios replicate_curves' FitProblem::evaluate will ask for.
   std::vector<Scenario> batch;
-  for (const auto& v : values)
-    for (const auto& row : scenarios(v, effects))
-      for (const Scenario& s : row)
-        for (int r = 0; r < s.numerics.perturbation_replicates; ++r) {
-          Scenario replicate = s;
-          replicate.perturbation = static_cast<std::uint32_t>(r);
-          batch.push_back(std::move(replicate));
-        }
+  for (const auto& v : values) {
+    const FitProblem problem(job_, evaluator_, [&](Scenario& s) { apply_effects(s, v, effects); });
+    const auto point = problem.scenarios(problem.space().to_unit(physical_values(job_, v)));
+    batch.insert(batch.end(), point.begin(), point.end());
+  }
   evaluator_.run_all(batch);  // failures are reported again, from the cache, by predict
 }
 
 std::vector<std::vector<TestCurves>> EngineDiagnosisModel::replicate_curves(
     const CalibrationJob& job, const ParamValues& values, const std::vector<std::string>& effects) const {
   FitProblem problem(job, evaluator_, [&](Scenario& s) { apply_effects(s, values, effects); });
-  std::vector<double> physical;
-  for (const auto& p : job.free) physical.push_back(value_of(values, p.name, p.start));
-  const Evaluation e = problem.evaluate({problem.space().to_unit(physical)}).front();
+  const Evaluation e = problem.evaluate({problem.space().to_unit(physical_values(job, values))}).front();
   const auto scen = scenarios(values, effects);
   std::vector<std::vector<TestCurves>> out(job.tests.size());
   for (std::size_t t = 0; t < job.tests.size(); ++t) {
@@ -230,14 +219,8 @@ namespace {
 // their mean peak displacement.
 std::vector<double> relative_scatter(const std::vector<const BranchCurve*>& reps, double peak) {
   const std::size_t n = reps.front()->size();
-  const double m = static_cast<double>(reps.size());
   std::vector<double> out(n, 0);
-  for (std::size_t i = 0; i < n; ++i) {
-    double mean = 0, ss = 0;
-    for (const auto* r : reps) mean += r->displacement_m[i] / m;
-    for (const auto* r : reps) ss += (r->displacement_m[i] - mean) * (r->displacement_m[i] - mean);
-    out[i] = std::sqrt(ss / (m - 1)) / peak;
-  }
+  for (std::size_t i = 0; i < n; ++i) out[i] = mean_and_deviation(at_point(reps, i)).standard_deviation / peak;
   return out;
 }
 
@@ -291,10 +274,8 @@ void EngineDiagnosisModel::measure_noise(const ParamValues& values, int replicat
       for (const auto& r : reps)
         if (auto it = r.observables.find(obs); it != r.observables.end()) v.push_back(it->second);
       if (v.size() < 3) continue;
-      double mean = 0, ss = 0;
-      for (double x : v) mean += x / static_cast<double>(v.size());
-      for (double x : v) ss += (x - mean) * (x - mean);
-      if (mean != 0) nm.observable_fraction[obs] = std::sqrt(ss / static_cast<double>(v.size() - 1)) / std::abs(mean);
+      const auto [mean, deviation] = mean_and_deviation(v);
+      if (mean != 0) nm.observable_fraction[obs] = deviation / std::abs(mean);
       (void)unused;
     }
     nm.dof = static_cast<double>(reps.size() - 1);
@@ -358,8 +339,8 @@ TestSet EngineDiagnosisModel::predict(const ParamValues& values, const std::vect
     mean.name = job_.tests[t].name;
     mean.piston_area_m2 = std::numbers::pi * s.apparatus.diameter_m * s.apparatus.diameter_m / 4;
     mean.zero_force_n = s.protocol.preload_force_n;
-    mean.loading.force_n = loading_grid(s.protocol, settings_.loading_points);
-    mean.unloading.force_n = unloading_grid(s.protocol, settings_.unloading_points);
+    mean.loading.force_n = diagnosis_loading_grid(s.protocol, settings_.loading_points);
+    mean.unloading.force_n = diagnosis_unloading_grid(s.protocol, settings_.unloading_points);
     if (reps.empty()) {
       // Every replicate failed: predict a bed compressed to nothing (strain 1), a misfit far
       // worse than any simulated curve's, as FitProblem's failure penalty does for the fit.
@@ -400,8 +381,8 @@ TestSet EngineDiagnosisModel::predict(const ParamValues& values, const std::vect
       for (const auto& r : reps)
         if (auto it = r.observables.find(obs); it != r.observables.end()) ss += (it->second - m) * (it->second - m);
       if (!mean.observables.count(obs)) mean.observables[obs] = m;
-      // One seed: the residual strain (and the hysteresis it sets) scattered by ~15 % over
-      // three fills in the notes, the rest by ~1.5 %.
+      // One seed: the residual strain (and the hysteresis it sets) scatters by ~15 % between
+      // fills of one bed, the rest by ~1.5 % (three LIGGGHTS fills of the 100 mm bed).
       const bool residual_like = obs == observable::residual_strain || obs == observable::hysteresis_area;
       // Two or three replicates can agree by chance (a sample sd below a tenth of the true
       // one has odds of ~8 % for two): then the single-seed fraction is the floor.

@@ -24,8 +24,8 @@ struct EngineModelSettings {
   std::size_t loading_points = 20;    // force-grid points per branch (diagnosis residuals)
   std::size_t unloading_points = 15;
   // With fewer than two packing seeds there is no seed scatter: the band is this fraction of
-  // the peak displacement (and of each observable). 1.5 %: three LIGGGHTS fills of the base
-  // case scattered by about 1.5 % in peak displacement (shared/notes/liggghts-3.8-debian.md).
+  // the peak displacement (and of each observable). 1.5 %: three LIGGGHTS fills of the 100 mm
+  // bed scattered by about 1.5 % in peak displacement.
   double single_seed_band_fraction = 0.015;
   // With 2-3 seeds the point-wise standard deviation is itself uncertain by ~50 %; it is
   // floored at this fraction of the branch's pooled (RMS) scatter so that no point gets a
@@ -88,6 +88,8 @@ class EngineDiagnosisModel final : public DiagnosisModel {
     double lag1_correlation = 0;                               // along a branch
   };
   void apply_noise_model(TestCurves& curves, std::size_t test) const;
+  // The job's free parameters at `values` (the start where a value is missing), rounded.
+  static std::vector<double> physical_values(const CalibrationJob& job, const ParamValues& values);
   std::vector<std::vector<TestCurves>> replicate_curves(const CalibrationJob& job, const ParamValues& values,
                                                         const std::vector<std::string>& active_effects) const;
 

@@ -13,6 +13,7 @@
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 
+#include "numerics/optimize.hpp"
 #include "study/calibration.hpp"
 
 namespace graincal {
@@ -128,9 +129,9 @@ void run_profile(const CalibrationJob& job, FitProblem& problem, ProgressBoard& 
   InnerOptimizer inner;
   if (settings.reoptimize) {
     OptimizerSettings o = job.optimizer;
-    if (o.algorithm == "lm") o.algorithm = "bobyqa";  // the inner fit minimises the scalar chi^2
     o.max_evaluations = settings.reoptimize_evaluations;
-    inner = [o](const ScalarObjective& f, const std::vector<double>& x0) { return minimize(f, x0, o); };
+    // The inner fit minimises the scalar chi^2 (for "lm": BOBYQA).
+    inner = [o](const ScalarObjective& f, const std::vector<double>& x0) { return optimize({{}, f}, x0, o); };
   }
   for (std::size_t p = 0; p < space.size(); ++p) {
     ProfileReport pr;

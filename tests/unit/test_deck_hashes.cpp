@@ -10,6 +10,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <iostream>
 #include <map>
 #include <numbers>
 #include <optional>
@@ -195,19 +196,29 @@ TEST(DeckHashes, EveryDeckAndCacheKeyIsAsRecorded) {
   }
   std::ifstream in(kSource / "tests" / "data" / "deck_hashes.txt");
   ASSERT_TRUE(in.good()) << "tests/data/deck_hashes.txt is missing";
-  std::vector<std::string> recorded;
-  for (std::string line; std::getline(in, line);)
-    if (!line.empty() && line.front() != '#') recorded.push_back(line);
-  // Every line, in order: a changed, missing or extra deck names itself.
-  std::size_t shown = 0;
-  for (std::size_t i = 0; i < std::max(actual.size(), recorded.size()) && shown < 20; ++i) {
-    const std::string a = i < actual.size() ? actual[i] : "(none)";
-    const std::string r = i < recorded.size() ? recorded[i] : "(none)";
-    if (a != r) {
-      ADD_FAILURE() << "line " << i + 1 << "\n  recorded: " << r << "\n  now:      " << a;
-      ++shown;
+  // "<label> <hash>" by label: every recorded deck must still be written, byte for byte; a deck
+  // that did not exist when the list was recorded (a new file, a new effect) is listed, not
+  // compared.
+  const auto by_label = [](const std::vector<std::string>& lines) {
+    std::map<std::string, std::string> out;
+    for (const auto& line : lines) {
+      const auto space = line.rfind(' ');
+      out[line.substr(0, space)] = line.substr(space + 1);
     }
+    return out;
+  };
+  std::vector<std::string> recorded_lines;
+  for (std::string line; std::getline(in, line);)
+    if (!line.empty() && line.front() != '#') recorded_lines.push_back(line);
+  const auto recorded = by_label(recorded_lines), now = by_label(actual);
+  std::size_t shown = 0, added = 0;
+  for (const auto& [label, hash] : recorded) {
+    const auto it = now.find(label);
+    if (it != now.end() && it->second == hash) continue;
+    if (shown++ < 20) ADD_FAILURE() << label << "\n  recorded: " << hash << "\n  now:      " << (it == now.end() ? "(not written)" : it->second);
   }
-  EXPECT_EQ(actual.size(), recorded.size());
+  for (const auto& [label, hash] : now)
+    if (!recorded.count(label) && added++ < 40) std::cout << "[ new deck ] " << label << " " << hash << "\n";
+  EXPECT_EQ(shown, 0u) << shown << " recorded deck(s) changed or no longer written";
   EXPECT_GT(recorded.size(), 100u);  // the list covers the suite, not a handful of decks
 }

@@ -86,7 +86,7 @@ TEST(DiagnosisRanking, RankingHoldsOverSeveralNoiseSeeds) {
   const FakeOedometer model(FakeOedometer::default_tests());
   SelfCheckSettings settings;
   settings.truth = FakeOedometer::reference_truth();
-  const int seeds = std::getenv("GRAINCAL_SELFCHECK_SEEDS") ? std::atoi(std::getenv("GRAINCAL_SELFCHECK_SEEDS")) : 2;
+  const int seeds = 2;  // noise draws of the synthetic data
   std::size_t correct = 0, total = 0;
   for (int s = 0; s < seeds; ++s) {
     settings.noise_seed = 100 + 17 * static_cast<unsigned>(s);

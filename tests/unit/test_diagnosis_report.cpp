@@ -110,9 +110,7 @@ TEST(DiagnosisReport, MarkdownJsonAndCsvCarryTheComputedVerdictAndRanking) {
     EXPECT_EQ(bytes.substr(1, 3), "PNG") << png;
     EXPECT_NE(md.find(fmt::format("({})", png.filename().string())), std::string::npos);
   }
-  // GRAINCAL_KEEP_REPORT=1 keeps the example report for reading.
-  if (!std::getenv("GRAINCAL_KEEP_REPORT")) fs::remove_all(dir);
-  else std::cout << "report kept in " << dir << "\n";
+  fs::remove_all(dir);
 }
 
 TEST(DiagnosisReport, NullCaseReportsNoGapAndNoCandidates) {
