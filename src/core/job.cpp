@@ -28,6 +28,7 @@ const std::map<std::string, Target>& accessors() {
       {"particle_wall.rolling_friction", {[](Scenario& s) -> double& { return s.material.particle_wall.rolling_friction; }, "1"}},
       {"compliance_m_per_n", {[](Scenario& s) -> double& { return s.compliance_m_per_n; }, "m/N"}},
       {"contact_plasticity_ratio", {[](Scenario& s) -> double& { return s.contact_plasticity_ratio; }, "1"}},
+      {"cohesion_energy_density_j_m3", {[](Scenario& s) -> double& { return s.cohesion_energy_density_j_m3; }, "J/m3"}},
   };
   return table;
 }

@@ -122,6 +122,11 @@ struct Scenario {
   // compression's normal contacts (LIGGGHTS `edinburgh`). 0: the elastic Hertz baseline, and
   // then neither the decks nor the scenario's JSON (the cache key) mention it.
   double contact_plasticity_ratio = 0;
+  // Cohesion (an Effect): the SJKR cohesion energy density k of the compression's contacts,
+  // grain-grain and grain-wall: an attraction k A over each contact's area A (LIGGGHTS
+  // `cohesion sjkr`, cohesion_model_sjkr.h): moist or oily seed sticks. 0: none, and then
+  // neither the decks nor the scenario's JSON mention it.
+  double cohesion_energy_density_j_m3 = 0;
 };
 
 // Rayleigh time of the seeds' formula: T_R = pi R sqrt(rho/G) / (0.1631 nu + 0.8766),

@@ -54,6 +54,7 @@ nlohmann::json to_json(const Scenario& s) {
   if (s.perturbation != 0) j["perturbation"] = s.perturbation;
   // Written only when present, so that the cache keys of every elastic scenario stay as they were.
   if (s.contact_plasticity_ratio != 0) j["contact_plasticity_ratio"] = s.contact_plasticity_ratio;
+  if (s.cohesion_energy_density_j_m3 != 0) j["cohesion_energy_density_j_m3"] = s.cohesion_energy_density_j_m3;
   if (s.sizes.clumps()) j["sizes"]["clump_aspect_ratio"] = s.sizes.clump_aspect_ratio;
   return j;
 }

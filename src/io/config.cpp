@@ -13,6 +13,7 @@
 #include "core/observable_registry.hpp"
 #include "core/error.hpp"
 #include "io/instron.hpp"
+#include "io/toml_section.hpp"
 
 namespace graincal {
 namespace fs = std::filesystem;
@@ -64,162 +65,6 @@ const Keys kSensitivityKeys = [] {
   return Keys(all.begin(), all.end());
 }();
 
-// A TOML table with its file and dotted path, so that every error names file, line, field.
-class Section {
- public:
-  Section(const toml::table& table, std::string file, std::string path)
-      : table_(&table), file_(std::move(file)), path_(std::move(path)) {}
-
-  std::string field(const std::string& key) const { return path_.empty() ? key : path_ + "." + key; }
-
-  [[noreturn]] void error_at(const toml::node* node, const std::string& key, const std::string& problem) const {
-    // The field's own line where it exists, else the line of its table.
-    if (!node) node = table_->get(key);
-    const auto line = node ? node->source().begin.line : table_->source().begin.line;
-    throw ConfigError(fmt::format("{}:{}: field '{}': {}", file_, line, field(key), problem));
-  }
-
-  bool has(const std::string& key) const { return table_->contains(key); }
-
-  std::vector<std::string> keys() const {
-    std::vector<std::string> out;
-    for (const auto& [key, node] : *table_) out.emplace_back(key.str());
-    return out;
-  }
-
-  double number(const std::string& key, std::optional<double> fallback = std::nullopt) const {
-    const toml::node* node = table_->get(key);
-    if (!node) {
-      if (fallback) return *fallback;
-      error_at(nullptr, key, "missing");
-    }
-    std::optional<double> value = node->value<double>();
-    if (!value || !(node->is_floating_point() || node->is_integer())) error_at(node, key, "expected a number");
-    if (!std::isfinite(*value)) error_at(node, key, "must be finite");
-    return *value;
-  }
-
-  double positive(const std::string& key, std::optional<double> fallback = std::nullopt) const {
-    const double v = number(key, fallback);
-    if (!(v > 0)) error_at(table_->get(key), key, fmt::format("must be > 0, got {}", v));
-    return v;
-  }
-
-  double in_range(const std::string& key, double lo, double hi, std::optional<double> fallback = std::nullopt) const {
-    const double v = number(key, fallback);
-    if (v < lo || v > hi) error_at(table_->get(key), key, fmt::format("must be in [{}, {}], got {}", lo, hi, v));
-    return v;
-  }
-
-  // A whole number in [lo, hi].
-  long integer(const std::string& key, long lo, long hi, std::optional<long> fallback = std::nullopt) const {
-    const toml::node* node = table_->get(key);
-    if (!node && fallback) return *fallback;
-    if (node && !node->is_integer()) error_at(node, key, "expected an integer");
-    const double v = number(key);
-    if (v < static_cast<double>(lo) || v > static_cast<double>(hi))
-      error_at(node, key, fmt::format("must be in [{}, {}], got {}", lo, hi, v));
-    return static_cast<long>(v);
-  }
-
-  const toml::node* node_of(const std::string& key) const { return table_->get(key); }
-
-  std::string text(const std::string& key, std::optional<std::string> fallback = std::nullopt) const {
-    const toml::node* node = table_->get(key);
-    if (!node) {
-      if (fallback) return *fallback;
-      error_at(nullptr, key, "missing");
-    }
-    auto value = node->value<std::string>();
-    if (!value || !node->is_string()) error_at(node, key, "expected a string");
-    return *value;
-  }
-
-  bool boolean(const std::string& key, bool fallback) const {
-    const toml::node* node = table_->get(key);
-    if (!node) return fallback;
-    if (!node->is_boolean()) error_at(node, key, "expected true or false");
-    return *node->value<bool>();
-  }
-
-  std::vector<double> numbers(const std::string& key) const {
-    const toml::node* node = table_->get(key);
-    if (!node) error_at(nullptr, key, "missing");
-    const toml::array* array = node->as_array();
-    if (!array || array->empty()) error_at(node, key, "expected a non-empty array of numbers");
-    std::vector<double> out;
-    for (const auto& item : *array) {
-      auto v = item.value<double>();
-      if (!v || !std::isfinite(*v)) error_at(&item, key, "expected a number in the array");
-      out.push_back(*v);
-    }
-    return out;
-  }
-
-  std::vector<std::string> texts(const std::string& key) const {
-    const toml::node* node = table_->get(key);
-    if (!node) return {};
-    const toml::array* array = node->as_array();
-    if (!array) error_at(node, key, "expected an array of strings");
-    std::vector<std::string> out;
-    for (const auto& item : *array) {
-      auto v = item.value<std::string>();
-      if (!v) error_at(&item, key, "expected a string in the array");
-      out.push_back(*v);
-    }
-    return out;
-  }
-
-  std::optional<Section> sub(const std::string& key) const {
-    const toml::node* node = table_->get(key);
-    if (!node) return std::nullopt;
-    if (!node->is_table()) error_at(node, key, "expected a table");
-    return Section(*node->as_table(), file_, field(key));
-  }
-
-  Section required_sub(const std::string& key) const {
-    auto s = sub(key);
-    if (!s) error_at(nullptr, key, "missing section");
-    return *s;
-  }
-
-  std::vector<Section> array_of_tables(const std::string& key) const {
-    std::vector<Section> out;
-    const toml::node* node = table_->get(key);
-    if (!node) return out;
-    const toml::array* array = node->as_array();
-    if (!array) error_at(node, key, "expected [[" + field(key) + "]] tables");
-    for (std::size_t k = 0; k < array->size(); ++k) {
-      const toml::table* t = (*array)[k].as_table();
-      if (!t) error_at(&(*array)[k], key, "expected a table");
-      out.emplace_back(*t, file_, fmt::format("{}[{}]", field(key), k));
-    }
-    return out;
-  }
-
-  // Unknown keys are errors: a typo must not silently fall back to a default.
-  void only(const Keys& allowed) const {
-    for (const auto& [key, node] : *table_)
-      if (std::find(allowed.begin(), allowed.end(), std::string(key.str())) == allowed.end())
-        error_at(&node, std::string(key.str()), "unknown field");
-  }
-
-  const std::string& file() const { return file_; }
-
- private:
-  const toml::table* table_;
-  std::string file_;
-  std::string path_;
-};
-
-toml::table parse_file(const fs::path& path) {
-  if (!fs::exists(path)) throw ConfigError(fmt::format("{}: file not found", path.string()));
-  try {
-    return toml::parse_file(path.string());
-  } catch (const toml::parse_error& e) {
-    throw ConfigError(fmt::format("{}:{}: {}", path.string(), e.source().begin.line, e.description()));
-  }
-}
 
 ElasticMaterial read_elastic(const Section& s) {
   s.only(kElasticKeys);
@@ -506,12 +351,12 @@ const std::vector<ConfigSection>& config_sections() {
 }
 
 MaterialSet load_material_file(const fs::path& path) {
-  const toml::table table = parse_file(path);
+  const toml::table table = parse_toml_file(path);
   return read_material(Section(table, path.string(), ""));
 }
 
 Scenario load_scenario_file(const fs::path& path) {
-  const toml::table table = parse_file(path);
+  const toml::table table = parse_toml_file(path);
   Section root(table, path.string(), "");
   root.only(kScenarioKeys);
   Scenario s = read_scenario(root, path, nullptr);
@@ -521,7 +366,7 @@ Scenario load_scenario_file(const fs::path& path) {
 }
 
 CalibrationJob load_job_file(const fs::path& path) {
-  const toml::table table = parse_file(path);
+  const toml::table table = parse_toml_file(path);
   Section root(table, path.string(), "");
   root.only(kJobKeys);
   CalibrationJob job;

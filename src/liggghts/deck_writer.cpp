@@ -60,17 +60,34 @@ std::string preamble(const Scenario& s, double box_top_m, bool create_box) {
   return out;
 }
 
-// The normal contact model of a stage: Hertz, or EEPA (`edinburgh`) with plasticity.
-std::string contact_model(double plasticity_ratio) {
-  return fmt::format("model {} tangential history rolling_friction cdt", plasticity_ratio > 0 ? "edinburgh" : "hertz");
+// The contact law of a stage: elastic Hertz-Mindlin (the fill's), or the compression's with
+// the scenario's plasticity or cohesion.
+struct ContactLaw {
+  double plasticity_ratio = 0;              // > 0: EEPA (`edinburgh`)
+  double cohesion_energy_density_j_m3 = 0;  // > 0: `cohesion sjkr`
+};
+
+ContactLaw compression_law(const Scenario& s) {
+  if (s.contact_plasticity_ratio > 0 && s.cohesion_energy_density_j_m3 > 0)
+    throw ConfigError("contact plasticity and cohesion together are not supported: edinburgh carries its own adhesion");
+  if (s.cohesion_energy_density_j_m3 < 0)
+    throw ConfigError(fmt::format("cohesion_energy_density_j_m3 {} must not be negative", s.cohesion_energy_density_j_m3));
+  return {s.contact_plasticity_ratio, s.cohesion_energy_density_j_m3};
+}
+
+std::string contact_model(const ContactLaw& law) {
+  return fmt::format("model {} tangential history{} rolling_friction cdt", law.plasticity_ratio > 0 ? "edinburgh" : "hertz",
+                     law.cohesion_energy_density_j_m3 > 0 ? " cohesion sjkr" : "");
 }
 
 // Type 1: grain, type 2: wall steel. Pair matrices are (11 12 21 22).
-// plasticity_ratio > 0 switches the normal model to edinburgh (EEPA) with the unloading
+// law.plasticity_ratio > 0 switches the normal model to edinburgh (EEPA) with the unloading
 // stiffness k2 = k1 / (1 - lambda_p) on every pair, no adhesion, exponents 1.5 (Hertz loading),
 // and the restitution that gives Hertz's damping at the reference overlap (edinburgh_restitution).
-std::string material_block(const MaterialSet& m, double timestep, double plasticity_ratio = 0,
+// law.cohesion_energy_density_j_m3 > 0 adds SJKR cohesion on every pair.
+std::string material_block(const MaterialSet& m, double timestep, const ContactLaw& law = {},
                            double reference_overlap_m = 0) {
+  const double plasticity_ratio = law.plasticity_ratio;
   const auto pair = [](double pp, double pw) { return fmt::format("2 {} {} {} {}", n(pp), n(pw), n(pw), n(pw)); };
   std::string out;
   out += fmt::format("fix m1 all property/global youngsModulus peratomtype {} {}\n", n(m.particle.youngs_modulus_pa()),
@@ -97,15 +114,18 @@ std::string material_block(const MaterialSet& m, double timestep, double plastic
     out += "fix m11 all property/global adhesionExponent scalar 1.5\n";
     out += "fix m12 all property/global overlapExponent scalar 1.5\n";
   }
-  out += fmt::format("pair_style gran {}\n", contact_model(plasticity_ratio));
+  if (law.cohesion_energy_density_j_m3 > 0)
+    out += fmt::format("fix mcoh all property/global cohesionEnergyDensity peratomtypepair {}\n",
+                       pair(law.cohesion_energy_density_j_m3, law.cohesion_energy_density_j_m3));
+  out += fmt::format("pair_style gran {}\n", contact_model(law));
   out += "pair_coeff * *\n";
   out += fmt::format("timestep {}\n", n(timestep));
   return out;
 }
 
 
-std::string walls_block(const Scenario& s, double plasticity_ratio = 0) {
-  const std::string model = contact_model(plasticity_ratio);
+std::string walls_block(const Scenario& s, const ContactLaw& law = {}) {
+  const std::string model = contact_model(law);
   std::string out;
   out += fmt::format("fix base all wall/gran {} primitive type 2 zplane 0.0 store_force yes\n", model);
   out += fmt::format("fix side all wall/gran {} primitive type 2 zcylinder {} 0.0 0.0 store_force yes\n", model,
@@ -113,8 +133,8 @@ std::string walls_block(const Scenario& s, double plasticity_ratio = 0) {
   return out;
 }
 // Gravity and the two primitive walls, defined once per deck (clump decks keep the fill's).
-std::string gravity_and_walls(const Scenario& s, double plasticity_ratio = 0) {
-  return "fix gravi all gravity 9.81 vector 0.0 0.0 -1.0\n" + walls_block(s, plasticity_ratio);
+std::string gravity_and_walls(const Scenario& s, const ContactLaw& law = {}) {
+  return "fix gravi all gravity 9.81 vector 0.0 0.0 -1.0\n" + walls_block(s, law);
 }
 
 // Diagnostics common to both stages.
@@ -336,17 +356,18 @@ std::string compression_commands(const Scenario& s, const std::string& piston_st
   };
 
   std::string d;
-  const double lambda_p = s.contact_plasticity_ratio;
-  d += material_block(s.material, dt, lambda_p, kEepaReferenceOverlapRatio * s.sizes.mean_radius_m());
+  const ContactLaw law = compression_law(s);
+  d += material_block(s.material, dt, law, kEepaReferenceOverlapRatio * s.sizes.mean_radius_m());
   if (clumps) {
     // The fill's walls and gravity stay: LIGGGHTS 3.8 cannot redefine a wall/gran fix, so
-    // clumps take no plastic contacts (docs/decisions/0004-liggghts-contact-laws-and-clumps.md).
-    if (lambda_p > 0) throw ConfigError("clumps with contact plasticity are not supported: LIGGGHTS cannot redefine the walls");
+    // clumps take neither plastic nor cohesive contacts (docs/decisions/0004-liggghts-contact-laws-and-clumps.md).
+    if (law.plasticity_ratio > 0) throw ConfigError("clumps with contact plasticity are not supported: LIGGGHTS cannot redefine the walls");
+    if (law.cohesion_energy_density_j_m3 > 0) throw ConfigError("clumps with cohesion are not supported: LIGGGHTS cannot redefine the walls");
   } else {
-    d += gravity_and_walls(s, lambda_p);
+    d += gravity_and_walls(s, law);
   }
   d += fmt::format("fix pmesh all mesh/surface/stress file piston.stl type 2 move 0.0 0.0 {}\n", piston_start);
-  d += fmt::format("fix piston all wall/gran {} mesh n_meshes 1 meshes pmesh\n", contact_model(lambda_p));
+  d += fmt::format("fix piston all wall/gran {} mesh n_meshes 1 meshes pmesh\n", contact_model(law));
   if (!clumps) {  // a clump deck keeps the fill's fix multisphere and diagnostics
     d += "fix integr all nve/sphere\n";
     d += computes_block();

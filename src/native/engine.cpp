@@ -21,6 +21,8 @@ Expected<SimulationResult> NativeEngine::run(const Scenario& scenario, const std
   if (scenario.contact_plasticity_ratio != 0)
     return tl::unexpected(Failure{Failure::Kind::engine_error,
                                   "the native engine does not implement contact plasticity (use liggghts)"});
+  if (scenario.cohesion_energy_density_j_m3 != 0)
+    return tl::unexpected(Failure{Failure::Kind::engine_error, "the native engine does not implement cohesion (use liggghts)"});
   if (scenario.sizes.clumps())
     return tl::unexpected(Failure{Failure::Kind::engine_error,
                                   "the native engine has spheres only, no clumps (use liggghts)"});

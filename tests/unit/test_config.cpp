@@ -75,7 +75,7 @@ INSTANTIATE_TEST_SUITE_P(
     Config, BadJob,
     ::testing::Values(
         BadCase{"job_unknown_target.toml",
-                ":33: field 'free[1].targets': unknown target 'particle.colour' (known: compliance_m_per_n, contact_plasticity_ratio, "
+                ":33: field 'free[1].targets': unknown target 'particle.colour' (known: cohesion_energy_density_j_m3, compliance_m_per_n, contact_plasticity_ratio, "
                 "particle.density_kg_m3, particle.poisson_ratio, particle.shear_modulus_pa, particle_particle.restitution, "
                 "particle_particle.rolling_friction, particle_particle.static_friction, particle_wall.restitution, "
                 "particle_wall.rolling_friction, particle_wall.static_friction)"},

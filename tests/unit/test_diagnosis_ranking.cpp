@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <iterator>
 #include <cmath>
 #include <cstdlib>
 #include <iostream>
@@ -326,8 +327,11 @@ TEST(DiagnosisRanking, TheLeadingCandidatesGetASecondDescent) {
   EXPECT_GT(b.reduction, a.reduction);
   EXPECT_GT(b.fit.evaluations, a.fit.evaluations);
   EXPECT_LT(std::abs(b.fit.values.at("wall_friction_ratio") - 0.45), std::abs(a.fit.values.at("wall_friction_ratio") - 0.45));
-  // Only the two leaders (by objective after the first descent) descend again.
-  std::vector<Candidate> ranked(once.candidates.begin(), once.candidates.end());
+  // Only the two leaders (by objective after the first descent) descend again; the ranking is
+  // among the fitted candidates (an effect the fake does not implement is skipped).
+  std::vector<Candidate> ranked;
+  std::copy_if(once.candidates.begin(), once.candidates.end(), std::back_inserter(ranked),
+               [](const Candidate& c) { return c.fitted; });
   std::sort(ranked.begin(), ranked.end(), [](const Candidate& x, const Candidate& y) { return x.fit.objective < y.fit.objective; });
   for (std::size_t i = 0; i < ranked.size(); ++i) {
     const Candidate& again = candidate(twice, ranked[i].label);

@@ -32,6 +32,7 @@ TEST(FakeOedometer, EveryEffectMovesItsSignatureFeaturesInTheDeclaredDirection) 
   const ParamValues truth = FakeOedometer::reference_truth();
   const TestSet plain = predict_with_effects(model, truth, {});
   for (const Effect& effect : effect_registry()) {
+    if (!supports(model, effect)) continue;  // the fake has formulas for some effects only
     ParamValues v = truth;
     const ParamSpec& p = effect.parameters.front();
     // Raise the parameter from absent towards its upper bound (the declared direction).
@@ -52,6 +53,7 @@ TEST(FakeOedometer, AbsentEffectsChangeNothing) {
   ParamValues v = FakeOedometer::reference_truth();
   std::vector<std::string> all;
   for (const Effect& effect : effect_registry()) {
+    if (!supports(model, effect)) continue;
     all.push_back(effect.name);
     v[effect.parameters.front().name] = effect.parameters.front().absent;
   }

@@ -9,4 +9,5 @@
   X(polydispersity)                   \
   X(machine_compliance)               \
   X(packing_density)                  \
+  X(contact_cohesion)                 \
   /* the end of the list */
