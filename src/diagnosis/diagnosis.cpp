@@ -3,6 +3,9 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <utility>
+
+#include "diagnosis/observer.hpp"
 
 #include "diagnosis/stages/stages.hpp"
 
@@ -42,11 +45,18 @@ std::string signature_mismatch(const Effect& effect, const WhereAnalysis& where)
 DiagnosisResult diagnose(const DiagnosisModel& model, const TestSet& measured, const ParamValues& baseline_start,
                          const DiagnosisSettings& settings) {
   DiagnosisState state(model, measured, settings);
+  using Stage = void (*)(DiagnosisState&);
+  const std::vector<std::pair<const char*, Stage>> stages = {
+      {"candidates", fit_single_candidates},   {"projection on the baseline", project_candidates_on_baseline},
+      {"second descent of the leaders", polish_leaders}, {"pairs", fit_pairs},
+      {"information criteria", rank_by_information_criteria}, {"packing lottery", play_packing_lottery},
+      {"held-out fits", check_holdout},        {"verdict", reach_verdict}};
+  const std::size_t count = stages.size() + 1;
+  if (settings.observer) settings.observer->stage_started("baseline", 1, count);
   fit_baseline(state, baseline_start);
-  for (const auto stage : {fit_single_candidates, project_candidates_on_baseline, polish_leaders, fit_pairs,
-                           rank_by_information_criteria, play_packing_lottery, check_holdout, reach_verdict}) {
-    if (state.finished) break;
-    stage(state);
+  for (std::size_t i = 0; i < stages.size() && !state.finished; ++i) {
+    if (settings.observer) settings.observer->stage_started(stages[i].first, i + 2, count);
+    stages[i].second(state);
   }
   return std::move(state.result);
 }

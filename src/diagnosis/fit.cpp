@@ -202,6 +202,34 @@ FitResult fit_model(const DiagnosisModel& model, const TestSet& measured, const 
     const auto r = residuals_at(model, measured, effects, values_at(result.free_parameters, u), settings.segments);
     return weighted_sum_of_squares(r, keep);
   };
+  // Every evaluated point is reported (the scan's too, above), with the best of the fit so far.
+  std::string fit_label = "baseline";
+  for (std::size_t i = 0; i < effects.size(); ++i) fit_label = (i ? fit_label + " + " : "") + effects[i];
+  std::size_t scored = 0;
+  double best_scored = std::numeric_limits<double>::infinity();
+  const auto report = [&](double f) {
+    best_scored = std::min(best_scored, f);
+    if (settings.observer)
+      settings.observer->prediction_scored({fit_label, static_cast<std::size_t>(scan_evaluations) + ++scored,
+                                            static_cast<std::size_t>(scan_evaluations + settings.optimizer.max_evaluations),
+                                            f, best_scored});
+  };
+  const auto residuals = objective.residuals;
+  objective.residuals = [&, residuals](const std::vector<std::vector<double>>& points) {
+    auto out = residuals(points);
+    for (const auto& r : out) {
+      double f = 0;
+      for (double v : r) f += v * v;
+      report(f);
+    }
+    return out;
+  };
+  const auto scalar = objective.scalar;
+  objective.scalar = [&, scalar](const std::vector<double>& u) {
+    const double f = scalar(u);
+    report(f);
+    return f;
+  };
   LeastSquaresSettings ls;
   // No regression polish: its point may score above the start, and a candidate refit starts
   // at the baseline optimum, so keeping the best run keeps every candidate at or below it.

@@ -30,9 +30,21 @@ struct FitEvent {
   double minutes_left = 0;  // at the pace so far
 };
 
+// One evaluated prediction of a fit (a scan point or a step of the descent).
+struct PredictionEvent {
+  std::string fit;           // the fitted effects joined by " + ", or "baseline"
+  std::size_t index = 0;     // 1-based within the fit
+  std::size_t budget = 0;    // the fit's planned predictions (scan and descent), about
+  double objective = 0;
+  double best_objective = 0;  // the lowest of the fit so far
+};
+
 class DiagnosisObserver {
  public:
   virtual ~DiagnosisObserver() = default;
+  // A stage of diagnosis/stages/ starts (1-based index among `count`).
+  virtual void stage_started(const std::string& /*stage*/, std::size_t /*index*/, std::size_t /*count*/) {}
+  virtual void prediction_scored(const PredictionEvent& /*e*/) {}
   virtual void baseline_fitted(const DiagnosisResult& /*d*/) {}
   virtual void scan_point(const ScanPointEvent& /*e*/) {}
   virtual void fit_finished(const FitEvent& /*e*/) {}

@@ -8,6 +8,30 @@
 
 namespace graincal::diagnosis {
 
+void ProgressLines::stage_started(const std::string& stage, std::size_t index, std::size_t count) {
+  last_event_ = std::chrono::steady_clock::now();
+  say(fmt::format("stage {} of {}: {}", index, count, stage));
+}
+
+void ProgressLines::prediction_scored(const PredictionEvent& e) {
+  const auto now = std::chrono::steady_clock::now();
+  // A fit starts where the diagnosis's previous step ended (a DEM batch reports all its
+  // predictions at once, when its parallel runs are done).
+  if (e.fit != fit_ || e.index <= 1) {
+    fit_ = e.fit;
+    fit_started_ = last_event_;
+  }
+  last_event_ = now;
+  const double elapsed = std::chrono::duration<double>(now - fit_started_).count();
+  const double each = elapsed / static_cast<double>(e.index);
+  const std::size_t left = e.budget > e.index ? e.budget - e.index : 0;
+  say(fmt::format("{} prediction {} of ~{}: objective {:.4g} (best of this fit {:.4g}){}", e.fit, e.index, e.budget,
+                  e.objective, e.best_objective,
+                  each > 0 ? fmt::format("; {:.0f} s each, ~{:.1f} min left in this fit", each,
+                                         each * static_cast<double>(left) / 60)
+                           : ""));
+}
+
 void ProgressLines::baseline_fitted(const DiagnosisResult& d) {
   say(fmt::format("baseline objective {:.4g} after {} predictions; {}", d.baseline.objective, d.baseline.evaluations,
                   d.null_verdict() ? "no flagged feature" : d.where_text));
@@ -24,6 +48,7 @@ void ProgressLines::scan_point(const ScanPointEvent& e) {
 }
 
 void ProgressLines::fit_finished(const FitEvent& e) {
+  last_event_ = std::chrono::steady_clock::now();
   say(fmt::format("fit {} of ~{}: {} objective {:.4g} (gap {:+.0f} %); best so far {} {:.4g}; ~{:.0f} min left",
                   e.fits_done, std::max(e.fits_planned, e.fits_done), e.candidate->label, e.candidate->fit.objective,
                   -100 * e.candidate->reduction, e.best_label, e.best_objective, e.minutes_left));

@@ -70,6 +70,8 @@ DiagnoseJobResult diagnose_job(const CalibrationJob& job, const DiagnoseJobOptio
   if (noise_replicates > 0) {
     board.message(fmt::format("measuring the packing-noise band at the baseline ({} packings)", noise_replicates));
     model.measure_noise(baseline, noise_replicates);
+    for (std::size_t t = 0; t < job.tests.size(); ++t)
+      board.message(fmt::format("packing-noise band of test {}: {} degrees of freedom", job.tests[t].name, model.noise_dof(t)));
   }
   // The baseline is refitted on the diagnosis residuals (which add the observables to the
   // fit's curves) from the fit's optimum with the candidates' budget, so that a candidate
