@@ -42,6 +42,7 @@ void register_fit(CLI::App& app) {
         std::cout << fmt::format("  {:<22} {:.5g}   95% [{:.5g}, {:.5g}]{}\n", p.name, p.value, p.lower_95, p.upper_95,
                                  p.identifiable ? "" : "   NOT PINNED: " + p.reason +
                                                            (p.suggestion.empty() ? "" : "; try " + p.suggestion));
+      for (const auto& w : result.warnings) std::cout << fmt::format("  warning: {}\n", w);
       for (std::size_t t = 0; t < result.checks.size(); ++t)
         for (const auto& c : result.checks[t])
           for (const auto& w : c.warnings) std::cout << fmt::format("  warning ({}): {}\n", job.tests[t].name, w);

@@ -35,7 +35,8 @@ nlohmann::json to_json(const CalibrationJob& job, const CalibrationResult& r) {
                                                                                           : nlohmann::json("inf")},
                       {"identifiable", p.identifiable},
                       {"reason", p.reason},
-                      {"suggested_test", p.suggestion}});
+                      {"suggested_test", p.suggestion},
+                      {"at_bound", p.at_bound}});
     if (!p.identifiable) not_pinned.push_back(p.name);
   }
   nlohmann::json history = nlohmann::json::array();
@@ -72,6 +73,7 @@ nlohmann::json to_json(const CalibrationJob& job, const CalibrationResult& r) {
   return {{"job", job.name},
           {"parameters", params},
           {"not_pinned", not_pinned},
+          {"warnings", r.warnings},
           {"objective", {{"value", r.best.objective}, {"nrmse", r.best.nrmse},
                          {"seed_scatter_nrmse", r.best.failed ? 0.0 : r.best.detail.seed_scatter_nrmse}}},
           {"optimizer", {{"algorithm", job.optimizer.algorithm}, {"evaluations", r.optimization.evaluations},

@@ -312,6 +312,16 @@ CalibrationResult calibrate(const CalibrationJob& job, Evaluator& evaluator, Pro
     est.reason = jacobian_ok ? id.parameters[p].reason : "the Jacobian could not be computed (a run failed)";
     est.suggestion = suggest_extra_test(est.name).value_or("");
     if (est.identifiable) est.suggestion.clear();
+    // Within 0.1 % of the unit box of a bound: the search stopped there, not at an optimum
+    // inside, and the interval is clipped by it.
+    const double u = result.best.unit_x[p];
+    est.at_bound = u <= kAtBoundUnit || u >= 1 - kAtBoundUnit;
+    if (est.at_bound)
+      result.warnings.push_back(fmt::format(
+          "{} ended at its {} bound {:.4g}: the fit stopped on the bound, not at an optimum inside it; widen the "
+          "bound if the value is plausible, or run `calib diagnose` to see whether an effect the model lacks pulls "
+          "it there",
+          est.name, u <= kAtBoundUnit ? "lower" : "upper", est.value));
     result.parameters.push_back(est);
   }
 

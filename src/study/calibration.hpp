@@ -74,6 +74,7 @@ struct ParameterEstimate {
   bool identifiable = true;
   std::string reason;                 // why it is not, if not
   std::string suggestion;             // a test that would pin it
+  bool at_bound = false;              // the estimate sits on one of its bounds
 };
 
 struct CalibrationResult {
@@ -83,6 +84,8 @@ struct CalibrationResult {
   std::vector<Evaluation> history;  // every evaluation in order (the optimizer's and the Jacobian's)
   nlohmann::json identifiability;
   std::vector<std::vector<RunChecks>> checks;  // [test][seed] at the optimum
+  // What the user must look at before trusting the estimate (a parameter that ended on a bound).
+  std::vector<std::string> warnings;
   int simulations_run = 0, cache_hits = 0;
   double wall_time_s = 0;
 };
@@ -104,6 +107,9 @@ struct LocalIdentifiability {
 // The residual covariance Sigma at an evaluated point (seed scatter plus a misfit floor).
 Eigen::MatrixXd residual_covariance(const Evaluation& best);
 LocalIdentifiability local_identifiability(FitProblem& problem, const Evaluation& best);
+
+// A parameter whose estimate lies within this much of a bound, on the unit box, is at the bound.
+inline constexpr double kAtBoundUnit = 1e-3;
 
 // Throws ConfigError naming the first test without a measured curve.
 void require_measurements(const CalibrationJob& job);

@@ -56,6 +56,7 @@ TEST(FitPipeline, LeastSquaresRecoversAnalyticTruthFromAFactorTwoAway) {
   EXPECT_TRUE(r.parameters[0].identifiable);
   EXPECT_LE(r.parameters[0].lower_95, r.parameters[0].value);
   EXPECT_GE(r.parameters[0].upper_95, r.parameters[0].value);
+  EXPECT_TRUE(r.warnings.empty());  // the truth lies inside the bounds: no estimate at a bound
 }
 
 TEST(FitPipeline, SecondRunResumesFromTheCacheWithoutRerunningAnySimulation) {
@@ -115,4 +116,25 @@ TEST(FitPipeline, FailedRunsAreReportedAndTheCalibrationGoesOn) {
   EXPECT_NE(q.sink.str().find("run failed, calibration goes on"), std::string::npos);
   // The failure is cached too: the same point is not run again.
   EXPECT_TRUE(fs::exists(evaluator.folder_of(r.history.front().simulation_keys.front()) / "failure.json"));
+}
+
+// A fit whose truth lies outside the bounds ends on a bound and says so, naming the parameter
+// and what to do; result.json carries the warning.
+TEST(FitPipeline, AFitThatEndsAtABoundSaysSo) {
+  const fs::path dir = fs::temp_directory_path() / "graincal-test-at-bound";
+  fs::remove_all(dir);
+  CalibrationJob job = analytic_job(dir, 11e6, 0.5);
+  job.free[1].lower = 0.6;  // the truth, 0.5, lies below
+  job.free[1].start = 0.7;
+  fakes::AnalyticEngine engine;
+  Quiet q;
+  Evaluator evaluator(engine, dir, 2, &q.board);
+  const CalibrationResult r = calibrate(job, evaluator, q.board);
+  EXPECT_FALSE(r.parameters[0].at_bound);
+  ASSERT_TRUE(r.parameters[1].at_bound) << r.parameters[1].value;
+  ASSERT_EQ(r.warnings.size(), 1u);
+  EXPECT_EQ(r.warnings.front(),
+            "static_friction ended at its lower bound 0.6: the fit stopped on the bound, not at an optimum inside it; "
+            "widen the bound if the value is plausible, or run `calib diagnose` to see whether an effect the model "
+            "lacks pulls it there");
 }
