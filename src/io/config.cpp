@@ -410,7 +410,7 @@ CalibrationJob load_job_file(const fs::path& path) {
 
   const auto free = root.array_of_tables("free");
   if (free.empty()) root.error_at(nullptr, "free", "at least one [[free]] parameter is needed");
-  for (const auto& f : free) {
+  for (auto f : free) {
     f.only(kFreeKeys);
     FreeParameter p;
     p.name = f.text("name");
@@ -421,6 +421,9 @@ CalibrationJob load_job_file(const fs::path& path) {
       if (std::find(known.begin(), known.end(), target) == known.end())
         f.error_at(nullptr, "targets", fmt::format("unknown target '{}' (known: {})", target, fmt::join(known, ", ")));
     }
+    // Bounds and start take the unit of what the parameter sets ("2 MPa" for a shear modulus).
+    if (const std::string unit = target_unit(p.targets.front()); unit != "1")
+      for (const char* key : {"lower", "upper", "start"}) f.set_unit(key, unit);
     p.lower = f.number("lower");
     p.upper = f.number("upper");
     if (!(p.upper > p.lower)) f.error_at(nullptr, "upper", "must exceed lower");

@@ -16,6 +16,7 @@
 #include <fmt/format.h>
 
 #include "core/error.hpp"
+#include "io/units.hpp"
 
 namespace graincal {
 namespace {
@@ -138,11 +139,6 @@ double parse_number(const std::string& text, char delimiter, const Where& where)
 enum class Quantity { time, displacement, load };
 constexpr std::array quantity_names{"Time", "Extension", "Load"};
 
-struct Unit {
-  std::string_view name;  // compared case-insensitively
-  double to_si;
-};
-
 std::optional<Quantity> quantity_of(std::string_view name) {
   const std::string key = lower(name);
   if (key == "time") return Quantity::time;
@@ -153,15 +149,12 @@ std::optional<Quantity> quantity_of(std::string_view name) {
   return {};
 }
 
-std::optional<double> unit_to_si(Quantity quantity, std::string_view unit) {
-  static const std::array<std::vector<Unit>, 3> units{{
-      {{"s", 1.0}, {"ms", 1e-3}, {"min", 60.0}},
-      {{"mm", 1e-3}, {"m", 1.0}, {"in", 0.0254}},
-      {{"n", 1.0}, {"kn", 1e3}, {"lbf", 4.4482216152605}},
-  }};
-  const std::string key = lower(unit);
-  for (const Unit& candidate : units[static_cast<std::size_t>(quantity)])
-    if (candidate.name == key) return candidate.to_si;
+// Column units are matched without regard to case (Bluehill writes "N" and "kN", others "n").
+std::optional<double> column_unit_to_si(Quantity quantity, std::string_view unit) {
+  static constexpr std::array<std::string_view, 3> si_units{"s", "m", "N"};
+  const std::string_view si_unit = si_units[static_cast<std::size_t>(quantity)];
+  for (const UnitInfo& candidate : unit_table())
+    if (candidate.si_unit == si_unit && lower(candidate.symbol) == lower(unit)) return candidate.to_si;
   return {};
 }
 
@@ -218,7 +211,7 @@ void resolve_units(Columns& columns, const std::vector<std::string>* units_row,
       where.line = units_line;
     }
     if (column.unit.empty()) fail_at(where, "no unit given");
-    const std::optional<double> to_si = unit_to_si(static_cast<Quantity>(q), column.unit);
+    const std::optional<double> to_si = column_unit_to_si(static_cast<Quantity>(q), column.unit);
     if (!to_si) fail_at(where, fmt::format("unknown unit '{}'", column.unit));
     column.to_si = *to_si;
   }

@@ -6,12 +6,14 @@
 #include <filesystem>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <fmt/format.h>
 #include <toml++/toml.h>
 
 #include "core/error.hpp"
+#include "io/units.hpp"
 
 namespace graincal {
 
@@ -43,11 +45,17 @@ class Section {
       if (fallback) return *fallback;
       error_at(nullptr, key, "missing");
     }
-    std::optional<double> value = node->value<double>();
-    if (!value || !(node->is_floating_point() || node->is_integer())) error_at(node, key, "expected a number");
-    if (!std::isfinite(*value)) error_at(node, key, "must be finite");
-    return *value;
+    return number_of(*node, key);
   }
+
+  // The SI unit of a field: set_unit's, else the one its name ends with (io/units.hpp).
+  std::optional<std::string> unit_of(const std::string& key) const {
+    const auto it = std::find_if(units_.begin(), units_.end(), [&](const auto& u) { return u.first == key; });
+    return it != units_.end() ? std::optional<std::string>(it->second) : si_unit_of_field(key);
+  }
+
+  // A field whose name does not carry its unit ([[free]] lower, upper and start) takes it here.
+  void set_unit(const std::string& key, std::string si_unit) { units_.emplace_back(key, std::move(si_unit)); }
 
   double positive(const std::string& key, std::optional<double> fallback = std::nullopt) const {
     const double v = number(key, fallback);
@@ -98,11 +106,7 @@ class Section {
     const toml::array* array = node->as_array();
     if (!array || array->empty()) error_at(node, key, "expected a non-empty array of numbers");
     std::vector<double> out;
-    for (const auto& item : *array) {
-      auto v = item.value<double>();
-      if (!v || !std::isfinite(*v)) error_at(&item, key, "expected a number in the array");
-      out.push_back(*v);
-    }
+    for (const auto& item : *array) out.push_back(number_of(item, key));
     return out;
   }
 
@@ -157,9 +161,25 @@ class Section {
   const std::string& file() const { return file_; }
 
  private:
+  // A TOML number, or a string with a unit ("10 mm/min") where the field has an SI unit.
+  double number_of(const toml::node& node, const std::string& key) const {
+    if (const auto* text = node.as_string()) {
+      const std::optional<std::string> si_unit = unit_of(key);
+      if (!si_unit) error_at(&node, key, "expected a number (this field has no unit, so no unit string)");
+      const auto value = parse_quantity(text->get(), *si_unit);
+      if (!value) error_at(&node, key, value.error());
+      return *value;
+    }
+    std::optional<double> value = node.value<double>();
+    if (!value || !(node.is_floating_point() || node.is_integer())) error_at(&node, key, "expected a number");
+    if (!std::isfinite(*value)) error_at(&node, key, "must be finite");
+    return *value;
+  }
+
   const toml::table* table_;
   std::string file_;
   std::string path_;
+  std::vector<std::pair<std::string, std::string>> units_;  // set_unit's, by field
 };
 
 

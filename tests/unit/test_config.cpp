@@ -63,7 +63,7 @@ INSTANTIATE_TEST_SUITE_P(
     Config, BadMaterial,
     ::testing::Values(BadCase{"material_unknown_field.toml", ":5: field 'particle.shear_modulus': unknown field"},
                       BadCase{"material_missing_field.toml", ":4: field 'particle.shear_modulus_pa': missing"},
-                      BadCase{"material_wrong_type.toml", ":7: field 'particle.density_kg_m3': expected a number"},
+                      BadCase{"material_wrong_type.toml", ":7: field 'particle.density_kg_m3': \"heavy\" is not a number with a unit (units of kg/m3: kg/m3, kg/m^3, g/cm3, g/cm^3)"},
                       BadCase{"material_out_of_range.toml",
                               ":6: field 'particle.poisson_ratio': must be in [0, 0.5], got 0.7"},
                       BadCase{"material_syntax.toml", ":16: Error while parsing value: could not determine value type"},
