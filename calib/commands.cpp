@@ -31,8 +31,10 @@ void register_run(CLI::App& app);
 void register_crosscheck(CLI::App& app);
 void register_sensitivity(CLI::App& app);
 void register_diagnose(CLI::App& app);
+void register_init(CLI::App& app);
 
 void register_all(CLI::App& app) {
+  register_init(app);
   register_fit(app);
   register_synth(app);
   register_run(app);

@@ -11,7 +11,6 @@ namespace {
 constexpr double kGravity = 9.81;
 // Thresholds for warnings, with their reasons.
 constexpr double kMaxTimestepFraction = 0.3;   // the seeds use 0.25 of the Rayleigh time
-constexpr double kMaxInertialNumber = 1e-3;    // quasi-static regime: I < 1e-3 (GDR MiDi 2004)
 // Kinetic energy against the piston work during loading. Measured on the 100 mm sunflower bed:
 // at most 4.3e-4 in healthy runs; 2e-3 to 6e-3 where the bed heated numerically (restitution
 // 0.375 and 0.2 at 0.25 T_R: KE rose to 1.5e-2 and 9.8e-2 J against 8e-6 J, in LIGGGHTS and
@@ -21,6 +20,17 @@ constexpr double kMaxForceBalance = 0.02;      // the acceptance limit of the ca
 constexpr double kMeanOverlapWarning = 0.03;   // Hertz is a small-strain theory: a few % of R
 constexpr double kMaxOverlapWarning = 0.10;
 }  // namespace
+
+double inertial_number(const Scenario& s, double piston_speed_m_s, double bed_height_m, double stress_pa) {
+  return piston_speed_m_s / bed_height_m * 2 * s.sizes.mean_radius_m() * std::sqrt(s.material.particle.density_kg_m3 / stress_pa);
+}
+
+double quasi_static_speedup(const Scenario& s, double lab_speed_m_s, double stress_pa, double target) {
+  const double at_lab_speed = inertial_number(s, lab_speed_m_s, s.apparatus.fill_height_m, stress_pa);
+  const double speedup = target / at_lab_speed;
+  const double unit = std::pow(10.0, std::floor(std::log10(speedup)) - 1);  // two significant digits
+  return std::max(1.0, std::floor(speedup / unit) * unit);
+}
 
 RunChecks check_run(const Scenario& s, const SimulationResult& r, int window_rows) {
   RunChecks c;
@@ -64,8 +74,7 @@ RunChecks check_run(const Scenario& s, const SimulationResult& r, int window_row
   const double area = std::numbers::pi * std::pow(s.apparatus.diameter_m / 2, 2);
   const double speed = s.protocol.loading_speed_m_s * s.numerics.piston_speedup;
   const double height = r.bed_height_after_fill_m > 0 ? r.bed_height_after_fill_m : s.apparatus.fill_height_m;
-  const double stress = target / area;
-  c.inertial_number = speed / height * 2 * s.sizes.mean_radius_m() * std::sqrt(s.material.particle.density_kg_m3 / stress);
+  c.inertial_number = inertial_number(s, speed, height, target / area);
 
   if (c.timestep_rayleigh_fraction > kMaxTimestepFraction)
     c.warnings.push_back(fmt::format("time step is {:.2f} of the Rayleigh time (above {:.2f})", c.timestep_rayleigh_fraction,

@@ -22,6 +22,17 @@ struct RunChecks {
   std::vector<std::string> warnings;
 };
 
+// Quasi-static loading: inertial number below this (GDR MiDi 2004).
+inline constexpr double kMaxInertialNumber = 1e-3;
+
+// I = (v / H) d sqrt(rho / sigma): strain rate, mean grain diameter, vertical stress.
+double inertial_number(const Scenario& scenario, double piston_speed_m_s, double bed_height_m, double stress_pa);
+
+// The piston speed-up (simulated speed / lab speed) that puts a test at `lab_speed_m_s` at
+// inertial number `target` under `stress_pa` in the scenario's bed, rounded down to two
+// significant digits and never below 1.
+double quasi_static_speedup(const Scenario& scenario, double lab_speed_m_s, double stress_pa, double target);
+
 // Force balance is averaged over windows of `window_rows` output rows: single rows ring as
 // contacts open and close, which is dynamics, not an error of the balance.
 RunChecks check_run(const Scenario& scenario, const SimulationResult& result, int window_rows = 25);

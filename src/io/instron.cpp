@@ -149,21 +149,9 @@ std::optional<Quantity> quantity_of(std::string_view name) {
   return {};
 }
 
-// Column units are matched without regard to case (Bluehill writes "N" and "kN", others "n").
 std::optional<double> column_unit_to_si(Quantity quantity, std::string_view unit) {
   static constexpr std::array<std::string_view, 3> si_units{"s", "m", "N"};
-  const std::string_view si_unit = si_units[static_cast<std::size_t>(quantity)];
-  for (const UnitInfo& candidate : unit_table())
-    if (candidate.si_unit == si_unit && lower(candidate.symbol) == lower(unit)) return candidate.to_si;
-  return {};
-}
-
-// "Load (kN)" -> {"Load", "kN"}; "Load" -> {"Load", ""}; "(kN)" -> {"", "kN"}.
-std::pair<std::string, std::string> split_name_unit(std::string_view label) {
-  const auto open = label.rfind('(');
-  if (open == std::string_view::npos || !label.ends_with(')')) return {std::string(label), ""};
-  return {std::string(trim(label.substr(0, open))),
-          std::string(trim(label.substr(open + 1, label.size() - open - 2)))};
+  return unit_to_si_any_case(unit, si_units[static_cast<std::size_t>(quantity)]);
 }
 
 struct Column {
@@ -340,6 +328,13 @@ std::string csv_quoted(std::string_view text) {
 
 }  // namespace
 
+std::pair<std::string, std::string> split_name_unit(std::string_view label) {
+  const auto open = label.rfind('(');
+  if (open == std::string_view::npos || !label.ends_with(')')) return {std::string(trim(label)), ""};
+  return {std::string(trim(label.substr(0, open))),
+          std::string(trim(label.substr(open + 1, label.size() - open - 2)))};
+}
+
 InstronData read_instron_csv(const std::filesystem::path& path) {
   const std::vector<Line> lines = read_lines(path);
   const char delimiter = detect_delimiter(lines);
@@ -360,7 +355,8 @@ InstronData read_instron_csv(const std::filesystem::path& path) {
                 units_row ? lines[first_row].number : 0, {path, lines[names].number});
   if (units_row) ++first_row;
 
-  InstronData data{path, parse_header(lines, names, delimiter), {}, false};
+  InstronData data{path, parse_header(lines, names, delimiter), {}, delimiter != ',', {}, false};
+  for (std::size_t i = 0; i < names; ++i) data.header_line_numbers.push_back(lines[i].number);
   data.curve = parse_rows(lines, first_row, columns, labels, delimiter, path);
   make_compression_positive(data.curve);
   data.synthetic = says_synthetic(data.header);

@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <string>
+#include <string_view>
 #include <utility>
 #include <vector>
 
@@ -19,6 +20,8 @@ using HeaderLines = std::vector<std::pair<std::string, std::string>>;
 struct InstronData {
   std::filesystem::path path;
   HeaderLines header;  // the key,value lines above the column names, in file order
+  std::vector<std::size_t> header_line_numbers;  // 1-based, one per header entry
+  bool decimal_comma = false;  // ';' or tab delimited: a ',' in a number is a decimal comma
   Curve curve;         // SI, positive in compression
   bool synthetic = false;  // the header says the data are synthetic, not measured
 };
@@ -31,6 +34,9 @@ struct InstronData {
 // If most nonzero loads are negative, extension and load are both negated (compression positive).
 // Throws ConfigError "<file>[:<line>][: field '<column>']: <problem>" on anything it cannot read.
 InstronData read_instron_csv(const std::filesystem::path& path);
+
+// "Load (kN)" -> {"Load", "kN"}; "Load" -> {"Load", ""}; "(kN)" -> {"", "kN"}.
+std::pair<std::string, std::string> split_name_unit(std::string_view label);
 
 // Measurement noise of an Instron 5581 with its load cell.
 struct InstronNoise {

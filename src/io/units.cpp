@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cctype>
 #include <charconv>
 #include <cmath>
 
@@ -61,6 +62,18 @@ std::optional<std::string> si_unit_of_field(std::string_view field_name) {
 std::optional<double> unit_to_si(std::string_view symbol, std::string_view si_unit) {
   for (const UnitInfo& unit : unit_table())
     if (unit.symbol == symbol && unit.si_unit == si_unit) return unit.to_si;
+  return std::nullopt;
+}
+
+std::optional<double> unit_to_si_any_case(std::string_view symbol, std::string_view si_unit) {
+  if (const auto exact = unit_to_si(symbol, si_unit)) return exact;
+  const auto lower = [](std::string_view text) {
+    std::string out(text);
+    for (char& c : out) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    return out;
+  };
+  for (const UnitInfo& unit : unit_table())
+    if (unit.si_unit == si_unit && lower(unit.symbol) == lower(symbol)) return unit.to_si;
   return std::nullopt;
 }
 

@@ -30,6 +30,10 @@ std::optional<std::string> si_unit_of_field(std::string_view field_name);
 // Factor to SI of `symbol` when it is a unit of `si_unit`; none otherwise.
 std::optional<double> unit_to_si(std::string_view symbol, std::string_view si_unit);
 
+// The same, the exact symbol first, else one that differs only in case: instrument exports
+// write "KN" or "n" where a person writes "kN" and "N".
+std::optional<double> unit_to_si_any_case(std::string_view symbol, std::string_view si_unit);
+
 // "10 mm/min" in m/s -> 1.6667e-4. The number is a TOML-style decimal (point, optional
 // exponent); the unit follows with or without a space. The error says what is wrong with the
 // text (no number, no unit, an unknown unit, or a unit of another quantity), without a location.

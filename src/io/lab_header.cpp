@@ -1,0 +1,124 @@
+#include "io/lab_header.hpp"
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+
+#include <fmt/format.h>
+
+#include "core/error.hpp"
+#include "io/units.hpp"
+
+namespace graincal {
+namespace {
+
+std::string normalised(std::string_view text) {
+  std::string out;
+  for (char c : text) {
+    const auto u = static_cast<unsigned char>(c);
+    if (std::isspace(u)) {
+      if (!out.empty() && out.back() != ' ') out += ' ';
+    } else {
+      out += static_cast<char>(std::tolower(u));
+    }
+  }
+  while (!out.empty() && out.back() == ' ') out.pop_back();
+  return out;
+}
+
+[[noreturn]] void fail_at(const std::filesystem::path& file, std::size_t line, const std::string& key,
+                          const std::string& problem) {
+  throw ConfigError(fmt::format("{}:{}: field '{}': {}", file.string(), line, key, problem));
+}
+
+// The value of a header line in SI: the unit from the key's "(unit)" or after the number.
+HeaderQuantity read_quantity(const InstronData& data, std::size_t entry, const LabHeaderField& field) {
+  const auto& [key, raw] = data.header[entry];
+  const std::size_t line = data.header_line_numbers[entry];
+  std::string value = raw;
+  if (data.decimal_comma) std::replace(value.begin(), value.end(), ',', '.');
+  const std::string unit = split_name_unit(key).second;
+  // Exports vary the case of units ("KN", "mm/Min"); a unit in the key applies to the number.
+  const std::optional<double> factor = unit.empty() ? std::optional<double>(1.0) : unit_to_si_any_case(unit, field.si_unit);
+  const auto number = factor ? parse_quantity(unit.empty() ? value : value + " " + field.si_unit, field.si_unit)
+                             : parse_quantity(value + " " + unit, field.si_unit);  // says what is wrong with the unit
+  if (!number) fail_at(data.path, line, key, number.error());
+  return {*number * *factor, key, raw, line};
+}
+
+}  // namespace
+
+const std::vector<LabHeaderField>& lab_header_fields() {
+  static const std::vector<LabHeaderField> fields = {
+      {&LabHeader::diameter_m, "specimen diameter", "m", "\"Specimen diameter (mm)\",\"100\"",
+       {"specimen diameter", "diameter", "cylinder diameter", "sample diameter", "inner diameter"}, true},
+      {&LabHeader::cylinder_height_m, "cylinder height", "m", "\"Cylinder height (mm)\",\"80\"",
+       {"cylinder height", "container height", "cell height"}, false},
+      {&LabHeader::fill_height_m, "fill height", "m", "\"Fill height (mm)\",\"80\"",
+       {"fill height", "specimen height", "sample height", "bed height", "initial height"}, true},
+      {&LabHeader::fill_mass_kg, "fill mass", "kg", "\"Fill mass (g)\",\"262.4\"",
+       {"fill mass", "specimen mass", "sample mass", "mass", "specimen weight", "sample weight", "weight"}, true},
+      {&LabHeader::preload_force_n, "preload", "N", "\"Preload (N)\",\"20\"",
+       {"preload", "pre-load", "preload force", "preload value"}, true},
+      {&LabHeader::preload_speed_m_s, "preload speed", "m/s", "\"Preload speed (mm/min)\",\"10\"",
+       {"preload speed", "pre-load speed", "preload rate", "pre-load rate"}, false},
+      {&LabHeader::test_speed_m_s, "test speed", "m/s", "\"Test speed (mm/min)\",\"10\"",
+       {"test speed", "test rate", "crosshead speed", "rate", "rate 1", "loading rate", "loading speed"}, true},
+      {&LabHeader::unloading_speed_m_s, "unloading speed", "m/s", "\"Unload speed (mm/min)\",\"10\"",
+       {"unload speed", "unloading speed", "return speed", "unload rate", "unloading rate"}, false},
+      {&LabHeader::load_limit_n, "load limit", "N", "\"Load limit (N)\",\"800\"",
+       {"load limit", "maximum load", "max load", "target load", "end of test load", "peak load limit"}, true},
+      {&LabHeader::unload_end_n, "unload end", "N", "\"Unload end (N)\",\"5\"",
+       {"unload end", "unloading end", "unload limit", "unload end load", "return load", "end load"}, true},
+      {&LabHeader::sample_rate_hz, "sample rate", "Hz", "\"Sample rate (Hz)\",\"500\"",
+       {"sample rate", "data rate", "sampling rate", "acquisition rate"}, false},
+  };
+  return fields;
+}
+
+LabHeader read_lab_header(const InstronData& data) {
+  LabHeader header;
+  header.file = data.path;
+  for (std::size_t entry = 0; entry < data.header.size(); ++entry) {
+    const std::string name = normalised(split_name_unit(data.header[entry].first).first);
+    for (const LabHeaderField& field : lab_header_fields()) {
+      if (std::find(field.spellings.begin(), field.spellings.end(), name) == field.spellings.end()) continue;
+      auto& slot = header.*field.member;
+      if (slot)
+        fail_at(data.path, data.header_line_numbers[entry], data.header[entry].first,
+                fmt::format("a second {} (the first is '{}' on line {})", field.name, slot->label, slot->line));
+      slot = read_quantity(data, entry, field);
+    }
+  }
+  for (const LabHeaderField& field : lab_header_fields())
+    if (field.required && !(header.*field.member))
+      throw ConfigError(fmt::format("{}: the header gives no {} (a line such as {} above the column names)",
+                                    data.path.string(), field.name, field.example));
+  return header;
+}
+
+void check_same_lot(const std::vector<LabHeader>& headers) {
+  if (headers.empty()) return;
+  const LabHeader& first = headers.front();
+  for (const LabHeader& other : headers)
+    for (const LabHeaderField& field : lab_header_fields()) {
+      if (field.member == &LabHeader::fill_mass_kg) continue;  // each specimen has its own
+      const auto& a = first.*field.member;
+      const auto& b = other.*field.member;
+      if (a && !b)
+        throw ConfigError(fmt::format("{}: the header gives no {}, which {}:{} gives ('{}'); the specimens of one lot "
+                                      "share apparatus and protocol",
+                                      other.file.string(), field.name, first.file.string(), a->line, a->label));
+      if (!a && b)
+        fail_at(other.file, b->line, b->label,
+                fmt::format("{} gives no {}; the specimens of one lot share apparatus and protocol",
+                            first.file.string(), field.name));
+      if (a && b && std::abs(a->value_si - b->value_si) > 1e-6 * std::abs(a->value_si))
+        fail_at(other.file, b->line, b->label,
+                fmt::format("{} differs from {} in {}:{} ('{}'); the specimens of one lot share apparatus and protocol: "
+                            "make one job per lot",
+                            b->text, a->text, first.file.string(), a->line, a->label));
+    }
+}
+
+}  // namespace graincal

@@ -1,0 +1,189 @@
+// calib init: a lot's Bluehill exports (three format variants) give one job that reads back
+// with their apparatus, protocol and fill masses; disagreeing specimens and a missing header
+// field get exact messages; and the written job runs `calib fit` unchanged.
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include <fmt/format.h>
+
+#include "core/error.hpp"
+#include "core/text_file.hpp"
+#include "evaluate/checks.hpp"
+#include "io/config.hpp"
+#include "io/instron.hpp"
+#include "io/lab_header.hpp"
+#include "study/job_init.hpp"
+
+using namespace graincal;
+namespace fs = std::filesystem;
+
+namespace {
+
+const fs::path kLot = fs::path(GRAINCAL_SOURCE_DIR) / "data" / "examples" / "lab_lot";
+const fs::path kCiLot = fs::path(GRAINCAL_TEST_DATA) / "bluehill";
+
+std::vector<fs::path> specimens(const fs::path& folder) {
+  return {folder / "specimen_1.csv", folder / "specimen_2.csv", folder / "specimen_3.csv"};
+}
+
+JobInitOptions options_for(const std::vector<fs::path>& files, const fs::path& job_file) {
+  JobInitOptions o;
+  o.measurements = files;
+  o.material = "sunflower";
+  o.job_file = job_file;
+  o.name = "lot-test";
+  o.radius_m = {3.5e-3, 4.0e-3, 4.5e-3};
+  o.mass_fraction = {0.3, 0.4, 0.3};
+  return o;
+}
+
+fs::path fresh_dir(const std::string& name) {
+  const fs::path dir = fs::temp_directory_path() / name;
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir;
+}
+
+// A copy of `from` with one header line replaced (or removed when `with` is empty).
+fs::path edited_copy(const fs::path& from, const fs::path& to, const std::string& line, const std::string& with) {
+  std::string text = read_text_file(from);
+  const auto at = text.find(line);
+  EXPECT_NE(at, std::string::npos) << line;
+  text.replace(at, line.size() + 1, with.empty() ? "" : with + "\n");
+  std::ofstream(to) << text;
+  return to;
+}
+
+std::string init_error(const JobInitOptions& o) {
+  try {
+    init_job(o);
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  return "no error";
+}
+
+}  // namespace
+
+TEST(LabHeader, EveryFormatVariantGivesTheSameTest) {
+  // Comma and decimal point in N; semicolon, decimal comma, kN and a units row; tab, units in
+  // the values, compression negative.
+  for (const auto& file : specimens(kLot)) {
+    const LabHeader h = read_lab_header(read_instron_csv(file));
+    EXPECT_DOUBLE_EQ(h.diameter_m->value_si, 0.1) << file;
+    EXPECT_DOUBLE_EQ(h.fill_height_m->value_si, 0.08) << file;
+    EXPECT_DOUBLE_EQ(h.preload_force_n->value_si, 20) << file;
+    EXPECT_NEAR(h.test_speed_m_s->value_si, 10e-3 / 60, 1e-15) << file;
+    EXPECT_DOUBLE_EQ(h.load_limit_n->value_si, 800) << file;
+    EXPECT_DOUBLE_EQ(h.unload_end_n->value_si, 5) << file;
+    EXPECT_DOUBLE_EQ(h.sample_rate_hz->value_si, 50) << file;
+    EXPECT_FALSE(h.cylinder_height_m) << file;
+    EXPECT_GT(h.fill_mass_kg->value_si, 0.2) << file;
+  }
+}
+
+TEST(JobInit, TheLotGivesAJobThatReadsBackWithItsHeaders) {
+  const fs::path dir = fresh_dir("graincal_job_init");
+  const fs::path job_file = dir / "job.toml";
+  const JobInit init = init_job(options_for(specimens(kLot), job_file));
+  std::ofstream(job_file) << init.job_text;
+  const CalibrationJob job = load_job_file(job_file);
+  ASSERT_EQ(job.tests.size(), 3u);
+  for (std::size_t k = 0; k < 3; ++k) {
+    const LabHeader h = read_lab_header(read_instron_csv(specimens(kLot)[k]));
+    const Scenario& s = job.tests[k].scenario;
+    EXPECT_NEAR(s.sample_mass_kg, h.fill_mass_kg->value_si, 1e-12) << k;
+    EXPECT_EQ(fs::weakly_canonical(job.tests[k].measurement_path), fs::weakly_canonical(specimens(kLot)[k]));
+    EXPECT_DOUBLE_EQ(s.apparatus.diameter_m, 0.1);
+    EXPECT_DOUBLE_EQ(s.apparatus.fill_height_m, 0.08);
+    EXPECT_DOUBLE_EQ(s.apparatus.height_m, 0.08);  // no cylinder height in the exports: the fill height
+    EXPECT_DOUBLE_EQ(s.protocol.preload_force_n, 20);
+    EXPECT_DOUBLE_EQ(s.protocol.target_force_n, 800);
+    EXPECT_DOUBLE_EQ(s.protocol.end_force_n, 5);
+    EXPECT_NEAR(s.protocol.loading_speed_m_s, 10e-3 / 60, 1e-15);
+    EXPECT_EQ(s.material.name, "sunflower");
+  }
+  // The speed-ups put the peak and the preload at the quasi-static target, within the
+  // rounding to two significant digits (at most 10 % below).
+  const Scenario& s = job.tests[0].scenario;
+  const double area = 3.141592653589793 * 0.05 * 0.05;
+  const double at_peak = inertial_number(s, s.protocol.loading_speed_m_s * s.numerics.piston_speedup, 0.08, 800 / area);
+  const double at_preload = inertial_number(s, s.protocol.preload_speed_m_s * s.numerics.preload_speedup, 0.08, 20 / area);
+  EXPECT_LE(at_peak, kInitInertialNumber);
+  EXPECT_GT(at_peak, 0.9 * kInitInertialNumber);
+  EXPECT_LE(at_preload, kInitInertialNumber);
+  EXPECT_GT(at_preload, 0.9 * kInitInertialNumber);
+  // Bounds a factor 5 around the material's 11 MPa, started at it.
+  ASSERT_EQ(job.free.size(), 2u);
+  EXPECT_NEAR(job.free[0].lower, 2.2e6, 1e-3);
+  EXPECT_NEAR(job.free[0].upper, 55e6, 1e-3);
+  EXPECT_NEAR(job.free[0].start, 11e6, 1e-3);
+  EXPECT_EQ(job.free[1].name, "static_friction");
+  // The notes say what the job took that the exports do not say.
+  EXPECT_NE(init.job_text.find("# - the exports give no cylinder height"), std::string::npos);
+}
+
+TEST(JobInit, TwoSpecimensThatDisagreeAreNamed) {
+  const fs::path dir = fresh_dir("graincal_job_init_disagree");
+  auto files = specimens(kLot);
+  files[2] = edited_copy(files[2], dir / "specimen_3.csv", "Preload\t20 N", "Preload\t25 N");
+  const std::string first = files[0].string();
+  const auto line = [&] {
+    const LabHeader h = read_lab_header(read_instron_csv(files[2]));
+    return h.preload_force_n->line;
+  }();
+  EXPECT_EQ(init_error(options_for(files, dir / "job.toml")),
+            fmt::format("{}:{}: field 'Preload': 25 N differs from 20 in {}:{} ('Preload (N)'); the specimens of one lot "
+                        "share apparatus and protocol: make one job per lot",
+                        files[2].string(), line, first, read_lab_header(read_instron_csv(files[0])).preload_force_n->line));
+}
+
+TEST(JobInit, AMissingHeaderFieldIsAskedForByName) {
+  const fs::path dir = fresh_dir("graincal_job_init_missing");
+  auto files = specimens(kLot);
+  const std::string mass_line = [&] {
+    const LabHeader h = read_lab_header(read_instron_csv(files[0]));
+    return fmt::format("\"{}\",\"{}\"", h.fill_mass_kg->label, h.fill_mass_kg->text);
+  }();
+  files[0] = edited_copy(files[0], dir / "specimen_1.csv", mass_line, "");
+  EXPECT_EQ(init_error(options_for(files, dir / "job.toml")),
+            fmt::format("{}: the header gives no fill mass (a line such as \"Fill mass (g)\",\"262.4\" above the column names)",
+                        files[0].string()));
+}
+
+TEST(JobInit, AHeaderUnitOfAnotherQuantityIsAnError) {
+  const fs::path dir = fresh_dir("graincal_job_init_unit");
+  const fs::path file = edited_copy(specimens(kLot)[0], dir / "specimen_1.csv", "\"Preload (N)\",\"20\"", "\"Preload (mm)\",\"20\"");
+  try {
+    read_lab_header(read_instron_csv(file));
+    FAIL() << "accepted";
+  } catch (const ConfigError& e) {
+    const std::string message = e.what();
+    EXPECT_NE(message.find(": field 'Preload (mm)': 'mm' in \"20 mm\" is a unit of m, not of N (give one of N, mN, kN, lbf)"),
+              std::string::npos)
+        << message;
+  }
+}
+
+TEST(JobInit, TheWrittenJobRunsCalibFitUnchanged) {
+  // The CI-scale lot (40 mm; tests/data/bluehill/lab_scenario.toml names how it was made).
+  const fs::path dir = fresh_dir("graincal_job_init_fit");
+  const fs::path job_file = dir / "job.toml";
+  const std::string init = fmt::format("{} init {}/specimen_1.csv {}/specimen_2.csv {}/specimen_3.csv --material sunflower "
+                                       "--radius-mm 3.5 4.0 4.5 --mass-fraction 0.3 0.4 0.3 --name ci-lot --out {} > {}/init.log",
+                                       GRAINCAL_CALIB_EXE, kCiLot.string(), kCiLot.string(), kCiLot.string(),
+                                       job_file.string(), dir.string());
+  ASSERT_EQ(std::system(init.c_str()), 0) << read_text_file(dir / "init.log");
+  // One optimizer evaluation keeps it short; the job file itself is used as written.
+  const std::string fit = fmt::format("cd {} && {} fit job.toml --max-evaluations 1 > fit.log 2>&1", dir.string(),
+                                      GRAINCAL_CALIB_EXE);
+  ASSERT_EQ(std::system(fit.c_str()), 0) << read_text_file(dir / "fit.log");
+  const fs::path result = dir / "runs" / "ci-lot" / "result" / "result.json";
+  ASSERT_TRUE(fs::exists(result)) << read_text_file(dir / "fit.log");
+  const std::string json = read_text_file(result);
+  EXPECT_NE(json.find("\"specimen_3\""), std::string::npos);
+}
