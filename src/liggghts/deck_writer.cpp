@@ -80,6 +80,9 @@ std::string contact_model(const ContactLaw& law) {
                      law.cohesion_energy_density_j_m3 > 0 ? " cohesion sjkr" : "");
 }
 
+// The wall-wall entry (22) of a pair matrix never acts; it repeats the particle-wall value.
+std::string pair_matrix(double pp, double pw) { return fmt::format("2 {} {} {} {}", n(pp), n(pw), n(pw), n(pw)); }
+
 // Type 1: grain, type 2: wall steel. Pair matrices are (11 12 21 22).
 // law.plasticity_ratio > 0 switches the normal model to edinburgh (EEPA) with the unloading
 // stiffness k2 = k1 / (1 - lambda_p) on every pair, no adhesion, exponents 1.5 (Hertz loading),
@@ -88,25 +91,18 @@ std::string contact_model(const ContactLaw& law) {
 std::string material_block(const MaterialSet& m, double timestep, const ContactLaw& law = {},
                            double reference_overlap_m = 0) {
   const double plasticity_ratio = law.plasticity_ratio;
-  const auto pair = [](double pp, double pw) { return fmt::format("2 {} {} {} {}", n(pp), n(pw), n(pw), n(pw)); };
-  std::string out;
-  out += fmt::format("fix m1 all property/global youngsModulus peratomtype {} {}\n", n(m.particle.youngs_modulus_pa()),
-                     n(m.wall.youngs_modulus_pa()));
-  out += fmt::format("fix m2 all property/global poissonsRatio peratomtype {} {}\n", n(m.particle.poisson_ratio),
-                     n(m.wall.poisson_ratio));
-  // The wall-wall entry (22) never acts; it repeats the particle-wall value.
   const bool eepa = plasticity_ratio > 0;
-  const auto restitution = [&](double e) { return eepa ? edinburgh_restitution(e, reference_overlap_m) : e; };
-  out += fmt::format("fix m3 all property/global coefficientRestitution peratomtypepair {}\n",
-                     pair(restitution(m.particle_particle.restitution), restitution(m.particle_wall.restitution)));
-  out += fmt::format("fix m4 all property/global coefficientFriction peratomtypepair {}\n",
-                     pair(m.particle_particle.static_friction, m.particle_wall.static_friction));
-  out += fmt::format("fix m5 all property/global coefficientRollingFriction peratomtypepair {}\n",
-                     pair(m.particle_particle.rolling_friction, m.particle_wall.rolling_friction));
+  MaterialSet contact = m;  // EEPA takes the restitution that gives Hertz's damping
+  if (eepa) {
+    contact.particle_particle.restitution = edinburgh_restitution(m.particle_particle.restitution, reference_overlap_m);
+    contact.particle_wall.restitution = edinburgh_restitution(m.particle_wall.restitution, reference_overlap_m);
+  }
+  std::string out = material_property_lines(contact);
   if (eepa) {
     if (plasticity_ratio >= 1) throw ConfigError(fmt::format("contact_plasticity_ratio {} must be below 1", plasticity_ratio));
     const double k2_over_k1 = 1 / (1 - plasticity_ratio);
-    out += fmt::format("fix m6 all property/global UnloadingStiffness peratomtypepair {}\n", pair(k2_over_k1, k2_over_k1));
+    out += fmt::format("fix m6 all property/global UnloadingStiffness peratomtypepair {}\n",
+                       pair_matrix(k2_over_k1, k2_over_k1));
     out += "fix m7 all property/global coefficientAdhesionStiffness peratomtypepair 2 0 0 0 0\n";
     out += "fix m8 all property/global pullOffForce peratomtypepair 2 0 0 0 0\n";
     out += "fix m9 all property/global surfaceEnergy peratomtypepair 2 0 0 0 0\n";
@@ -116,7 +112,7 @@ std::string material_block(const MaterialSet& m, double timestep, const ContactL
   }
   if (law.cohesion_energy_density_j_m3 > 0)
     out += fmt::format("fix mcoh all property/global cohesionEnergyDensity peratomtypepair {}\n",
-                       pair(law.cohesion_energy_density_j_m3, law.cohesion_energy_density_j_m3));
+                       pair_matrix(law.cohesion_energy_density_j_m3, law.cohesion_energy_density_j_m3));
   out += fmt::format("pair_style gran {}\n", contact_model(law));
   out += "pair_coeff * *\n";
   out += fmt::format("timestep {}\n", n(timestep));
@@ -210,6 +206,23 @@ std::string checked_identifier(const std::string& text, const std::string& field
                                   field, text));
   return text;
 }
+
+std::string material_property_lines(const MaterialSet& m) {
+  std::string out;
+  out += fmt::format("fix m1 all property/global youngsModulus peratomtype {} {}\n", n(m.particle.youngs_modulus_pa()),
+                     n(m.wall.youngs_modulus_pa()));
+  out += fmt::format("fix m2 all property/global poissonsRatio peratomtype {} {}\n", n(m.particle.poisson_ratio),
+                     n(m.wall.poisson_ratio));
+  out += fmt::format("fix m3 all property/global coefficientRestitution peratomtypepair {}\n",
+                     pair_matrix(m.particle_particle.restitution, m.particle_wall.restitution));
+  out += fmt::format("fix m4 all property/global coefficientFriction peratomtypepair {}\n",
+                     pair_matrix(m.particle_particle.static_friction, m.particle_wall.static_friction));
+  out += fmt::format("fix m5 all property/global coefficientRollingFriction peratomtypepair {}\n",
+                     pair_matrix(m.particle_particle.rolling_friction, m.particle_wall.rolling_friction));
+  return out;
+}
+
+std::string elastic_contact_model() { return contact_model({}); }
 
 std::string number(double value, const std::string& field) {
   if (!std::isfinite(value)) throw ConfigError(fmt::format("field '{}': {} is not a finite number", field, value));

@@ -49,6 +49,15 @@ std::string vtk_dump_commands(long every_steps);
 inline constexpr double kEepaReferenceOverlapRatio = 0.002;
 double edinburgh_restitution(double restitution, double reference_overlap_m);
 
+// The Hertz-Mindlin contact material of a deck, types 1 = grain and 2 = wall: the
+// `fix property/global` lines youngsModulus and poissonsRatio (per type), coefficientRestitution,
+// coefficientFriction and coefficientRollingFriction (per type pair). Every deck's material
+// block starts with these lines, and so does the calibrated material's include file.
+std::string material_property_lines(const MaterialSet& material);
+// The elastic contact model those lines go with: "model hertz tangential history
+// rolling_friction cdt" (for pair_style gran and fix wall/gran).
+std::string elastic_contact_model();
+
 // The whitelist every piece of user text passes before it may reach a deck.
 // Throws ConfigError naming `field` when `text` is not a plain identifier.
 std::string checked_identifier(const std::string& text, const std::string& field);
