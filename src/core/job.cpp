@@ -58,6 +58,11 @@ double get_target(const Scenario& scenario, const std::string& target) {
   return it->second.field(const_cast<Scenario&>(scenario));
 }
 
+bool is_material_target(const std::string& target) {
+  if (!accessors().count(target)) throw ConfigError("unknown parameter target '" + target + "'");
+  return target.find('.') != std::string::npos;
+}
+
 std::string target_unit(const std::string& target) {
   const auto it = accessors().find(target);
   if (it == accessors().end()) throw ConfigError("unknown parameter target '" + target + "'");

@@ -114,6 +114,10 @@ struct CalibrationJob {
 // "particle_particle.static_friction", ...); throws ConfigError for an unknown target.
 void set_target(Scenario& scenario, const std::string& target, double value);
 double get_target(const Scenario& scenario, const std::string& target);
+// Whether a target is a field of the material file: "<table>.<field>" names field <field> of
+// table [<table>] (particle, wall, particle_particle, particle_wall). The others (compliance,
+// plasticity, cohesion) are settings of the scenario. Throws ConfigError for an unknown target.
+bool is_material_target(const std::string& target);
 // The SI unit of a target ("Pa", "m/N", "kg/m3", or "1" for a ratio or coefficient).
 std::string target_unit(const std::string& target);
 const std::vector<std::string>& known_targets();

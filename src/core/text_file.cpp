@@ -3,6 +3,8 @@
 #include <fstream>
 #include <sstream>
 
+#include "core/error.hpp"
+
 namespace graincal {
 
 std::string read_text_file(const std::filesystem::path& path) {
@@ -10,6 +12,12 @@ std::string read_text_file(const std::filesystem::path& path) {
   std::stringstream buffer;
   buffer << in.rdbuf();
   return buffer.str();
+}
+
+void write_text_file(const std::filesystem::path& path, const std::string& text) {
+  std::ofstream out(path, std::ios::binary);
+  if (!out) throw ConfigError("cannot write " + path.string());
+  out << text;
 }
 
 }  // namespace graincal

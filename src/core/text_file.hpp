@@ -1,5 +1,5 @@
 #pragma once
-// Whole-file reads for logs, dumps and reports: empty text when the file is missing or
+// Whole-file reads and writes for logs, dumps and reports: empty text when the file is missing or
 // unreadable (a run that never wrote its log is classified by its callers).
 #include <filesystem>
 #include <string>
@@ -7,5 +7,7 @@
 namespace graincal {
 
 std::string read_text_file(const std::filesystem::path& path);
+// Writes `text` to `path` (replacing it); throws ConfigError when the file cannot be written.
+void write_text_file(const std::filesystem::path& path, const std::string& text);
 
 }  // namespace graincal

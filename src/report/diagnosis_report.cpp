@@ -9,6 +9,7 @@
 #include <fmt/format.h>
 
 #include "core/error.hpp"
+#include "core/text_file.hpp"
 
 namespace graincal::diagnosis {
 namespace {
@@ -73,12 +74,6 @@ std::string feature_table(const WhereAnalysis& before, const WhereAnalysis* afte
   return out;
 }
 
-void write_text(const std::filesystem::path& path, const std::string& text) {
-  std::ofstream out(path);
-  if (!out) throw ConfigError("cannot write " + path.string());
-  out << text;
-}
-
 void write_csvs(const DiagnosisResult& d, const ReportFiles& files) {
   const Candidate* best = d.best_candidate();
   std::string residuals = "test,branch,feature,force_n,residual_before,residual_after,band\n";
@@ -90,14 +85,14 @@ void write_csvs(const DiagnosisResult& d, const ReportFiles& files) {
                              r0[i].unloading ? "unloading" : "loading", r0[i].feature, r0[i].force_n, r0[i].value,
                              after, r0[i].band);
   }
-  write_text(files.residuals_csv, residuals);
+  write_text_file(files.residuals_csv, residuals);
   std::string features = "feature,z_rms_before,z_rms_after,rms_before,rms_after\n";
   for (const auto& f : d.before.pooled) {
     const FeatureStats* a = best ? d.after.pooled_feature(f.feature) : nullptr;
     features += fmt::format("{},{:.6g},{:.6g},{:.6g},{:.6g}\n", f.feature, f.z_rms, a ? a->z_rms : kNaN, f.rms,
                             a ? a->rms : kNaN);
   }
-  write_text(files.features_csv, features);
+  write_text_file(files.features_csv, features);
 }
 
 // gnuplot scripts read the CSVs; the PNGs are drawn from them, never from memory.
@@ -129,8 +124,8 @@ bool draw_plots(const ReportFiles& files, const std::filesystem::path& dir, cons
       "       '' using 4:(strcol(2) eq b ? 100*$6 : NaN) skip 1 with points pt 5 ps 0.6 title 'with {2}'\n"
       "}}\nunset multiplot\n",
       files.residuals_png.string(), files.residuals_csv.string(), best_label);
-  write_text(dir / "features.gp", features_script);
-  write_text(dir / "residuals.gp", residuals_script);
+  write_text_file(dir / "features.gp", features_script);
+  write_text_file(dir / "residuals.gp", residuals_script);
   if (settings.gnuplot.empty()) {
     message = "no gnuplot configured; the scripts features.gp and residuals.gp are written";
     return false;
@@ -307,8 +302,8 @@ ReportFiles write_report(const DiagnosisResult& d, const std::filesystem::path& 
   write_csvs(d, files);
   const Candidate* best = d.best_candidate();
   files.plots_drawn = draw_plots(files, directory, settings, best ? best->label : "no candidate", files.plot_message);
-  write_text(files.json, to_json(d).dump(2));
-  write_text(files.markdown, report_markdown(d, settings, files));
+  write_text_file(files.json, to_json(d).dump(2));
+  write_text_file(files.markdown, report_markdown(d, settings, files));
   return files;
 }
 
