@@ -10,19 +10,17 @@
 #include "core/version.hpp"
 #include "core/scenario_json.hpp"
 #include "report/calibration_report.hpp"
+#include "report/material_card.hpp"
 #include "report/plot.hpp"
 
 namespace graincal {
 namespace fs = std::filesystem;
-namespace {
 
-std::string safe_name(const std::string& name) {
+std::string test_file_stem(const std::string& name) {
   std::string out;
   for (char c : name) out += (std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_') ? c : '_';
   return out;
 }
-
-}  // namespace
 
 nlohmann::json to_json(const CalibrationJob& job, const CalibrationResult& r) {
   nlohmann::json params = nlohmann::json::array();
@@ -104,7 +102,7 @@ void write_calibration_outputs(const CalibrationJob& job, const CalibrationResul
   for (std::size_t t = 0; t < job.tests.size() && !r.best.failed; ++t) {
     const auto& test = job.tests[t];
     const auto& cmp = r.best.detail.tests[t];
-    const std::string base = safe_name(test.name);
+    const std::string base = test_file_stem(test.name);
     // Grid comparison (what the objective saw).
     std::ofstream grid(out_dir / fmt::format("curves_{}.csv", base));
     grid << "branch,force_n,measured_displacement_m,simulated_mean_displacement_m,seed_scatter_m\n";
@@ -130,6 +128,12 @@ void write_calibration_outputs(const CalibrationJob& job, const CalibrationResul
       plot.series.push_back({sim_csv, fmt::format("simulated, replicate {}", s), "lines lw 2"});
     }
     plot_force_displacement(plot);
+  }
+  const std::string now = utc_time_now();
+  // A fit whose every run at the estimate failed has no material to hand on.
+  if (!r.best.failed) {
+    write_text_file(out_dir / kMaterialCardFile, material_card_toml(job, r, now));
+    write_text_file(out_dir / kMaterialIncludeFile, material_card_liggghts(job, r, now));
   }
 }
 

@@ -1,5 +1,5 @@
 #pragma once
-// The files of `calib fit`: result.json, the curves and the fit plot.
+// The files of `calib fit`: result.json, the curves, the fit plot, and the calibrated material.
 #include <filesystem>
 
 #include <nlohmann/json.hpp>
@@ -10,7 +10,11 @@ namespace graincal {
 
 nlohmann::json to_json(const CalibrationJob& job, const CalibrationResult& result);
 
-// Writes result.json, curves_<test>.csv and the plot (PNG through gnuplot, when present).
+// A test's name as it appears in its files' names (fit_<stem>.png): [A-Za-z0-9_-], others '_'.
+std::string test_file_stem(const std::string& name);
+
+// Writes result.json, curves_<test>.csv, the plot (PNG through gnuplot, when present), the
+// calibrated material (material_calibrated.toml and .liggghts).
 void write_calibration_outputs(const CalibrationJob& job, const CalibrationResult& result,
                                const std::filesystem::path& out_dir);
 
