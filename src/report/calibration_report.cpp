@@ -10,6 +10,7 @@
 #include "core/version.hpp"
 #include "core/scenario_json.hpp"
 #include "report/calibration_report.hpp"
+#include "report/fit_report.hpp"
 #include "report/material_card.hpp"
 #include "report/plot.hpp"
 
@@ -131,10 +132,12 @@ void write_calibration_outputs(const CalibrationJob& job, const CalibrationResul
   }
   const std::string now = utc_time_now();
   // A fit whose every run at the estimate failed has no material to hand on.
-  if (!r.best.failed) {
+  const bool material = !r.best.failed;
+  if (material) {
     write_text_file(out_dir / kMaterialCardFile, material_card_toml(job, r, now));
     write_text_file(out_dir / kMaterialIncludeFile, material_card_liggghts(job, r, now));
   }
+  write_text_file(out_dir / kFitReportFile, fit_report_markdown(job, r, out_dir, now, material));
 }
 
 }  // namespace graincal

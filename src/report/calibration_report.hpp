@@ -1,5 +1,5 @@
 #pragma once
-// The files of `calib fit`: result.json, the curves, the fit plot, and the calibrated material.
+// The files of `calib fit`: result.json, the curves, the fit plot, the calibrated material and report.md.
 #include <filesystem>
 
 #include <nlohmann/json.hpp>
@@ -14,7 +14,7 @@ nlohmann::json to_json(const CalibrationJob& job, const CalibrationResult& resul
 std::string test_file_stem(const std::string& name);
 
 // Writes result.json, curves_<test>.csv, the plot (PNG through gnuplot, when present), the
-// calibrated material (material_calibrated.toml and .liggghts).
+// calibrated material (material_calibrated.toml and .liggghts) and report.md.
 void write_calibration_outputs(const CalibrationJob& job, const CalibrationResult& result,
                                const std::filesystem::path& out_dir);
 
