@@ -67,12 +67,12 @@ std::string fit_report_markdown(const CalibrationJob& job, const CalibrationResu
                                 const std::string& utc_time, bool material_files) {
   std::string md = fmt::format("# Calibration of {}: {}\n\n", job.name, utc_time);
   md += fmt::format("Job `{}`, engine {}, graincal {} ({}). The numbers in full: [result.json](result.json).\n\n",
-                    job.source_path.lexically_normal().string(), job.engine, graincal_version(), graincal_git_commit());
+                    provenance_path(job.source_path), job.engine, graincal_version(), graincal_git_commit());
 
   md += "## Fit per test\n\n";
   for (const auto& test : job.tests) {
     const std::string png = fmt::format("fit_{}.png", test_file_stem(test.name));
-    md += fmt::format("### {}\n\nMeasurement `{}`{}.\n\n", test.name, test.measurement_path.lexically_normal().string(),
+    md += fmt::format("### {}\n\nMeasurement `{}`{}.\n\n", test.name, provenance_path(test.measurement_path),
                       test.measured_is_synthetic ? " (synthetic)" : "");
     if (fs::exists(out_dir / png))
       md += fmt::format("![{}: measured against the best fit]({})\n\n", test.name, png);

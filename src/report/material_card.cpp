@@ -123,12 +123,12 @@ std::string calibration_provenance(const CalibrationJob& job, const CalibrationR
   std::string tests, fitted;
   for (const auto& t : job.tests)
     tests += fmt::format("{}{} ({}{})", tests.empty() ? "" : ", ", t.name, t.measured_is_synthetic ? "synthetic " : "",
-                         t.measurement_path.lexically_normal().string());
+                         provenance_path(t.measurement_path));
   for (const auto& p : r.parameters)
     fitted += fmt::format("{}{} = {} {}{}", fitted.empty() ? "" : ", ", p.name, p.value, interval(p),
                           p.identifiable ? "" : " (not pinned)");
   return fmt::format("Calibrated by graincal {} ({}) from job {} ({}), tests {}, on {}; fitted: {}.", graincal_version(),
-                     graincal_git_commit(), job.source_path.lexically_normal().string(), job.name, tests, utc_time,
+                     graincal_git_commit(), provenance_path(job.source_path), job.name, tests, utc_time,
                      fitted);
 }
 
@@ -170,6 +170,10 @@ std::string material_card_liggghts(const CalibrationJob& job, const CalibrationR
     out += "# Not included (a setting of the scenario, not of the contact material): " + one_line(s) + "\n";
   out += liggghts::material_property_lines(m);
   return out;
+}
+
+std::string provenance_path(const std::filesystem::path& path) {
+  return std::filesystem::absolute(path).lexically_normal().string();
 }
 
 std::string utc_time_now() {

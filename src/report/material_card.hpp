@@ -2,6 +2,7 @@
 // The calibrated material of a fit, beside result.json: the job's material with the fitted
 // values, as a material file that load_material_file reads unchanged, and as a LIGGGHTS
 // include file of its contact properties.
+#include <filesystem>
 #include <map>
 #include <string>
 #include <vector>
@@ -41,6 +42,10 @@ std::string material_card_toml(const CalibrationJob& job, const CalibrationResul
 // pair style, walls and atom types they go with.
 std::string material_card_liggghts(const CalibrationJob& job, const CalibrationResult& result,
                                    const std::string& utc_time);
+
+// A job's or measurement's path as the provenance names it: absolute (against the working
+// folder, which the files were loaded from) and normal.
+std::string provenance_path(const std::filesystem::path& path);
 
 // The time now as "YYYY-MM-DDTHH:MM:SSZ".
 std::string utc_time_now();
