@@ -46,7 +46,7 @@ void register_fit(CLI::App& app) {
       for (std::size_t t = 0; t < result.checks.size(); ++t)
         for (const auto& c : result.checks[t])
           for (const auto& w : c.warnings) std::cout << fmt::format("  warning ({}): {}\n", job.tests[t].name, w);
-      std::cout << fmt::format("results in {}\n", out.string());
+      std::cout << fmt::format("results in {} (the report: {})\n", out.string(), (out / "report.md").string());
       set_exit_code(result.best.failed ? 1 : 0);
     });
   });

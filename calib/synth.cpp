@@ -16,6 +16,7 @@
 #include "analysis/synthetic.hpp"
 #include "io/config.hpp"
 #include "io/instron.hpp"
+#include "io/units.hpp"
 
 namespace graincal::cli {
 
@@ -52,11 +53,22 @@ void register_synth(CLI::App& app) {
         const auto eq = assignment.find('=');
         if (eq == std::string::npos) throw ConfigError(fmt::format("--set '{}': expected TARGET=VALUE", assignment));
         const std::string target = assignment.substr(0, eq);
+        const std::string text = assignment.substr(eq + 1);
+        // A plain SI number, or a quantity in the target's unit ("15 MPa").
+        const std::string unit = target_unit(target);
+        const auto quantity = parse_quantity(text, unit);
         double value = 0;
+        std::size_t used = 0;
         try {
-          value = std::stod(assignment.substr(eq + 1));
+          value = std::stod(text, &used);
         } catch (const std::exception&) {
-          throw ConfigError(fmt::format("--set '{}': '{}' is not a number", assignment, assignment.substr(eq + 1)));
+          used = 0;
+        }
+        if (used != text.size() || text.empty()) {
+          if (unit == "1" || !quantity)
+            throw ConfigError(fmt::format("--set '{}': '{}' is not a number{}", assignment, text,
+                                          unit == "1" || quantity ? "" : " (" + quantity.error() + ")"));
+          value = *quantity;
         }
         set_target(s, target, value);
         set_text.push_back(fmt::format("{}={:.6g}", target, value));

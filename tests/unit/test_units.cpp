@@ -4,6 +4,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdlib>
+#include <filesystem>
 #include <set>
 #include <string>
 #include <string_view>
@@ -188,3 +190,24 @@ INSTANTIATE_TEST_SUITE_P(
                                               "(give one of m, cm, mm, um, µm, in)"},
         BadUnitCase{"job_unit_free_bound.toml", ":27: field 'free[0].lower': 'mm' in \"2 mm\" is a unit of m, not of Pa "
                                                 "(give one of Pa, kPa, MPa, GPa, psi)"}));
+
+TEST(UnitsOnTheCommandLine, CalibSynthSetTakesAQuantityInTheTargetsUnit) {
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "graincal_synth_units";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  const std::string scenario = std::string(GRAINCAL_TEST_DATA) + "/ci_scale/scenario.toml";
+  const auto synth = [&](const std::string& set) {
+    const std::string command = fmt::format("{} synth {} --engine native --no-noise --seed 7 --work {}/runs --out {}/x.csv "
+                                            "--set '{}' > {}/out.log 2>&1",
+                                            GRAINCAL_CALIB_EXE, scenario, dir.string(), dir.string(), set, dir.string());
+    return std::system(command.c_str());
+  };
+  ASSERT_EQ(synth("particle.shear_modulus_pa=15 MPa"), 0) << read_text_file(dir / "out.log");
+  EXPECT_NE(read_text_file(dir / "x.csv").find("G=1.5e+07 Pa"), std::string::npos);
+  EXPECT_NE(synth("particle_particle.static_friction=0.45 N"), 0);
+  EXPECT_EQ(read_text_file(dir / "out.log"), "error: --set 'particle_particle.static_friction=0.45 N': '0.45 N' is not a number\n");
+  EXPECT_NE(synth("particle.shear_modulus_pa=15 MN"), 0);
+  EXPECT_EQ(read_text_file(dir / "out.log"),
+            "error: --set 'particle.shear_modulus_pa=15 MN': '15 MN' is not a number (unknown unit 'MN' in \"15 MN\" "
+            "(units of Pa: Pa, kPa, MPa, GPa, psi))\n");
+}
