@@ -42,6 +42,10 @@ void register_fit(CLI::App& app) {
         std::cout << fmt::format("  {:<22} {:.5g}   95% [{:.5g}, {:.5g}]{}\n", p.name, p.value, p.lower_95, p.upper_95,
                                  p.identifiable ? "" : "   NOT PINNED: " + p.reason +
                                                            (p.suggestion.empty() ? "" : "; try " + p.suggestion));
+      for (const auto& t : job.tests)
+        if (t.frame)
+          std::cout << fmt::format("  {}: frame travel from blank test {} subtracted (compliance {:.4g} mm/kN)\n", t.name,
+                                   t.blank_test_path.string(), t.frame->compliance_m_per_n * 1e6);
       for (const auto& w : result.warnings) std::cout << fmt::format("  warning: {}\n", w);
       for (std::size_t t = 0; t < result.checks.size(); ++t)
         for (const auto& c : result.checks[t])

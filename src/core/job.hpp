@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "core/curve.hpp"
+#include "core/frame_compliance.hpp"
 #include "core/scenario.hpp"
 #include "numerics/optimizer.hpp"
 
@@ -42,6 +43,10 @@ struct TestCase {
   // Bulk density of the filled sample; 0: sample_mass_kg / (pi D^2 / 4 fill_height_m) where
   // the test gives its mass, else not measured.
   double measured_bulk_density_kg_m3 = 0;
+  // The machine's travel fitted to a blank test and already subtracted from `measured`
+  // (the simulated piston sits on a rigid frame then, and compliance_m_per_n stays 0).
+  std::optional<FrameCompliance> frame;
+  std::filesystem::path blank_test_path;
 };
 
 struct ObjectiveSettings {

@@ -88,6 +88,10 @@ struct Numerics {
   double timestep_rayleigh_fraction = 0.25;  // dt = fraction * Rayleigh time (seeds' formula)
   double piston_speedup = 2.4;   // simulated loading/unloading speed = lab speed * this
   double preload_speedup = 20;   // simulated approach and preload speed = lab speed * this
+  // > 0: the piston approaches the bed at preload speed * this until its first contact force,
+  // then preloads at the preload speed (the approach is not measured: the curve starts at the
+  // preload). 0: the whole approach at the preload speed.
+  double approach_speedup = 0;
   double output_interval_s = 2e-4;  // one output row per this much simulated time
   double wall_time_limit_s = 1800;  // a run taking longer is stopped and reported as hung
   int perturbation_replicates = 1;  // compressions per packing seed (see Scenario::perturbation)

@@ -56,6 +56,7 @@ nlohmann::json to_json(const Scenario& s) {
   if (s.contact_plasticity_ratio != 0) j["contact_plasticity_ratio"] = s.contact_plasticity_ratio;
   if (s.cohesion_energy_density_j_m3 != 0) j["cohesion_energy_density_j_m3"] = s.cohesion_energy_density_j_m3;
   if (s.sizes.clumps()) j["sizes"]["clump_aspect_ratio"] = s.sizes.clump_aspect_ratio;
+  if (s.numerics.approach_speedup != 0) j["numerics"]["approach_speedup"] = s.numerics.approach_speedup;
   return j;
 }
 

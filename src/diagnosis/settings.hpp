@@ -5,6 +5,8 @@
 // DEM choices: docs/decisions/0002-dem-diagnosis-profile.md.
 #include <cstddef>
 #include <limits>
+#include <map>
+#include <string>
 
 #include "diagnosis/residuals.hpp"
 #include "numerics/optimizer.hpp"
@@ -34,6 +36,9 @@ struct CandidateStageSettings {
   // with their Jacobian at the start (forward differences of DiagnosisSettings::jacobian_step,
   // the effect absent), so that an effect is not judged against a baseline tuned without it.
   bool scan_steps_baseline = false;
+  // Effects the data are already corrected for (Effect::corrected_in), each with the reason the
+  // report gives.
+  std::map<std::string, std::string> corrected_in_data;
 };
 
 // After the single candidates, the baseline model at each candidate's baseline parameters

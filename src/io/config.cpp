@@ -27,17 +27,17 @@ const Keys kJobKeys = {"name", "engine", "mpi_ranks", "parallel_runs", "run_dir"
                        "particles", "numerics", "test", "free", "objective", "optimizer", "sensitivity",
                        "diagnosis"};
 const Keys kScenarioKeys = {"material", "apparatus", "protocol", "particles", "numerics", "packing_seed", "sample_mass_kg"};
-const Keys kApparatusKeys = {"type", "diameter_m", "height_m", "fill_height_m"};
+const Keys kApparatusKeys = {"type", "diameter_m", "height_m", "fill_height_m", "blank_test"};
 const Keys kProtocolKeys = {"preload_force_n", "preload_speed_m_s", "target_force_n", "loading_speed_m_s",
                             "unloading_speed_m_s", "end_force_n"};
 const Keys kParticlesKeys = {"distribution", "radius_m", "mass_fraction", "min_radius_m", "max_radius_m", "classes",
                              "clump_aspect_ratio"};
 const Keys kNumericsKeys = {"timestep_rayleigh_fraction", "packing_seeds", "perturbation_replicates", "piston_speedup",
-                            "preload_speedup", "output_interval_s", "wall_time_limit_s", "vtk_output", "vtk_interval_s",
+                            "preload_speedup", "approach_speedup", "output_interval_s", "wall_time_limit_s", "vtk_output", "vtk_interval_s",
                             "fill"};
 const Keys kFillKeys = {"insertion_height_m", "insertion_time_s", "settle_time_s", "kinetic_energy_settled_j_per_particle",
                         "fill_with_reference_material"};
-const Keys kTestKeys = {"name", "measurement", "diameter_m", "fill_height_m", "sample_mass_kg", "target_force_n",
+const Keys kTestKeys = {"name", "measurement", "blank_test", "diameter_m", "fill_height_m", "sample_mass_kg", "target_force_n",
                         "lateral_pressure_ratio", "base_to_piston_ratio"};
 const Keys kFreeKeys = {"name", "targets", "lower", "upper", "start", "scale"};
 const Keys kObjectiveKeys = {"grid_points", "loading_weight", "unloading_weight", "loading_start_fraction",
@@ -168,6 +168,7 @@ Numerics read_numerics(const Section& s, std::vector<std::uint32_t>* seeds) {
   n.timestep_rayleigh_fraction = s.in_range("timestep_rayleigh_fraction", 0.01, 0.5, 0.25);
   n.piston_speedup = s.positive("piston_speedup", n.piston_speedup);
   n.preload_speedup = s.positive("preload_speedup", n.preload_speedup);
+  if (s.has("approach_speedup")) n.approach_speedup = s.in_range("approach_speedup", 1.0, 1e4);
   n.output_interval_s = s.positive("output_interval_s", n.output_interval_s);
   n.wall_time_limit_s = s.positive("wall_time_limit_s", n.wall_time_limit_s);
   n.perturbation_replicates = static_cast<int>(s.in_range("perturbation_replicates", 1, 32, 1));
@@ -325,6 +326,25 @@ DiagnosisJobSettings read_diagnosis(const Section& s) {
   return d;
 }
 
+// A blank run must reach the test's loads and be much stiffer than the specimen: the frame's
+// travel from preload to target above half the specimen's is no frame (the grain file named
+// by mistake, a sample left in the cylinder).
+void check_blank_against(const FrameCompliance& frame, const TestCase& test, const Section& named) {
+  const Protocol& p = test.scenario.protocol;
+  if (frame.max_force_n < 0.5 * p.target_force_n)
+    named.error_at(nullptr, "blank_test",
+                   fmt::format("the blank run reaches {:.4g} N, under half the test's target {:.4g} N: run it to the target",
+                               frame.max_force_n, p.target_force_n));
+  const Branches specimen = split_branches(test.measured, p.preload_force_n);
+  const double frame_travel = frame.travel_m(specimen.peak_force_n) - frame.travel_m(p.preload_force_n);
+  if (frame_travel > 0.5 * specimen.peak_displacement_m)
+    named.error_at(nullptr, "blank_test",
+                   fmt::format("too soft for a blank run: it travels {:.3g} mm from the preload to {:.4g} N, against the "
+                               "specimen's {:.3g} mm in {} (a blank run is the piston on the empty base)",
+                               1e3 * frame_travel, specimen.peak_force_n, 1e3 * specimen.peak_displacement_m,
+                               test.measurement_path.string()));
+}
+
 }  // namespace
 
 const std::vector<ConfigSection>& config_sections() {
@@ -360,6 +380,8 @@ Scenario load_scenario_file(const fs::path& path) {
   Section root(table, path.string(), "");
   root.only(kScenarioKeys);
   Scenario s = read_scenario(root, path, nullptr);
+  if (root.required_sub("apparatus").has("blank_test"))
+    root.required_sub("apparatus").error_at(nullptr, "blank_test", "a blank test corrects a job's measurements; a scenario has none");
   s.packing_seed = static_cast<std::uint32_t>(root.in_range("packing_seed", 1, 1e6, 1));
   s.sample_mass_kg = root.number("sample_mass_kg", 0.0);
   return s;
@@ -404,6 +426,15 @@ CalibrationJob load_job_file(const fs::path& path) {
       const InstronData data = read_instron_csv(test.measurement_path);
       test.measured = data.curve;
       test.measured_is_synthetic = data.synthetic;
+      // The frame's travel from a blank test, the test's own or the apparatus's.
+      const Section apparatus = root.required_sub("apparatus");
+      const Section& named = t.has("blank_test") ? t : apparatus;
+      if (named.has("blank_test")) {
+        test.blank_test_path = resolve(path, named.text("blank_test"));
+        test.frame = fit_blank_test(read_instron_csv(test.blank_test_path).curve, test.blank_test_path.string());
+        check_blank_against(*test.frame, test, named);
+        test.measured = subtract_frame(test.measured, *test.frame);
+      }
     }
     job.tests.push_back(std::move(test));
   }

@@ -411,6 +411,10 @@ std::string compression_commands(const Scenario& s, const std::string& piston_st
     out += "unfix pmove\n";
     return out;
   };
+  if (s.numerics.approach_speedup > 0) {
+    const double v_approach = v_preload * s.numerics.approach_speedup;
+    d += stage(2, -v_approach, "approach", "${fp} > 0", v_approach);
+  }
   d += stage(2, -v_preload, "preload", fmt::format("${{fp}} >= {}", n(s.protocol.preload_force_n)), v_preload);
   d += fmt::format("if \"${{fp}} < {}\" then \"print 'GRAINCAL_ERROR preload force not reached'\" \"quit\"\n",
                    n(s.protocol.preload_force_n));

@@ -127,9 +127,10 @@ class OedometerRun {
     sim_.piston.active = true;
     // Just above the highest particle: 5 % of the smallest radius.
     sim_.piston.z_m = sim_.bed_top_m() + 0.05 * s_.sizes.min_radius_m();
-    sim_.piston.velocity_z_m_s = -approach_speed;
+    sim_.piston.velocity_z_m_s = -approach_speed * std::max(1.0, s_.numerics.approach_speedup);
     double peak = 0;
     move_piston(Stage::approach, [](double f) { return f > 0; });
+    sim_.piston.velocity_z_m_s = -approach_speed;
     move_piston(Stage::preload, [&](double f) { return f >= pr.preload_force_n; });
     frame();
     sim_.piston.velocity_z_m_s = -pr.loading_speed_m_s * s_.numerics.piston_speedup;

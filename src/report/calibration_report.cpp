@@ -63,9 +63,16 @@ nlohmann::json to_json(const CalibrationJob& job, const CalibrationResult& r) {
       checks.push_back(c);
     }
   nlohmann::json measurements = nlohmann::json::array();
-  for (const auto& t : job.tests)
+  for (const auto& t : job.tests) {
     measurements.push_back({{"test", t.name}, {"file", t.measurement_path.string()}, {"synthetic", t.measured_is_synthetic},
                             {"sha_fnv1a64", hash_hex(read_text_file(t.measurement_path))}});
+    if (t.frame)
+      measurements.back()["frame_subtracted"] = {{"blank_test", t.blank_test_path.string()},
+                                                 {"compliance_m_per_n", t.frame->compliance_m_per_n},
+                                                 {"seating_toe_m", t.frame->toe_m},
+                                                 {"seating_toe_force_n", t.frame->toe_force_n},
+                                                 {"rms_residual_m", t.frame->rms_residual_m}};
+  }
   std::string engine_version = r.best.replicates.empty() || r.best.replicates.front().empty()
                                    ? "unknown"
                                    : r.best.replicates.front().front().engine_version;

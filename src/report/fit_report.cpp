@@ -74,6 +74,12 @@ std::string fit_report_markdown(const CalibrationJob& job, const CalibrationResu
     const std::string png = fmt::format("fit_{}.png", test_file_stem(test.name));
     md += fmt::format("### {}\n\nMeasurement `{}`{}.\n\n", test.name, provenance_path(test.measurement_path),
                       test.measured_is_synthetic ? " (synthetic)" : "");
+    if (test.frame)
+      md += fmt::format("The frame's travel from the blank test `{}` is subtracted from this curve: compliance {:.4g} mm/kN{}.\n\n",
+                        provenance_path(test.blank_test_path), test.frame->compliance_m_per_n * 1e6,
+                        test.frame->with_toe ? fmt::format(" with a seating toe of {:.3g} mm (spent by about {:.3g} N)",
+                                                            test.frame->toe_m * 1e3, 3 * test.frame->toe_force_n)
+                                             : "");
     if (fs::exists(out_dir / png))
       md += fmt::format("![{}: measured against the best fit]({})\n\n", test.name, png);
     else if (r.best.failed)

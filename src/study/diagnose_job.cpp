@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include "diagnosis/effects/registry.hpp"
 #include "diagnosis/progress_lines.hpp"
 #include "study/engine_diagnosis.hpp"
 
@@ -41,6 +42,9 @@ DiagnoseJobResult diagnose_job(const CalibrationJob& job, const DiagnoseJobOptio
   DiagnosisSettings settings = dem_diagnosis_profile(out.evaluations);
   ProgressLines progress_lines([&board](const std::string& line) { board.message(line); });
   settings.observer = &progress_lines;
+  // An effect the measurements are corrected for (a blank test's frame travel) is no candidate.
+  for (const Effect& effect : effect_registry())
+    if (std::string why = effect.corrected_in(job.tests); !why.empty()) settings.candidates.corrected_in_data[effect.name] = why;
   out.budget_text = fmt::format(
       "DEM budget: {} prediction(s) per candidate fit and {} for the baseline refit (least squares from the "
       "baseline optimum), {} more for each of the {} best candidates' second descent, each running {} test(s) x {} "

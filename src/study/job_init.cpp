@@ -163,6 +163,9 @@ JobInit init_job(const JobInitOptions& o) {
                    kInitInertialNumber, kMaxInertialNumber);
   t += fmt::format("piston_speedup = {:g}\n", piston_speedup);
   t += fmt::format("preload_speedup = {:g}\n", preload_speedup);
+  // Up to the first contact the piston moves at the loading speed: no force, nothing measured.
+  if (const double approach = piston_speedup * test_speed / (preload_speedup * preload_speed); approach > 1)
+    t += fmt::format("approach_speedup = {:.3g}           # until the first contact: the loading speed\n", approach);
   t += "wall_time_limit_s = 3600\n";
   for (std::size_t k = 0; k < headers.size(); ++k) {
     const LabHeader& h = headers[k];

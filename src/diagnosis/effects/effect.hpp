@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "core/engine_capability.hpp"
+#include "core/job.hpp"
 #include "core/scenario.hpp"
 #include "diagnosis/curves.hpp"
 #include "diagnosis/parameters.hpp"
@@ -65,6 +66,9 @@ class Effect {
   // Whether every value of its parameter refills a bed filled as `fill` says (the packing
   // lottery judges such a candidate). Default: changes_packing.
   virtual bool refills(const FillSettings& /*fill*/) const { return changes_packing; }
+  // Why the job's measurements are already corrected for this effect (so it is no
+  // candidate), or empty. Default: never.
+  virtual std::string corrected_in(const std::vector<TestCase>& /*tests*/) const { return {}; }
 
   // Can this effect move `feature` in the direction `needed`? Two-sided effects (absent
   // value inside the bounds) move their features either way.

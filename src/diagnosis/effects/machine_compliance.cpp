@@ -2,6 +2,8 @@
 // so the recorded travel is d_measured = d + C F. With displacements zeroed at the preload
 // force F0, the recorded curve is d + C (F - F0). This effect is exact and needs no engine:
 // it transforms predicted curves, and the curve observables are derived again.
+#include <algorithm>
+
 #include "diagnosis/effects/registry.hpp"
 
 namespace graincal::diagnosis {
@@ -31,6 +33,11 @@ class MachineCompliance final : public Effect {
       for (std::size_t i = 0; i < branch->size(); ++i)
         branch->displacement_m[i] += c * (branch->force_n[i] - test.zero_force_n);
     derive_curve_observables(test);
+  }
+  // A blank test's frame travel, subtracted from every curve, leaves no compliance to find.
+  std::string corrected_in(const std::vector<TestCase>& tests) const override {
+    const bool all = !tests.empty() && std::all_of(tests.begin(), tests.end(), [](const TestCase& t) { return t.frame.has_value(); });
+    return all ? "every test's blank run was fitted and its frame travel subtracted" : "";
   }
   // A lab's frame adds the spring to the recorded travel (analysis/synthetic.hpp).
   void record_in_lab(Scenario& recorded, const ParamValues& values) const override {
