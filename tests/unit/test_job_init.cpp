@@ -187,3 +187,11 @@ TEST(JobInit, TheWrittenJobRunsCalibFitUnchanged) {
   const std::string json = read_text_file(result);
   EXPECT_NE(json.find("\"specimen_3\""), std::string::npos);
 }
+
+TEST(JobInit, TheBundledLotsJobIsWhatInitWrites) {
+  // data/examples/lab_lot/job.toml is calib init's output (its README gives the command).
+  JobInitOptions o = options_for(specimens(kLot), kLot / "job.toml");
+  o.name = "sunflower-lot";
+  EXPECT_EQ(init_job(o).job_text, read_text_file(kLot / "job.toml"))
+      << "rerun the command in data/examples/lab_lot/README.md";
+}
