@@ -14,6 +14,7 @@
 #include "core/error.hpp"
 #include "io/instron.hpp"
 #include "io/toml_section.hpp"
+#include "io/units.hpp"
 
 namespace graincal {
 namespace fs = std::filesystem;
@@ -237,11 +238,23 @@ std::vector<double> read_point(const Section& s, const std::string& key, const t
     s.error_at(&node, key, fmt::format("expected one number per [[free]] parameter ({})", free.size()));
   std::vector<double> point;
   for (std::size_t i = 0; i < free.size(); ++i) {
-    const auto v = (*row)[i].value<double>();
-    if (!v || !std::isfinite(*v)) s.error_at(&(*row)[i], key, "expected a number in the array");
-    if (*v < free[i].lower || *v > free[i].upper)
-      s.error_at(&(*row)[i], key, fmt::format("{} = {} lies outside [{}, {}]", free[i].name, *v, free[i].lower, free[i].upper));
-    point.push_back(*v);
+    const toml::node& item = (*row)[i];
+    double v = 0;
+    if (const auto* text = item.as_string()) {
+      // A quantity in the unit of what the parameter sets ("11 MPa" for a shear modulus).
+      const std::string unit = target_unit(free[i].targets.front());
+      const auto quantity = parse_quantity(text->get(), unit);
+      if (unit == "1") s.error_at(&item, key, fmt::format("{} has no unit, so no unit string", free[i].name));
+      if (!quantity) s.error_at(&item, key, quantity.error());
+      v = *quantity;
+    } else {
+      const auto number = item.value<double>();
+      if (!number || !std::isfinite(*number)) s.error_at(&item, key, "expected a number in the array");
+      v = *number;
+    }
+    if (v < free[i].lower || v > free[i].upper)
+      s.error_at(&item, key, fmt::format("{} = {} lies outside [{}, {}]", free[i].name, v, free[i].lower, free[i].upper));
+    point.push_back(v);
   }
   return point;
 }

@@ -68,6 +68,11 @@ TEST(SensitivityConfig, ReadsGridAxesAndPoints) {
   ASSERT_EQ(points.sensitivity->points.size(), 2u);
   EXPECT_DOUBLE_EQ(points.sensitivity->points[1][0], 3e6);
   EXPECT_DOUBLE_EQ(points.sensitivity->points[1][1], 0.2);
+  // A point may carry units, each parameter in the unit of what it sets.
+  const auto units =
+      load_job_file(write_job("units", "[sensitivity]\nmethod = 'grid'\npoints = [['11 MPa', 0.5], ['3000 kPa', 0.2]]\n"));
+  EXPECT_DOUBLE_EQ(units.sensitivity->points[0][0], 11e6);
+  EXPECT_DOUBLE_EQ(units.sensitivity->points[1][0], 3e6);
 }
 
 TEST(SensitivityConfig, ExactErrorTexts) {
@@ -109,6 +114,10 @@ TEST(SensitivityConfig, ExactErrorTexts) {
        "32: field 'sensitivity.points': shear_modulus_pa = 1000000 lies outside [2000000, 60000000]"},
       {"center", "[sensitivity]\nmethod = 'profile'\ncenter = [11e6]\n",
        "31: field 'sensitivity.center': expected one number per [[free]] parameter (2)"},
+      {"center_unit", "[sensitivity]\nmethod = 'profile'\ncenter = ['11 mm', 0.5]\n",
+       "31: field 'sensitivity.center': 'mm' in \"11 mm\" is a unit of m, not of Pa (give one of Pa, kPa, MPa, GPa, psi)"},
+      {"center_dimensionless", "[sensitivity]\nmethod = 'profile'\ncenter = [11e6, '0.5 N']\n",
+       "31: field 'sensitivity.center': static_friction has no unit, so no unit string"},
   };
   for (const Case& c : cases) EXPECT_EQ(error_of(c.name, c.sensitivity), c.error) << c.name;
 }
