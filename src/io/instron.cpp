@@ -4,6 +4,7 @@
 #include <array>
 #include <cctype>
 #include <charconv>
+#include <cstdint>
 #include <cmath>
 #include <fstream>
 #include <numbers>
@@ -58,13 +59,59 @@ struct Line {
   std::string text;
 };
 
+// A Windows export may be UTF-16 (a byte-order mark, or a NUL beside every ASCII byte); it is
+// decoded to UTF-8, surrogate pairs included. Anything else is taken as UTF-8 as it is.
+std::string utf8_of(const std::string& bytes) {
+  bool little = bytes.starts_with("\xFF\xFE"), big = bytes.starts_with("\xFE\xFF");
+  std::size_t start = little || big ? 2 : 0;
+  if (!little && !big && bytes.size() >= 4) {
+    const auto nul_share = [&](std::size_t parity) {
+      std::size_t nul = 0, total = 0;
+      for (std::size_t i = parity; i < std::min<std::size_t>(bytes.size(), 4096); i += 2, ++total) nul += bytes[i] == '\0';
+      return total ? static_cast<double>(nul) / static_cast<double>(total) : 0.0;
+    };
+    little = nul_share(1) > 0.9;  // "T\0i\0m\0e\0"
+    big = !little && nul_share(0) > 0.9;
+  }
+  if (!little && !big) return bytes;
+  std::string out;
+  const auto unit = [&](std::size_t i) {
+    const auto lo = static_cast<unsigned char>(bytes[i + (little ? 0 : 1)]);
+    const auto hi = static_cast<unsigned char>(bytes[i + (little ? 1 : 0)]);
+    return static_cast<std::uint32_t>(hi << 8 | lo);
+  };
+  for (std::size_t i = start; i + 1 < bytes.size(); i += 2) {
+    std::uint32_t c = unit(i);
+    if (c >= 0xD800 && c < 0xDC00 && i + 3 < bytes.size()) {  // a surrogate pair
+      c = 0x10000 + ((c - 0xD800) << 10) + (unit(i + 2) - 0xDC00);
+      i += 2;
+    }
+    if (c < 0x80) {
+      out += static_cast<char>(c);
+    } else if (c < 0x800) {
+      out += static_cast<char>(0xC0 | c >> 6);
+      out += static_cast<char>(0x80 | (c & 0x3F));
+    } else if (c < 0x10000) {
+      out += static_cast<char>(0xE0 | c >> 12);
+      out += static_cast<char>(0x80 | (c >> 6 & 0x3F));
+      out += static_cast<char>(0x80 | (c & 0x3F));
+    } else {
+      out += static_cast<char>(0xF0 | c >> 18);
+      out += static_cast<char>(0x80 | (c >> 12 & 0x3F));
+      out += static_cast<char>(0x80 | (c >> 6 & 0x3F));
+      out += static_cast<char>(0x80 | (c & 0x3F));
+    }
+  }
+  return out;
+}
+
 std::vector<Line> read_lines(const fs::path& path) {
   if (!fs::exists(path)) fail_at({path}, "file not found");
   std::ifstream in(path, std::ios::binary);
   if (!in) fail_at({path}, "cannot open file");
   std::stringstream buffer;
   buffer << in.rdbuf();
-  std::string content = buffer.str();
+  std::string content = utf8_of(buffer.str());
   if (content.starts_with("\xEF\xBB\xBF")) content.erase(0, 3);
 
   std::vector<Line> lines;
@@ -246,6 +293,9 @@ Curve parse_rows(const std::vector<Line>& lines, std::size_t first, const Column
   Curve curve;
   std::array<std::vector<double>*, 3> targets{&curve.time_s, &curve.displacement_m,
                                               &curve.force_n};
+  // Per column, the first line that wrote a decimal point and the first that wrote a comma:
+  // an export mixing both in one column (pasted from two machines) is refused, not guessed.
+  std::array<std::size_t, 3> point_line{}, comma_line{};
   for (std::size_t i = first; i < lines.size(); ++i) {
     const std::vector<std::string> fields = split_fields(lines[i].text, delimiter);
     if (fields.size() < labels.size())
@@ -254,8 +304,23 @@ Curve parse_rows(const std::vector<Line>& lines, std::size_t first, const Column
     for (std::size_t q = 0; q < columns.size(); ++q) {
       const Column& column = *columns[q];
       const Where where{path, lines[i].number, column.label};
-      targets[q]->push_back(parse_number(fields[column.index], delimiter, where) * column.to_si);
+      const std::string& text = fields[column.index];
+      if (delimiter != ',') {
+        if (text.find('.') != std::string::npos && point_line[q] == 0) point_line[q] = lines[i].number;
+        if (text.find(',') != std::string::npos && comma_line[q] == 0) comma_line[q] = lines[i].number;
+        if (point_line[q] != 0 && comma_line[q] != 0)
+          fail_at(where, fmt::format("mixes a decimal point (line {}) and a decimal comma (line {}) in one column",
+                                     point_line[q], comma_line[q]));
+      }
+      targets[q]->push_back(parse_number(text, delimiter, where) * column.to_si);
     }
+    // Time starts at zero or later and never runs backwards.
+    const std::vector<double>& t = curve.time_s;
+    const Where at_time{path, lines[i].number, columns[0]->label};
+    if (t.size() == 1 && t.front() < 0) fail_at(at_time, fmt::format("time starts below zero ({} s)", t.front()));
+    if (t.size() > 1 && t.back() < t[t.size() - 2])
+      fail_at(at_time, fmt::format("time goes backwards ({} s after {} s on line {})", t.back(), t[t.size() - 2],
+                                   lines[i - 1].number));
   }
   if (curve.size() < 2)
     fail_at({path}, fmt::format("needs at least 2 data rows, found {}", curve.size()));

@@ -30,7 +30,9 @@ struct InstronData {
 // Extension and Load columns (aliases: Position, Displacement, Compressive extension; Force,
 // Compressive load; case-insensitive), units as `Name (unit)` or in a separate units row, then
 // numeric rows. Delimiter (comma, semicolon, tab) is detected; with ; or tab a decimal comma is
-// accepted. Handles a UTF-8 BOM, CRLF, quoted fields and blank lines.
+// accepted, but not a column that mixes decimal points and commas. Handles a UTF-8 BOM, UTF-16
+// (with or without its byte-order mark), CRLF, quoted fields and blank lines. Time must start at
+// zero or later and never run backwards.
 // If most nonzero loads are negative, extension and load are both negated (compression positive).
 // Throws ConfigError "<file>[:<line>][: field '<column>']: <problem>" on anything it cannot read.
 InstronData read_instron_csv(const std::filesystem::path& path);

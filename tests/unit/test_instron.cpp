@@ -2,7 +2,11 @@
 
 #include <cmath>
 #include <filesystem>
+#include <cstdint>
+#include <fstream>
 #include <string>
+#include <tuple>
+#include <vector>
 
 #include "core/error.hpp"
 #include "io/instron.hpp"
@@ -154,7 +158,12 @@ INSTANTIATE_TEST_SUITE_P(
         ErrorCase{"FewerThanTwoRows", "error_one_row.csv",
                   ": needs at least 2 data rows, found 1"},
         ErrorCase{"NaN", "error_nan.csv", ":4: field 'Extension (mm)': value 'nan' is not finite"},
-        ErrorCase{"Inf", "error_inf.csv", ":4: field 'Load (N)': value '-inf' is not finite"}),
+        ErrorCase{"Inf", "error_inf.csv", ":4: field 'Load (N)': value '-inf' is not finite"},
+        ErrorCase{"TimeBackwards", "error_time_backwards.csv",
+                  ":5: field 'Time (s)': time goes backwards (0.001 s after 0.002 s on line 4)"},
+        ErrorCase{"TimeBelowZero", "error_time_negative.csv", ":3: field 'Time (s)': time starts below zero (-0.1 s)"},
+        ErrorCase{"MixedDecimals", "error_mixed_decimals.csv",
+                  ":4: field 'Time (s)': mixes a decimal point (line 4) and a decimal comma (line 3) in one column"}),
     [](const testing::TestParamInfo<ErrorCase>& param) { return std::string(param.param.name); });
 
 // ---- Writing
@@ -233,4 +242,41 @@ TEST(AddInstronNoise, DeterministicForASeed) {
 TEST(AddInstronNoise, RejectsDecreasingTime) {
   const Curve clean{{0, 2, 1}, {0, 0, 0}, {0, 0, 0}};
   EXPECT_THROW(add_instron_noise(clean, {}, 1), std::invalid_argument);
+}
+
+// A UTF-16 export (Windows), with a byte-order mark or without one: read as its UTF-8 text.
+TEST(InstronRead, Utf16ExportsReadAsTheirText) {
+  const std::string text = "\"Sample\",\"S1 \xC2\xB5m\"\r\n\"Time (s)\",\"Extension (mm)\",\"Load (N)\"\r\n0,0,0\r\n"
+                           "0.002,0.01,1.5\r\n0.004,0.025,4.25\r\n";
+  // UTF-16 code units of the (ASCII plus one two-byte) text above.
+  std::vector<std::uint16_t> units;
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    const auto c = static_cast<unsigned char>(text[i]);
+    if (c == 0xC2) {
+      units.push_back(static_cast<std::uint16_t>(((c & 0x1F) << 6) | (static_cast<unsigned char>(text[i + 1]) & 0x3F)));
+      ++i;
+    } else {
+      units.push_back(c);
+    }
+  }
+  const auto write = [&](const std::string& name, bool little, bool bom) {
+    const auto path = std::filesystem::temp_directory_path() / name;
+    std::ofstream out(path, std::ios::binary);
+    std::vector<std::uint16_t> all = units;
+    if (bom) all.insert(all.begin(), 0xFEFF);
+    for (std::uint16_t u : all) {
+      const char lo = static_cast<char>(u & 0xFF), hi = static_cast<char>(u >> 8);
+      out.put(little ? lo : hi);
+      out.put(little ? hi : lo);
+    }
+    return path;
+  };
+  for (const auto& [name, little, bom] : {std::tuple{"graincal_utf16le_bom.csv", true, true},
+                                          std::tuple{"graincal_utf16be_bom.csv", false, true},
+                                          std::tuple{"graincal_utf16le.csv", true, false}}) {
+    const InstronData data = read_instron_csv(write(name, little, bom));
+    expect_curve(data.curve, {0, 0.002, 0.004}, {0, 1e-5, 2.5e-5}, {0, 1.5, 4.25});
+    ASSERT_EQ(data.header.size(), 1u) << name;
+    EXPECT_EQ(data.header[0].second, "S1 \xC2\xB5m") << name;
+  }
 }
