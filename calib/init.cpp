@@ -25,6 +25,8 @@ void register_init(CLI::App& app) {
   cmd->add_option("--radius-mm", options->radius_mm, "grain sizes: equal-volume sphere radii in mm")->required();
   cmd->add_option("--mass-fraction", options->init.mass_fraction, "mass fraction of each radius (default: equal)");
   cmd->add_option("--name", options->init.name, "the job's name (default: <material>-<first file>)");
+  cmd->add_option("--blank", options->init.blank_test, "a blank run (piston on the empty base) to subtract the frame's travel")
+      ->check(CLI::ExistingFile);
   cmd->add_option("--out", options->out, "the job file to write");
   cmd->add_flag("--force", options->force, "overwrite an existing job file");
   cmd->callback([options] {

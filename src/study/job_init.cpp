@@ -119,6 +119,9 @@ JobInit init_job(const JobInitOptions& o) {
   const double preload_speedup =
       quasi_static_speedup(bed, preload_speed, lot.preload_force_n->value_si / area, kInitInertialNumber);
   if (!lot.preload_speed_m_s) init.notes.push_back("the exports give no preload speed: the job takes the test speed");
+  if (o.blank_test.empty())
+    init.notes.push_back("no blank test (--blank): the frame's compliance stays in the curves; a blank run of the piston "
+                         "on the empty base, named by [apparatus] blank_test, takes it out");
 
   const double shear_modulus = material.particle.shear_modulus_pa;
   const double friction = std::clamp(material.particle_particle.static_friction, 0.1, 1.0);
@@ -145,6 +148,9 @@ JobInit init_job(const JobInitOptions& o) {
                    lot.diameter_m->label);
   t += fmt::format("height_m = {}{}\n", mm(height_m), lot.cylinder_height_m ? "" : "            # = the fill height (no cylinder height in the exports)");
   t += fmt::format("fill_height_m = {}\n", mm(fill_height_m));
+  if (!o.blank_test.empty())
+    t += fmt::format("blank_test = {}           # its frame travel is subtracted from every test\n",
+                     quoted(relative_to(o.blank_test, job_dir)));
   t += "\n[protocol]\n";
   t += fmt::format("preload_force_n = {}\n", newton(lot.preload_force_n->value_si));
   t += fmt::format("preload_speed_m_s = {}\n", mm_per_min(preload_speed));

@@ -15,6 +15,7 @@ struct JobInitOptions {
   std::string name;                      // the job's name; empty: "<material>-<first file's stem>"
   std::vector<double> radius_m;          // the grain sizes (equal-volume sphere radii)
   std::vector<double> mass_fraction;     // one per radius; empty: equal fractions
+  std::filesystem::path blank_test;      // the machine's blank run (piston on the empty base); empty: none
 };
 
 struct JobInit {

@@ -195,3 +195,25 @@ TEST(JobInit, TheBundledLotsJobIsWhatInitWrites) {
   EXPECT_EQ(init_job(o).job_text, read_text_file(kLot / "job.toml"))
       << "rerun the command in data/examples/lab_lot/README.md";
 }
+
+TEST(JobInit, ABlankRunGoesIntoTheJobAndIsSubtracted) {
+  const fs::path dir = fresh_dir("graincal_job_init_blank");
+  // A linear frame of 0.25 mm/kN loaded to 1 kN, 200 samples, as the blank run.
+  Curve blank;
+  for (int k = 0; k <= 200; ++k) {
+    blank.time_s.push_back(0.05 * k);
+    blank.force_n.push_back(5.0 * k);
+    blank.displacement_m.push_back(2.5e-7 * 5.0 * k);
+  }
+  write_instron_csv(dir / "blank.csv", blank, {{"Synthetic", "yes"}});
+  JobInitOptions o = options_for(specimens(kLot), dir / "job.toml");
+  o.blank_test = dir / "blank.csv";
+  const JobInit init = init_job(o);
+  EXPECT_NE(init.job_text.find("blank_test = \"blank.csv\""), std::string::npos);
+  std::ofstream(dir / "job.toml") << init.job_text;
+  const CalibrationJob job = load_job_file(dir / "job.toml");
+  for (const auto& t : job.tests) {
+    ASSERT_TRUE(t.frame.has_value()) << t.name;
+    EXPECT_NEAR(t.frame->compliance_m_per_n, 2.5e-7, 1e-12) << t.name;  // noise-free: exact to rounding
+  }
+}
