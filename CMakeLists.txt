@@ -10,6 +10,17 @@ if(NOT CMAKE_BUILD_TYPE)
 endif()
 
 option(GRAINCAL_WERROR "Treat warnings as errors" OFF)
+# libFuzzer targets for the readers of users' files (tests/fuzz; scripts/fuzz.sh builds them in
+# build-fuzz with clang): every target is compiled with AddressSanitizer and UBSan, and the
+# libraries with fuzzer coverage instrumentation.
+option(GRAINCAL_FUZZ "Build the libFuzzer targets (clang only)" OFF)
+if(GRAINCAL_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "GRAINCAL_FUZZ needs clang (CC=clang CXX=clang++), not ${CMAKE_CXX_COMPILER_ID}")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 set(GRAINCAL_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
 if(GRAINCAL_WERROR)
   list(APPEND GRAINCAL_WARNINGS -Werror)
@@ -126,3 +137,15 @@ foreach(bench_source ${GRAINCAL_BENCH_SOURCES})
   add_executable(${bench_name} EXCLUDE_FROM_ALL ${bench_source})
   target_link_libraries(${bench_name} PRIVATE graincal)
 endforeach()
+
+if(GRAINCAL_FUZZ)
+  # One target per reader of users' files; each links only the layer it fuzzes.
+  set(GRAINCAL_FUZZ_LIBS_instron graincal_io)
+  set(GRAINCAL_FUZZ_LIBS_config graincal_io)
+  set(GRAINCAL_FUZZ_LIBS_output_parser graincal_liggghts)
+  foreach(target instron config output_parser)
+    add_executable(fuzz_${target} ${CMAKE_SOURCE_DIR}/tests/fuzz/fuzz_${target}.cpp)
+    target_link_libraries(fuzz_${target} PRIVATE ${GRAINCAL_FUZZ_LIBS_${target}})
+    target_link_options(fuzz_${target} PRIVATE -fsanitize=fuzzer)
+  endforeach()
+endif()

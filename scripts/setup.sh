@@ -10,6 +10,7 @@ PACKAGES=(
   libnlopt-cxx-dev libvtk9-dev libfmt-dev
   libcli11-dev libtomlplusplus-dev nlohmann-json3-dev libeigen3-dev libexpected-dev
   libgtest-dev gnuplot-nox libboost-dev
+  clang libclang-rt-14-dev  # scripts/fuzz.sh: libFuzzer, AddressSanitizer, UBSan
 )
 
 missing=()
