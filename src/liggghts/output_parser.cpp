@@ -67,7 +67,7 @@ Expected<Packing> parse_dump(const std::string& text, const std::string& source_
     Sphere s{v[0], v[1], v[2], v[3], 0};
     if (cmol >= 0) {
       double body = 0;
-      if (!to_double(words[static_cast<std::size_t>(cmol)], body) || body < 0)
+      if (!to_double(words[static_cast<std::size_t>(cmol)], body) || !(body >= 0 && body <= 1e15) || body != std::floor(body))
         return fail(Failure::Kind::parse, fmt::format("{}:{}: mol '{}' is not a body id", source_name, k + 1, words[static_cast<std::size_t>(cmol)]));
       s.body_id = static_cast<long>(body);
     }
@@ -94,6 +94,9 @@ Expected<TimeSeries> parse_series(const std::string& text, const std::string& so
     for (int c = 0; c < 9; ++c)
       if (!to_double(words[c], v[c]) || !std::isfinite(v[c]))
         return fail(Failure::Kind::nan, fmt::format("{}:{}: '{}' is not a finite number", source_name, line_no, words[c]));
+    // The deck's stage ids are small whole numbers; anything else is no series of a deck.
+    if (!(v[1] >= 0 && v[1] <= 99 && v[1] == std::floor(v[1])))
+      return fail(Failure::Kind::parse, fmt::format("{}:{}: stage '{}' is not a stage number", source_name, line_no, words[1]));
     series.time_s.push_back(v[0]);
     series.stage.push_back(static_cast<int>(v[1]));
     series.piston_z_m.push_back(v[2]);
