@@ -14,6 +14,13 @@ option(GRAINCAL_WERROR "Treat warnings as errors" OFF)
 # build-fuzz with clang): every target is compiled with AddressSanitizer and UBSan, and the
 # libraries with fuzzer coverage instrumentation.
 option(GRAINCAL_FUZZ "Build the libFuzzer targets (clang only)" OFF)
+# Every target with AddressSanitizer and UBSan (scripts/sanitize.sh: the unit tests in
+# build-asan); any report is fatal.
+option(GRAINCAL_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+if(GRAINCAL_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 if(GRAINCAL_FUZZ)
   if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
     message(FATAL_ERROR "GRAINCAL_FUZZ needs clang (CC=clang CXX=clang++), not ${CMAKE_CXX_COMPILER_ID}")
