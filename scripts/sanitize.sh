@@ -13,4 +13,5 @@ cmake --build "$BUILD" -j "$(nproc)" --target graincal_tests calib
 # LIGGGHTS and mpirun are not instrumented; only graincal's own code is checked.
 export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1
 export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
-exec ctest --test-dir "$BUILD" -LE long --output-on-failure "$@"
+# The long tests are not built here (their executable stands in as *_NOT_BUILT).
+exec ctest --test-dir "$BUILD" -LE long -E _NOT_BUILT --output-on-failure "$@"
