@@ -17,11 +17,7 @@
 namespace graincal {
 namespace fs = std::filesystem;
 
-std::string test_file_stem(const std::string& name) {
-  std::string out;
-  for (char c : name) out += (std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_') ? c : '_';
-  return out;
-}
+std::string test_file_stem(const std::string& name) { return file_safe_name(name); }
 
 nlohmann::json to_json(const CalibrationJob& job, const CalibrationResult& r) {
   nlohmann::json params = nlohmann::json::array();

@@ -9,6 +9,7 @@
 #include <fmt/ranges.h>
 
 #include "core/error.hpp"
+#include "core/text_file.hpp"
 #include "evaluate/checks.hpp"
 #include "io/config.hpp"
 #include "io/instron.hpp"
@@ -41,12 +42,6 @@ std::string quoted(const std::string& text) {
 
 std::string relative_to(const fs::path& file, const fs::path& folder) {
   return fs::relative(fs::absolute(file), fs::absolute(folder)).generic_string();
-}
-
-std::string safe_name(std::string text) {
-  for (char& c : text)
-    if (!std::isalnum(static_cast<unsigned char>(c)) && c != '-' && c != '_') c = '_';
-  return text;
 }
 
 std::string join_numbers(const std::vector<double>& values, const std::function<std::string(double)>& format) {
@@ -85,7 +80,7 @@ JobInit init_job(const JobInitOptions& o) {
   const fs::path material_file = resolve_material(o.material);
   const MaterialSet material = load_material_file(material_file);
   const fs::path job_dir = o.job_file.parent_path().empty() ? fs::path(".") : o.job_file.parent_path();
-  const std::string name = o.name.empty() ? safe_name(material.name + "-" + o.measurements.front().stem().string()) : o.name;
+  const std::string name = o.name.empty() ? file_safe_name(material.name + "-" + o.measurements.front().stem().string()) : o.name;
 
   JobInit init;
   const double fill_height_m = lot.fill_height_m->value_si;
@@ -176,7 +171,7 @@ JobInit init_job(const JobInitOptions& o) {
   for (std::size_t k = 0; k < headers.size(); ++k) {
     const LabHeader& h = headers[k];
     t += fmt::format("\n[[test]]\nname = {}\nmeasurement = {}\nsample_mass_kg = {}        # '{}'\n",
-                     quoted(safe_name(o.measurements[k].stem().string())), quoted(relative_to(o.measurements[k], job_dir)),
+                     quoted(file_safe_name(o.measurements[k].stem().string())), quoted(relative_to(o.measurements[k], job_dir)),
                      gram(h.fill_mass_kg->value_si), h.fill_mass_kg->label);
   }
   t += fmt::format("\n# Bounds: a factor 5 either side of the material's shear modulus ({}), friction 0.1 to 1.\n",
