@@ -41,6 +41,8 @@ find_package(CLI11 REQUIRED)
 find_package(Eigen3 REQUIRED NO_MODULE)
 find_package(tl-expected REQUIRED)
 find_package(Threads REQUIRED)
+# Optional: without it the native kernel runs one thread per simulation.
+find_package(OpenMP COMPONENTS CXX)
 find_package(VTK REQUIRED COMPONENTS CommonCore CommonDataModel IOXML)
 find_package(GTest REQUIRED)
 
@@ -96,6 +98,14 @@ foreach(layer IN LISTS GRAINCAL_LAYERS)
   target_link_libraries(graincal INTERFACE graincal_${layer})
 endforeach()
 target_include_directories(graincal_numerics PUBLIC ${CMAKE_SOURCE_DIR}/src)
+if(OpenMP_CXX_FOUND)
+  target_link_libraries(graincal_native PRIVATE OpenMP::OpenMP_CXX)
+endif()
+# The pair loop of the native kernel is vectorised: errno and FP traps would forbid it (no
+# result changes: neither flag reorders arithmetic), and FMA contraction stays off so that
+# every instruction set computes the same bits.
+set_source_files_properties(${CMAKE_SOURCE_DIR}/src/native/pair_kernel.cpp PROPERTIES
+  COMPILE_OPTIONS "-fno-math-errno;-fno-trapping-math;-ffp-contract=off")
 target_compile_definitions(graincal_numerics PUBLIC GRAINCAL_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 
 # The thin CLI: one file per subcommand.

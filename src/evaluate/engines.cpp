@@ -8,7 +8,8 @@ namespace graincal {
 std::unique_ptr<Engine> make_engine(const std::string& name, int mpi_ranks, const std::filesystem::path& cache_dir) {
   if (name == "liggghts")
     return std::make_unique<liggghts::LiggghtsEngine>(liggghts::LiggghtsOptions{"liggghts", mpi_ranks, std::filesystem::absolute(cache_dir) / "packings"});
-  if (name == "native") return std::make_unique<native::NativeEngine>();
+  // A native run's cores are its threads (the same bits for any count).
+  if (name == "native") return std::make_unique<native::NativeEngine>(native::KernelOptions{mpi_ranks});
   throw ConfigError("unknown engine '" + name + "' (expected liggghts or native)");
 }
 }  // namespace graincal

@@ -1,16 +1,21 @@
 #pragma once
 // The native Hertz-Mindlin kernel behind the common Engine interface.
 #include "core/engine.hpp"
+#include "native/oedometer.hpp"
 
 namespace graincal::native {
 
 class NativeEngine final : public Engine {
  public:
+  explicit NativeEngine(KernelOptions kernel = {}) : kernel_(kernel) {}
   std::string name() const override { return "native"; }
   std::string version() const override;
   std::string fingerprint(const Scenario& scenario) const override;
   Expected<SimulationResult> run(const Scenario& scenario, const std::filesystem::path& work_dir,
                                  const graincal::ProgressFn& progress) const override;
+
+ private:
+  KernelOptions kernel_;  // not in the fingerprint: it changes no result
 };
 
 }  // namespace graincal::native

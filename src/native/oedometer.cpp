@@ -40,17 +40,19 @@ void set_materials(Simulation& sim, const MaterialSet& m) {
 // Runs the whole test on one Simulation and fills the result.
 class OedometerRun {
  public:
-  OedometerRun(const Scenario& s, std::filesystem::path work_dir, const ProgressFn& on_progress)
+  OedometerRun(const Scenario& s, std::filesystem::path work_dir, const ProgressFn& on_progress,
+               const KernelOptions& kernel)
       : s_(s),
         dir_(std::move(work_dir)),
         on_progress_(on_progress),
-        // Skin 0.4 r_min: few rebuilds while grains fall, a short pair list when packed.
         // The fill steps with the fill material's time step, so that a shared fill does not
         // depend on the candidate G; compression switches to the material's (use_material).
-        sim_(fill_timestep_s(s), 0.4 * s.sizes.min_radius_m()),
+        sim_(fill_timestep_s(s), kNativeSkinRadiusFraction * s.sizes.min_radius_m()),
         start_(std::chrono::steady_clock::now()) {
     if (s.sizes.radius_m.empty() || s.sizes.radius_m.size() != s.sizes.mass_fraction.size())
       throw ConfigError("native oedometer: size distribution is empty or inconsistent");
+    sim_.threads = kernel.threads;
+    sim_.plain_pair_loop = kernel.plain_pair_loop;
     sim_.side = CylinderWall{true, 0.5 * s.apparatus.diameter_m, {}};
     sim_.base = PlaneWall{true, 0.0, 1.0, 0.0, {}};
     sim_.piston = PlaneWall{false, 0.0, -1.0, 0.0, {}};
@@ -291,8 +293,8 @@ std::vector<Sphere> insert_random_packing(const Scenario& s) {
 }
 
 SimulationResult run_oedometer(const Scenario& s, const std::filesystem::path& work_dir,
-                               const ProgressFn& on_progress) {
-  OedometerRun run(s, work_dir, on_progress);
+                               const ProgressFn& on_progress, const KernelOptions& kernel) {
+  OedometerRun run(s, work_dir, on_progress, kernel);
   run.load(insert_random_packing(s));
   const FillSettings& fill = s.numerics.fill;
   // The whole column is inserted at once; it falls during insertion_time and settles after.
@@ -306,8 +308,9 @@ SimulationResult run_oedometer(const Scenario& s, const std::filesystem::path& w
 
 SimulationResult run_oedometer_from_packing(const Scenario& s, const std::vector<Sphere>& packing,
                                             const std::filesystem::path& work_dir,
-                                            const ProgressFn& on_progress, PackingSettle settle) {
-  OedometerRun run(s, work_dir, on_progress);
+                                            const ProgressFn& on_progress, PackingSettle settle,
+                                            const KernelOptions& kernel) {
+  OedometerRun run(s, work_dir, on_progress, kernel);
   run.load(packing);
   if (settle == PackingSettle::like_liggghts_deck)
     run.settle_with_material(kCompressionSettleTime_s);

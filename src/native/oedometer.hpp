@@ -28,10 +28,20 @@ struct Progress {
 
 using ProgressFn = std::function<void(const Progress&)>;
 
+// The pair list's skin as a fraction of the smallest radius: few rebuilds while grains fall,
+// a short list when packed.
+inline constexpr double kNativeSkinRadiusFraction = 0.4;
+
+// How the kernel computes, never what: every choice gives the same bits.
+struct KernelOptions {
+  int threads = 1;               // of the pair forces (OpenMP)
+  bool plain_pair_loop = false;  // the plain pair loop instead of the batched passes (baseline)
+};
+
 // work_dir: VTK frames go to work_dir/vtk (particles_NNNN.vtp, geometry_NNNN.vtp,
 // particles.pvd) at each stage change; empty path: no files.
 SimulationResult run_oedometer(const Scenario& s, const std::filesystem::path& work_dir,
-                               const ProgressFn& on_progress = {});
+                               const ProgressFn& on_progress = {}, const KernelOptions& kernel = {});
 
 // How run_oedometer_from_packing prepares a given packing before the piston comes in.
 enum class PackingSettle {
@@ -49,7 +59,8 @@ enum class PackingSettle {
 SimulationResult run_oedometer_from_packing(const Scenario& s, const std::vector<Sphere>& packing,
                                             const std::filesystem::path& work_dir,
                                             const ProgressFn& on_progress = {},
-                                            PackingSettle settle = PackingSettle::fill_material);
+                                            PackingSettle settle = PackingSettle::fill_material,
+                                            const KernelOptions& kernel = {});
 
 // The random non-overlapping packing run_oedometer starts from (before settling).
 std::vector<Sphere> insert_random_packing(const Scenario& s);

@@ -17,6 +17,7 @@ void compact_vector(std::vector<T>& v, const std::vector<char>& keep) {
 }  // namespace
 
 void Particles::add(Vec3 p, double radius_m, double density_kg_m3) {
+  ++generation;
   for (auto* v : {&vx, &vy, &vz, &wx, &wy, &wz, &fx, &fy, &fz, &tx, &ty, &tz}) v->push_back(0);
   x.push_back(p.x);
   y.push_back(p.y);
@@ -33,12 +34,14 @@ void Particles::add(Vec3 p, double radius_m, double density_kg_m3) {
 }
 
 void Particles::compact(const std::vector<char>& keep) {
+  ++generation;
   for (auto* v : {&x, &y, &z, &vx, &vy, &vz, &wx, &wy, &wz, &fx, &fy, &fz, &tx, &ty, &tz,
                   &radius, &mass, &inv_mass, &inv_inertia})
     compact_vector(*v, keep);
 }
 
 void Particles::set_density(double density_kg_m3) {
+  ++generation;
   for (std::size_t i = 0; i < size(); ++i) {
     const double r = radius[i];
     mass[i] = density_kg_m3 * 4.0 / 3.0 * std::numbers::pi * r * r * r;

@@ -10,6 +10,8 @@ namespace graincal::native {
 struct Particles {
   std::vector<double> x, y, z, vx, vy, vz, wx, wy, wz, fx, fy, fz, tx, ty, tz;
   std::vector<double> radius, mass, inv_mass, inv_inertia;
+  // Changes whenever particles, radii or masses may have changed (caches of pair constants).
+  std::size_t generation = 0;
 
   std::size_t size() const { return x.size(); }
   void add(Vec3 pos, double radius_m, double density_kg_m3);

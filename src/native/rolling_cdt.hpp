@@ -12,8 +12,9 @@ namespace graincal::native {
 inline Vec3 cdt_rolling_torque(double rolling_friction, double kn_n_per_m, double overlap_m,
                                double reff_m, Vec3 en, Vec3 w_rad_s) {
   const double wmag = norm(w_rad_s);
-  if (!(wmag > 0.0)) return Vec3{};
-  Vec3 t = (rolling_friction * kn_n_per_m * overlap_m * reff_m / wmag) * w_rad_s;
+  // No spin, no torque; a select instead of a branch keeps the pair loop vectorised.
+  const double factor = wmag > 0.0 ? rolling_friction * kn_n_per_m * overlap_m * reff_m / wmag : 0.0;
+  Vec3 t = factor * w_rad_s;
   t -= dot(t, en) * en;
   return t;
 }

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "native/contact.hpp"
+#include "native/pair_kernel.hpp"
 
 namespace graincal::native {
 
@@ -69,65 +70,48 @@ void Simulation::compute_forces() {
     p.fz[i] = p.mass[i] * gravity_z_m_s2;  // fix gravity
     p.tx[i] = p.ty[i] = p.tz[i] = 0;
   }
-  double max_ratio = 0;
-  NeighborList& nl = neighbors;
-  const PairCoefficients c = particle_particle;
-  for (std::size_t i = 0; i < n; ++i) {
-    const Vec3 xi = p.pos(i), vi = p.vel(i), wi = p.omega(i);
-    const double ri = p.radius[i], mi = p.mass[i];
-    Vec3 fi{}, ti{};
-    for (std::uint32_t k = nl.row_start[i]; k < nl.row_start[i + 1]; ++k) {
-      const std::uint32_t j = nl.partner[k];
-      const Vec3 d = xi - p.pos(j);
-      const double radsum = ri + p.radius[j];
-      const double rsq = dot(d, d);
-      if (rsq >= radsum * radsum) {
-        // surfacesClose: the history of an open contact is reset
-        nl.shear_x[k] = nl.shear_y[k] = nl.shear_z[k] = 0;
-        continue;
-      }
-      const double r = std::sqrt(rsq);
-      const double rj = p.radius[j], mj = p.mass[j];
-      ContactInput in;
-      in.en = (1.0 / r) * d;
-      in.overlap_m = radsum - r;
-      in.reff_m = ri * rj / radsum;
-      in.meff_kg = mi * mj / (mi + mj);
-      in.cri_m = ri - 0.5 * in.overlap_m;
-      in.crj_m = rj - 0.5 * in.overlap_m;
-      in.v_rel_m_s = vi - p.vel(j);
-      in.omega_i = wi;
-      in.omega_j = p.omega(j);
-      Vec3 shear{nl.shear_x[k], nl.shear_y[k], nl.shear_z[k]};
-      const ContactOutput out = resolve_contact(c, in, dt_s, shear);
-      nl.shear_x[k] = shear.x;
-      nl.shear_y[k] = shear.y;
-      nl.shear_z[k] = shear.z;
-      fi += out.force_i;
-      ti += out.torque_i;
-      p.fx[j] -= out.force_i.x;
-      p.fy[j] -= out.force_i.y;
-      p.fz[j] -= out.force_i.z;
-      p.tx[j] += out.torque_j.x;
-      p.ty[j] += out.torque_j.y;
-      p.tz[j] += out.torque_j.z;
-      max_ratio = std::max(max_ratio, in.overlap_m / std::min(ri, rj));
-    }
-    p.fx[i] += fi.x;
-    p.fy[i] += fi.y;
-    p.fz[i] += fi.z;
-    p.tx[i] += ti.x;
-    p.ty[i] += ti.y;
-    p.tz[i] += ti.z;
-  }
+  const double max_ratio = plain_pair_loop ? add_pair_forces_plain(particle_particle, dt_s, p, neighbors)
+                                           : add_pair_forces(particle_particle, dt_s, p, neighbors, pair_scratch_, threads);
   max_overlap_ratio_ = max_ratio;
   wall_contacts();
 }
 
+void Simulation::update_wall_candidates() {
+  WallCandidates& c = wall_candidates_;
+  const double skin = neighbors.skin_m();
+  if (c.list_build == neighbors.builds() && c.piston_active == piston.active &&
+      std::fabs(piston.z_m - c.piston_z_m) <= 0.5 * skin && std::fabs(base.z_m - c.base_z_m) <= 0.5 * skin)
+    return;
+  // A particle left out has a gap above the skin now; it moves at most half the skin before the
+  // pair list is rebuilt, and the piston at most half the skin before this list is: it cannot
+  // touch (the same for the base, should it move). Its wall history is cleared (it has no
+  // contact to remember).
+  c.list_build = neighbors.builds();
+  c.piston_active = piston.active;
+  c.piston_z_m = piston.z_m;
+  c.base_z_m = base.z_m;
+  const Particles& p = particles;
+  auto collect = [&](std::vector<std::uint32_t>& out, std::vector<double>& history, auto gap_of) {
+    out.clear();
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      if (gap_of(i) < skin)
+        out.push_back(static_cast<std::uint32_t>(i));
+      else
+        store3(history, i, Vec3{});
+    }
+  };
+  collect(c.base, base_shear_, [&](std::size_t i) { return base.facing * (p.z[i] - base.z_m) - p.radius[i]; });
+  collect(c.piston, piston_shear_,
+          [&](std::size_t i) { return piston.facing * (p.z[i] - piston.z_m) - p.radius[i]; });
+  collect(c.side, side_shear_, [&](std::size_t i) {
+    return side.radius_m - std::sqrt(p.x[i] * p.x[i] + p.y[i] * p.y[i]) - p.radius[i];
+  });
+}
+
 void Simulation::wall_contacts() {
   Particles& p = particles;
-  const std::size_t n = p.size();
   loads_ = WallLoads{};
+  update_wall_candidates();
   // One sphere-wall contact: as a pair with j = wall (omega_j = 0, crj = 0, R* = r, m* = m).
   auto touch = [&](std::size_t i, Vec3 en, double overlap, Vec3 v_wall,
                    const PairCoefficients& coeff, std::vector<double>& history) -> Vec3 {
@@ -154,11 +138,13 @@ void Simulation::wall_contacts() {
     max_overlap_ratio_ = std::max(max_overlap_ratio_, overlap / ri);
     return out.force_i;
   };
-  auto plane = [&](const PlaneWall& w, std::vector<double>& history, Vec3& total) {
+  // Candidates in increasing order, as a loop over all particles meets them: the same sums.
+  auto plane = [&](const PlaneWall& w, const std::vector<std::uint32_t>& candidates,
+                   std::vector<double>& history, Vec3& total) {
     if (!w.active) return;
     const Vec3 en{0, 0, w.facing};
     const Vec3 v_wall{0, 0, w.velocity_z_m_s};
-    for (std::size_t i = 0; i < n; ++i) {
+    for (const std::uint32_t i : candidates) {
       const double overlap = p.radius[i] - w.facing * (p.z[i] - w.z_m);
       if (overlap > 0) {
         total += touch(i, en, overlap, v_wall, w.coefficients, history);
@@ -167,10 +153,10 @@ void Simulation::wall_contacts() {
       }
     }
   };
-  plane(base, base_shear_, loads_.base_n);
-  plane(piston, piston_shear_, loads_.piston_n);
+  plane(base, wall_candidates_.base, base_shear_, loads_.base_n);
+  plane(piston, wall_candidates_.piston, piston_shear_, loads_.piston_n);
   if (side.active) {
-    for (std::size_t i = 0; i < n; ++i) {
+    for (const std::uint32_t i : wall_candidates_.side) {
       const double dist = std::sqrt(p.x[i] * p.x[i] + p.y[i] * p.y[i]);
       const double overlap = dist + p.radius[i] - side.radius_m;
       if (overlap > 0 && dist > 0) {

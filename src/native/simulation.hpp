@@ -5,6 +5,7 @@
 
 #include "native/neighbor_list.hpp"
 #include "core/pair_coefficients.hpp"
+#include "native/pair_kernel.hpp"
 #include "native/particles.hpp"
 
 namespace graincal::native {
@@ -43,6 +44,10 @@ class Simulation {
   PlaneWall base, piston;
   CylinderWall side;
   NeighborList neighbors;
+  // Threads of the pair forces (OpenMP); the results are the same bits for any count.
+  int threads = 1;
+  // The plain pair loop instead of the batched passes (same bits; a benchmark's baseline).
+  bool plain_pair_loop = false;
 
   void step();                // one velocity-Verlet step (forces must be current: call init)
   void compute_forces();      // also call once before the first step
@@ -62,12 +67,22 @@ class Simulation {
  private:
   void wall_contacts();
   void resize_wall_history();
+  void update_wall_candidates();
 
   double time_s_ = 0;
   WallLoads loads_;
   double max_overlap_ratio_ = 0;
   // Shear history of each particle with each wall (reset when the contact opens).
   std::vector<double> base_shear_, side_shear_, piston_shear_;  // 3 per particle
+  PairForceScratch pair_scratch_;
+  // The particles that may touch each wall before the next rebuild (gap below the skin when
+  // built), rebuilt with the pair list and whenever a plane wall has moved half the skin.
+  struct WallCandidates {
+    std::vector<std::uint32_t> base, side, piston;
+    std::size_t list_build = static_cast<std::size_t>(-1);
+    double piston_z_m = 0, base_z_m = 0;
+    bool piston_active = false;
+  } wall_candidates_;
 };
 
 }  // namespace graincal::native

@@ -17,21 +17,19 @@ inline Vec3 history_tangential(const NormalForce& normal, double friction, Vec3 
   shear_m -= dot(shear_m, en) * en;
   const double kt = normal.kt_n_per_m;
   const double shrmag = norm(shear_m);
-  Vec3 ft = -kt * shear_m;                          // Ft = -kt shear
+  const Vec3 ft_spring = -kt * shear_m;             // Ft = -kt shear
   const double ft_shear = kt * shrmag;
   const double ft_friction = friction * std::fabs(normal.fn_n);  // mu |Fn|, Fn with damping
-  if (ft_shear > ft_friction) {
-    // Coulomb cap: scale the spring force to mu |Fn| and shorten the spring to match;
-    // no damping while sliding.
-    if (shrmag != 0.0) {
-      ft = (ft_friction / ft_shear) * ft;
-      shear_m = (-1.0 / kt) * ft;
-    } else {
-      ft = Vec3{};
-    }
-  } else {
-    ft -= normal.gammat_kg_s * vtr_m_s;  // Ft -= gamma_t vtr
-  }
+  // Coulomb cap: scale the spring force to mu |Fn| and shorten the spring to match; no
+  // damping while sliding (a zero spring gives zero force). Written as selects, not
+  // branches, so that the pair loop vectorises (pair_kernel.cpp).
+  const bool sliding = ft_shear > ft_friction;
+  const double cap = shrmag != 0.0 ? ft_friction / ft_shear : 0.0;
+  const Vec3 ft_sliding = cap * ft_spring;
+  const Vec3 ft_sticking = ft_spring - normal.gammat_kg_s * vtr_m_s;  // Ft -= gamma_t vtr
+  const Vec3 shear_sliding = select(shrmag != 0.0, (-1.0 / kt) * ft_sliding, shear_m);
+  shear_m = select(sliding, shear_sliding, shear_m);
+  const Vec3 ft = select(sliding, ft_sliding, ft_sticking);
   return ft;
 }
 

@@ -20,5 +20,10 @@ inline Vec3 cross(Vec3 a, Vec3 b) {
   return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
 }
 inline double norm(Vec3 a) { return std::sqrt(dot(a, a)); }
+// Component-wise choice: the compiler turns it into blends where `a ? b : c` on the struct
+// stayed a branch and kept a loop from vectorising.
+inline Vec3 select(bool pick_a, Vec3 a, Vec3 b) {
+  return {pick_a ? a.x : b.x, pick_a ? a.y : b.y, pick_a ? a.z : b.z};
+}
 
 }  // namespace graincal

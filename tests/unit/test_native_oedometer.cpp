@@ -1,5 +1,4 @@
-// A short native oedometer run: a 40 mm cylinder with about 100 sunflower-like spheres, so
-// the whole protocol takes a few seconds.
+// A short native oedometer run (tests/common/small_oedometer.hpp).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -7,24 +6,12 @@
 
 #include "native/oedometer.hpp"
 #include "native/reference_materials.hpp"
+#include "../common/small_oedometer.hpp"
 
 using namespace graincal;
+using graincal::test_scenarios::small_oedometer;
 
 namespace {
-
-Scenario small_oedometer() {
-  Scenario s;
-  s.material = native::sunflower_on_steel();
-  s.fill_material = s.material;
-  s.sizes = {{0.003, 0.0035}, {0.5, 0.5}};
-  s.apparatus = {0.04, 0.04, 0.025};
-  s.protocol.preload_force_n = 5;
-  s.protocol.target_force_n = 60;
-  s.protocol.end_force_n = 2;
-  s.numerics.fill.insertion_time_s = 0.2;
-  s.numerics.fill.settle_time_s = 0.15;
-  return s;
-}
 
 const SimulationResult& run_once() {
   static const SimulationResult r = [] {

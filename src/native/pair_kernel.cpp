@@ -1,0 +1,250 @@
+#include "native/pair_kernel.hpp"
+
+#include <algorithm>
+#include <cmath>
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
+#include "native/contact.hpp"
+
+namespace graincal::native {
+
+namespace {
+
+// The pair constants of one entry, in the operations the plain loop uses.
+double effective_radius(double ri, double rj) { return ri * rj / (ri + rj); }
+double effective_mass(double mi, double mj) { return mi * mj / (mi + mj); }
+double inverse_min_radius(double ri, double rj) { return 1.0 / std::min(ri, rj); }
+
+// Owner of each entry, the transposed list and the pair constants, rebuilt with the list or
+// when the particles change.
+void index_list(const Particles& p, const NeighborList& nl, PairForceScratch& s) {
+  const std::size_t n = p.size(), m = nl.partner.size();
+  if (s.indexed_build == nl.builds() && s.indexed_entries == m && s.column_start.size() == n + 1 &&
+      s.indexed_generation == p.generation)
+    return;
+  s.indexed_build = nl.builds();
+  s.indexed_entries = m;
+  s.indexed_generation = p.generation;
+  s.owner.resize(m);
+  s.column_start.assign(n + 1, 0);
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::uint32_t k = nl.row_start[i]; k < nl.row_start[i + 1]; ++k) {
+      s.owner[k] = static_cast<std::uint32_t>(i);
+      ++s.column_start[nl.partner[k] + 1];
+    }
+  for (std::size_t q = 0; q < n; ++q) s.column_start[q + 1] += s.column_start[q];
+  s.column_entry.resize(m);
+  std::vector<std::uint32_t> fill(s.column_start.begin(), s.column_start.end() - 1);
+  for (std::size_t k = 0; k < m; ++k)  // k increases with the owner: columns come out by owner
+    s.column_entry[fill[nl.partner[k]]++] = static_cast<std::uint32_t>(k);
+  for (auto* v : {&s.reff_m, &s.meff_kg, &s.inv_min_radius_per_m}) v->resize(m);
+  for (std::size_t k = 0; k < m; ++k) {
+    const std::uint32_t i = s.owner[k], j = nl.partner[k];
+    s.reff_m[k] = effective_radius(p.radius[i], p.radius[j]);
+    s.meff_kg[k] = effective_mass(p.mass[i], p.mass[j]);
+    s.inv_min_radius_per_m[k] = inverse_min_radius(p.radius[i], p.radius[j]);
+  }
+  for (auto* v : {&s.fx, &s.fy, &s.fz, &s.tix, &s.tiy, &s.tiz, &s.tjx, &s.tjy, &s.tjz, &s.overlap_ratio})
+    v->resize(m);
+}
+
+// The contact law of entries [begin, end), touching or not (whether two grains touch is a coin
+// flip to the branch predictor, so every entry is computed and the open ones masked out): the
+// loop the compiler vectorises. The AVX2 clone (with gathers) is chosen at run time where the
+// CPU has it; FMA contraction is off for this file, so every clone gives the same bits.
+// Returns the largest overlap / min radius.
+[[gnu::target_clones("avx2", "default")]] double contact_loop(const PairCoefficients& c, double dt_s,
+                                                             const Particles& p, NeighborList& nl,
+                                                             PairForceScratch& s, std::size_t begin,
+                                                             std::size_t end) {
+  const std::uint32_t* __restrict owner = s.owner.data();
+  const std::uint32_t* __restrict partner = nl.partner.data();
+  const double* __restrict x = p.x.data();
+  const double* __restrict y = p.y.data();
+  const double* __restrict z = p.z.data();
+  const double* __restrict vx = p.vx.data();
+  const double* __restrict vy = p.vy.data();
+  const double* __restrict vz = p.vz.data();
+  const double* __restrict wx = p.wx.data();
+  const double* __restrict wy = p.wy.data();
+  const double* __restrict wz = p.wz.data();
+  const double* __restrict radius = p.radius.data();
+  const double* __restrict reff = s.reff_m.data();
+  const double* __restrict meff = s.meff_kg.data();
+  const double* __restrict inv_min_radius = s.inv_min_radius_per_m.data();
+  double* __restrict sx = nl.shear_x.data();
+  double* __restrict sy = nl.shear_y.data();
+  double* __restrict sz = nl.shear_z.data();
+  double* __restrict fx = s.fx.data();
+  double* __restrict fy = s.fy.data();
+  double* __restrict fz = s.fz.data();
+  double* __restrict tix = s.tix.data();
+  double* __restrict tiy = s.tiy.data();
+  double* __restrict tiz = s.tiz.data();
+  double* __restrict tjx = s.tjx.data();
+  double* __restrict tjy = s.tjy.data();
+  double* __restrict tjz = s.tjz.data();
+  double* __restrict ratio = s.overlap_ratio.data();
+  double max_ratio = 0;
+  // Every output array is its own vector: no entry reads what another writes.
+#pragma GCC ivdep
+  for (std::size_t t = begin; t < end; ++t) {
+    const std::uint32_t i = owner[t], j = partner[t];
+    // The same inputs, in the same operations, as the plain pair loop builds.
+    const Vec3 d{x[i] - x[j], y[i] - y[j], z[i] - z[j]};
+    const double ri = radius[i], rj = radius[j];
+    const double radsum = ri + rj;
+    const double rsq = dot(d, d);
+    const bool touching = rsq < radsum * radsum;
+    const double r = std::sqrt(rsq);
+    ContactInput in;
+    in.en = (1.0 / r) * d;
+    in.overlap_m = radsum - r;
+    in.reff_m = reff[t];
+    in.meff_kg = meff[t];
+    in.cri_m = ri - 0.5 * in.overlap_m;
+    in.crj_m = rj - 0.5 * in.overlap_m;
+    in.v_rel_m_s = Vec3{vx[i] - vx[j], vy[i] - vy[j], vz[i] - vz[j]};
+    in.omega_i = Vec3{wx[i], wy[i], wz[i]};
+    in.omega_j = Vec3{wx[j], wy[j], wz[j]};
+    Vec3 shear{sx[t], sy[t], sz[t]};
+    const ContactOutput out = resolve_contact(c, in, dt_s, shear);
+    // An open contact has no force, adds nothing to the sums, and its history is reset
+    // (surfacesClose).
+    sx[t] = touching ? shear.x : 0.0;
+    sy[t] = touching ? shear.y : 0.0;
+    sz[t] = touching ? shear.z : 0.0;
+    fx[t] = touching ? out.force_i.x : 0.0;
+    fy[t] = touching ? out.force_i.y : 0.0;
+    fz[t] = touching ? out.force_i.z : 0.0;
+    tix[t] = touching ? out.torque_i.x : 0.0;
+    tiy[t] = touching ? out.torque_i.y : 0.0;
+    tiz[t] = touching ? out.torque_i.z : 0.0;
+    tjx[t] = touching ? out.torque_j.x : 0.0;
+    tjy[t] = touching ? out.torque_j.y : 0.0;
+    tjz[t] = touching ? out.torque_j.z : 0.0;
+    ratio[t] = touching ? in.overlap_m * inv_min_radius[t] : 0.0;
+  }
+  for (std::size_t t = begin; t < end; ++t) max_ratio = std::max(max_ratio, ratio[t]);
+  return max_ratio;
+}
+
+// Particle q's pair forces, added in the plain loop's order: that loop subtracts an entry's
+// force from its partner when it meets the entry (owners below q, in order), and adds q's own
+// row, summed from zero, when it reaches q. Entries that do not touch hold zeros: the plain
+// loop skips them, and adding a zero changes no sum.
+void sum_particle(std::size_t q, const NeighborList& nl, const PairForceScratch& s, Particles& p) {
+  for (std::uint32_t c = s.column_start[q]; c < s.column_start[q + 1]; ++c) {
+    const std::uint32_t t = s.column_entry[c];
+    p.fx[q] -= s.fx[t];
+    p.fy[q] -= s.fy[t];
+    p.fz[q] -= s.fz[t];
+    p.tx[q] += s.tjx[t];
+    p.ty[q] += s.tjy[t];
+    p.tz[q] += s.tjz[t];
+  }
+  Vec3 f{}, t{};
+  for (std::uint32_t k = nl.row_start[q]; k < nl.row_start[q + 1]; ++k) {
+    f += Vec3{s.fx[k], s.fy[k], s.fz[k]};
+    t += Vec3{s.tix[k], s.tiy[k], s.tiz[k]};
+  }
+  p.fx[q] += f.x;
+  p.fy[q] += f.y;
+  p.fz[q] += f.z;
+  p.tx[q] += t.x;
+  p.ty[q] += t.y;
+  p.tz[q] += t.z;
+}
+
+}  // namespace
+
+double add_pair_forces(const PairCoefficients& c, double dt_s, Particles& p, NeighborList& nl,
+                       PairForceScratch& s, int threads) {
+  const std::size_t n = p.size(), m = nl.partner.size();
+  index_list(p, nl, s);
+  const int team = std::max(1, threads);
+  double max_ratio = 0;
+  const auto range = [](std::size_t total, int part, int parts) {
+    return total * static_cast<std::size_t>(part) / static_cast<std::size_t>(parts);
+  };
+#ifdef _OPENMP
+#pragma omp parallel num_threads(team) if (team > 1) reduction(max : max_ratio)
+#endif
+  {
+#ifdef _OPENMP
+    const int me = omp_get_thread_num(), size = omp_get_num_threads();
+#else
+    const int me = 0, size = 1;
+#endif
+    const std::size_t begin = range(m, me, size), end = range(m, me + 1, size);
+    max_ratio = std::max(max_ratio, contact_loop(c, dt_s, p, nl, s, begin, end));
+#ifdef _OPENMP
+#pragma omp barrier
+#endif
+    for (std::size_t q = range(n, me, size); q < range(n, me + 1, size); ++q) sum_particle(q, nl, s, p);
+  }
+  return max_ratio;
+}
+
+double evaluate_contact_law(const PairCoefficients& c, double dt_s, const Particles& p, NeighborList& nl,
+                            PairForceScratch& s) {
+  index_list(p, nl, s);
+  return contact_loop(c, dt_s, p, nl, s, 0, nl.partner.size());
+}
+
+double add_pair_forces_plain(const PairCoefficients& c, double dt_s, Particles& p, NeighborList& nl) {
+  double max_ratio = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const Vec3 xi = p.pos(i), vi = p.vel(i), wi = p.omega(i);
+    const double ri = p.radius[i], mi = p.mass[i];
+    Vec3 fi{}, ti{};
+    for (std::uint32_t k = nl.row_start[i]; k < nl.row_start[i + 1]; ++k) {
+      const std::uint32_t j = nl.partner[k];
+      const Vec3 d = xi - p.pos(j);
+      const double radsum = ri + p.radius[j];
+      const double rsq = dot(d, d);
+      if (rsq >= radsum * radsum) {
+        // surfacesClose: the history of an open contact is reset
+        nl.shear_x[k] = nl.shear_y[k] = nl.shear_z[k] = 0;
+        continue;
+      }
+      const double r = std::sqrt(rsq);
+      const double rj = p.radius[j], mj = p.mass[j];
+      ContactInput in;
+      in.en = (1.0 / r) * d;
+      in.overlap_m = radsum - r;
+      in.reff_m = effective_radius(ri, rj);
+      in.meff_kg = effective_mass(mi, mj);
+      in.cri_m = ri - 0.5 * in.overlap_m;
+      in.crj_m = rj - 0.5 * in.overlap_m;
+      in.v_rel_m_s = vi - p.vel(j);
+      in.omega_i = wi;
+      in.omega_j = p.omega(j);
+      Vec3 shear{nl.shear_x[k], nl.shear_y[k], nl.shear_z[k]};
+      const ContactOutput out = resolve_contact(c, in, dt_s, shear);
+      nl.shear_x[k] = shear.x;
+      nl.shear_y[k] = shear.y;
+      nl.shear_z[k] = shear.z;
+      fi += out.force_i;
+      ti += out.torque_i;
+      p.fx[j] -= out.force_i.x;
+      p.fy[j] -= out.force_i.y;
+      p.fz[j] -= out.force_i.z;
+      p.tx[j] += out.torque_j.x;
+      p.ty[j] += out.torque_j.y;
+      p.tz[j] += out.torque_j.z;
+      max_ratio = std::max(max_ratio, in.overlap_m * inverse_min_radius(ri, rj));
+    }
+    p.fx[i] += fi.x;
+    p.fy[i] += fi.y;
+    p.fz[i] += fi.z;
+    p.tx[i] += ti.x;
+    p.ty[i] += ti.y;
+    p.tz[i] += ti.z;
+  }
+  return max_ratio;
+}
+
+}  // namespace graincal::native
