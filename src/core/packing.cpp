@@ -25,6 +25,43 @@ double Packing::top_m() const {
   return top;
 }
 
+double Packing::surface_m(double cylinder_radius_m) const {
+  if (spheres.empty()) return 0;
+  const double top = top_m();
+  double min_radius = spheres.front().radius_m;
+  for (const auto& s : spheres) min_radius = std::min(min_radius, s.radius_m);
+  // Slabs of a tenth of the smallest radius; each sphere's exact volume in each slab it cuts:
+  // the cap volume between heights a < b of a sphere at z is pi (r^2 (b - a) - ((b-z)^3 - (a-z)^3) / 3).
+  const double dz = 0.1 * min_radius;
+  const std::size_t slabs = static_cast<std::size_t>(std::ceil(top / dz)) + 1;
+  std::vector<double> solid(slabs, 0.0);
+  for (const auto& s : spheres) {
+    const double r = s.radius_m;
+    const auto first = static_cast<std::size_t>(std::max(0.0, std::floor((s.z_m - r) / dz)));
+    const auto last = std::min(slabs - 1, static_cast<std::size_t>(std::max(0.0, std::floor((s.z_m + r) / dz))));
+    for (std::size_t k = first; k <= last; ++k) {
+      const double a = std::max(static_cast<double>(k) * dz, s.z_m - r) - s.z_m;
+      const double b = std::min(static_cast<double>(k + 1) * dz, s.z_m + r) - s.z_m;
+      if (b > a) solid[k] += std::numbers::pi * (r * r * (b - a) - (b * b * b - a * a * a) / 3);
+    }
+  }
+  const double slab_volume = std::numbers::pi * cylinder_radius_m * cylinder_radius_m * dz;
+  std::vector<double> fraction(slabs);
+  for (std::size_t k = 0; k < slabs; ++k) fraction[k] = solid[k] / slab_volume;
+  const auto from = static_cast<std::size_t>(0.2 * top / dz), to = std::max(from + 1, static_cast<std::size_t>(0.7 * top / dz));
+  double bulk = 0;
+  for (std::size_t k = from; k < to; ++k) bulk += fraction[k] / static_cast<double>(to - from);
+  const double half = 0.5 * bulk;
+  // From the top down to the first slab at half the bulk; the crossing interpolated between
+  // slab centres.
+  for (std::size_t k = slabs - 1; k > 0; --k)
+    if (fraction[k - 1] >= half && fraction[k] < half) {
+      const double centre = (static_cast<double>(k) - 0.5) * dz;
+      return centre + dz * (fraction[k - 1] - half) / (fraction[k - 1] - fraction[k]);
+    }
+  return top;
+}
+
 OverlapStats overlap_stats(const Packing& packing, double cylinder_radius_m, double piston_z_m) {
   OverlapStats stats;
   const auto& spheres = packing.spheres;

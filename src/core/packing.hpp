@@ -16,6 +16,11 @@ struct Packing {
   double total_mass_kg() const;
   double solid_volume_m3() const;
   double top_m() const;  // highest sphere top (z + r)
+  // The bed's mean surface in a cylinder of this radius: where the solid fraction of thin
+  // horizontal slabs, coming down from the top, first reaches half the bulk solid fraction (the
+  // mean over 20-70 % of the top). What a levelled lab bed's height is; the top grain of a
+  // poured bed stands a grain or two above it. 0 for an empty packing.
+  double surface_m(double cylinder_radius_m) const;
 };
 
 // Overlap statistics of a packing inside the oedometer (sphere-sphere, base, side wall and

@@ -24,6 +24,9 @@ namespace {
 
 // Bump when the decks change in a way their text does not show (none so far).
 constexpr const char* kDeckFormat = "graincal-deck-1";
+// Bump when what is read from a finished run changes (cache keys of runs, not of fills).
+// 2: the bed height of a sphere bed filled by mass is its mean surface (Packing::surface_m).
+constexpr const char* kResultFormat = "graincal-result-2";
 
 void write_files(const fs::path& dir, const DeckFiles& files) {
   fs::create_directories(dir);
@@ -62,7 +65,8 @@ std::string LiggghtsEngine::fingerprint(const Scenario& scenario) const {
   // The compression deck follows from the scenario and the packing, and the packing from
   // the fill deck; hashing the fill deck and the whole scenario covers both.
   const DeckFiles first = scenario.sizes.clumps() ? write_clump_deck(scenario) : write_fill_deck(scenario);
-  return std::string(kDeckFormat) + "\n" + version() + "\n" + first.at(kDeckName) + "\n" + to_json(scenario).dump();
+  return std::string(kDeckFormat) + "\n" + kResultFormat + "\n" + version() + "\n" + first.at(kDeckName) + "\n" +
+         to_json(scenario).dump();
 }
 
 namespace {
@@ -191,8 +195,9 @@ Expected<SimulationResult> LiggghtsEngine::run(const Scenario& s, const fs::path
   } else {
     result.particle_count = packing.spheres.size();
     result.particle_mass_kg = packing.solid_volume_m3() * s.material.particle.density_kg_m3;
-    // Levelled beds are cut at the fill height; a bed of known mass ends at its top grain.
-    result.bed_height_after_fill_m = s.sample_mass_kg > 0 ? packing.top_m() : s.apparatus.fill_height_m;
+    // Levelled beds are cut at the fill height; a bed of known mass has the height a lab
+    // would measure on it, its mean surface (the top grain stands about a grain above it).
+    result.bed_height_after_fill_m = s.sample_mass_kg > 0 ? packing.surface_m(radius) : s.apparatus.fill_height_m;
   }
   const double solid_volume = result.particle_mass_kg / s.material.particle.density_kg_m3;
   result.fill_porosity = 1 - solid_volume / (std::numbers::pi * radius * radius * result.bed_height_after_fill_m);

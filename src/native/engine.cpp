@@ -9,10 +9,12 @@
 namespace graincal::native {
 
 // Bump whenever the kernel's results change for the same scenario, to invalidate caches.
-std::string NativeEngine::version() const { return std::string("graincal-native-3 (") + graincal_git_commit() + ")"; }
+// 4: the bed height of a levelled bed is its nominal fill height, of a bed filled by mass its
+// mean surface (it was the top grain).
+std::string NativeEngine::version() const { return std::string("graincal-native-4 (") + graincal_git_commit() + ")"; }
 
 std::string NativeEngine::fingerprint(const Scenario& scenario) const {
-  return "graincal-native-3\n" + to_json(scenario).dump();
+  return "graincal-native-4\n" + to_json(scenario).dump();
 }
 
 Expected<SimulationResult> NativeEngine::run(const Scenario& scenario, const std::filesystem::path& work_dir,

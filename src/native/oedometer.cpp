@@ -10,6 +10,7 @@
 #include <fmt/format.h>
 
 #include "core/error.hpp"
+#include "core/packing.hpp"
 #include "native/simulation.hpp"
 #include "native/vtk_output.hpp"
 
@@ -114,7 +115,11 @@ class OedometerRun {
     use_material();
     for (std::size_t i = 0; i < p.size(); ++i) mass += p.mass[i];
     const double rc = sim_.side.radius_m;
-    result_.bed_height_after_fill_m = sim_.bed_top_m();
+    // As the LIGGGHTS engine reads it: the nominal height of a levelled bed, the mean surface of
+    // a bed filled by mass.
+    Packing bed;
+    for (std::size_t i = 0; i < p.size(); ++i) bed.spheres.push_back({p.x[i], p.y[i], p.z[i], p.radius[i], p.mass[i] / sphere_volume(p.radius[i])});
+    result_.bed_height_after_fill_m = s_.sample_mass_kg > 0 ? bed.surface_m(rc) : s_.apparatus.fill_height_m;
     result_.fill_porosity = 1.0 - solid / (pi * rc * rc * result_.bed_height_after_fill_m);
     result_.particle_count = p.size();
     result_.particle_mass_kg = mass;
