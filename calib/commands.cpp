@@ -32,12 +32,14 @@ void register_crosscheck(CLI::App& app);
 void register_sensitivity(CLI::App& app);
 void register_diagnose(CLI::App& app);
 void register_init(CLI::App& app);
+void register_ratecheck(CLI::App& app);
 
 void register_all(CLI::App& app) {
   register_init(app);
   register_fit(app);
   register_synth(app);
   register_run(app);
+  register_ratecheck(app);
   register_crosscheck(app);
   register_sensitivity(app);
   register_diagnose(app);
