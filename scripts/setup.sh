@@ -11,6 +11,7 @@ PACKAGES=(
   libcli11-dev libtomlplusplus-dev nlohmann-json3-dev libeigen3-dev libexpected-dev
   libgtest-dev gnuplot-nox libboost-dev
   clang libclang-rt-14-dev  # scripts/fuzz.sh: libFuzzer, AddressSanitizer, UBSan
+  slurm-wlm munge  # scripts/slurm-local.sh: the single-node Slurm of the Slurm executor's test
 )
 
 missing=()
