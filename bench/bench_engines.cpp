@@ -26,7 +26,7 @@ int main(int argc, char** argv) {
   const fs::path work = fs::absolute(argc > 1 ? argv[1] : "runs/bench_engines");
   const Scenario s = native::sunflower_benchmark_scenario(argc > 2 ? std::atof(argv[2]) : 500);
 
-  liggghts::LiggghtsOptions serial{"liggghts", 1, work / "packings"};
+  liggghts::LiggghtsOptions serial{"liggghts", 1, work / "packings", {}, nullptr};
   const liggghts::LiggghtsEngine ligg(serial);
   auto fill = ligg.fill(s, {});
   if (!fill) {

@@ -3,6 +3,8 @@
 #include <iostream>
 
 #include "core/error.hpp"
+#include "evaluate/engines.hpp"
+#include "runner/interrupt.hpp"
 
 namespace graincal::cli {
 namespace {
@@ -22,6 +24,23 @@ void run_command(const std::function<void()>& body, int other_error_code) {
     std::cerr << "error: " << e.what() << "\n";
     set_exit_code(other_error_code);
   }
+}
+
+void add_job_run_options(CLI::App* cmd, JobRunOptions& options) {
+  cmd->add_option("--engine", options.engine, "override the job's engine: liggghts or native");
+  cmd->add_option("--executor", options.executor,
+                  "override the job's [executor] kind: local (subprocesses) or slurm (one sbatch job per run)");
+  cmd->add_option("--parallel", options.parallel,
+                  "simulations at once; under Slurm the jobs queued at once (default: the job's parallel_runs, or "
+                  "[executor] max_queued)");
+}
+
+std::unique_ptr<Engine> engine_for_job(CalibrationJob& job, const JobRunOptions& options) {
+  if (!options.engine.empty()) job.engine = options.engine;
+  if (!options.executor.empty()) set_executor_kind(job, options.executor);
+  if (options.parallel > 0) job.parallel_runs = job.executor.max_queued = options.parallel;
+  install_interrupt_handler();
+  return make_engine(job.engine, job.mpi_ranks, job.run_dir, job.executor, interrupt_flag());
 }
 
 // One line per subcommand file.

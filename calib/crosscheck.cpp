@@ -92,7 +92,7 @@ void register_crosscheck(CLI::App& app) {
       if (!o->skip_impact) impact_rows(work, rows);
       if (!o->skip_oedometer) {
         const Scenario s = load_scenario_file(o->scenario_file);
-        const liggghts::LiggghtsOptions lo{"liggghts", 1, work / "packings"};
+        const liggghts::LiggghtsOptions lo{"liggghts", 1, work / "packings", {}, nullptr};
         auto same = verify::compare_same_packing(s, lo, work / "same_packing");
         if (!same) {
           rows.push_back({"oedometer same packing", same.error().message, 1, 0, false});

@@ -20,8 +20,8 @@ namespace fs = std::filesystem;
 
 void register_diagnose(CLI::App& app) {
   struct Options {
-    std::string job_file, engine, out_dir, baseline_file;
-    int parallel = 0;
+    std::string job_file, out_dir, baseline_file;
+    JobRunOptions run;
     std::optional<int> evaluations, baseline_evaluations, noise_replicates;
     bool selfcheck = false, no_null = false;
     std::vector<std::string> effects;
@@ -30,10 +30,9 @@ void register_diagnose(CLI::App& app) {
   auto* cmd = app.add_subcommand("diagnose", "locate the sim-to-real gap after a fit and rank candidate effects "
                                              "(resumes from the run folder's cache)");
   cmd->add_option("job", options->job_file, "calibration job (TOML)")->required()->check(CLI::ExistingFile);
-  cmd->add_option("--engine", options->engine, "override the job's engine: liggghts or native");
+  add_job_run_options(cmd, options->run);
   cmd->add_option("--out", options->out_dir, "report folder (default: <run_dir>/diagnosis or <run_dir>/selfcheck)");
   cmd->add_option("--baseline", options->baseline_file, "the fit's result.json (default: <run_dir>/result/result.json)");
-  cmd->add_option("--parallel", options->parallel, "simulations at once (default: the job's parallel_runs)");
   cmd->add_option("--evaluations", options->evaluations,
                   "predictions per candidate fit, each running tests x seeds simulations (default: [diagnosis] evaluations)");
   cmd->add_option("--baseline-evaluations", options->baseline_evaluations,
@@ -52,11 +51,9 @@ void register_diagnose(CLI::App& app) {
     run_command([&] {
       const auto start = std::chrono::steady_clock::now();
       CalibrationJob job = load_job_file(options->job_file);
-      if (!options->engine.empty()) job.engine = options->engine;
-      if (options->parallel > 0) job.parallel_runs = options->parallel;
-      const auto engine = make_engine(job.engine, job.mpi_ranks, job.run_dir);
+      const auto engine = engine_for_job(job, options->run);
       ProgressBoard board(std::cerr);
-      Evaluator evaluator(*engine, job.run_dir, job.parallel_runs, &board);
+      Evaluator evaluator(*engine, job.run_dir, simulations_at_once(job), &board);
 
       diagnosis::DiagnoseJobOptions o;
       o.evaluations = options->evaluations;

@@ -13,26 +13,24 @@ namespace graincal::cli {
 
 void register_fit(CLI::App& app) {
   struct Options {
-    std::string job_file, engine, out_dir;
-    int parallel = 0, max_evaluations = 0;
+    std::string job_file, out_dir;
+    JobRunOptions run;
+    int max_evaluations = 0;
   };
   auto options = std::make_shared<Options>();
   auto* cmd = app.add_subcommand("fit", "fit DEM parameters to measured oedometer curves (resumes from its run folder)");
   cmd->add_option("job", options->job_file, "calibration job (TOML)")->required()->check(CLI::ExistingFile);
-  cmd->add_option("--engine", options->engine, "override the job's engine: liggghts or native");
+  add_job_run_options(cmd, options->run);
   cmd->add_option("--out", options->out_dir, "where result.json and the plots go (default: <run_dir>/result)");
-  cmd->add_option("--parallel", options->parallel, "simulations at once (default: the job's parallel_runs)");
   cmd->add_option("--max-evaluations", options->max_evaluations, "override the optimizer's evaluation budget");
   cmd->callback([options] {
     run_command([&] {
       CalibrationJob job = load_job_file(options->job_file);
-      if (!options->engine.empty()) job.engine = options->engine;
-      if (options->parallel > 0) job.parallel_runs = options->parallel;
       if (options->max_evaluations > 0) job.optimizer.max_evaluations = options->max_evaluations;
       // The engine is part of the run folder: the two engines never share cache entries anyway.
-      const auto engine = make_engine(job.engine, job.mpi_ranks, job.run_dir);
+      const auto engine = engine_for_job(job, options->run);
       ProgressBoard board(std::cerr);
-      Evaluator evaluator(*engine, job.run_dir, job.parallel_runs, &board);
+      Evaluator evaluator(*engine, job.run_dir, simulations_at_once(job), &board);
       const CalibrationResult result = calibrate(job, evaluator, board);
       const std::filesystem::path out = options->out_dir.empty() ? job.run_dir / "result" : std::filesystem::path(options->out_dir);
       write_calibration_outputs(job, result, out);

@@ -40,8 +40,8 @@ void print_identifiability(const SensitivityReport& r) {
 
 void register_sensitivity(CLI::App& app) {
   struct Options {
-    std::string job_file, engine, out_dir;
-    int parallel = 0;
+    std::string job_file, out_dir;
+    JobRunOptions run;
   };
   auto options = std::make_shared<Options>();
   auto* cmd = app.add_subcommand("sensitivity", "sensitivity study of the job's [sensitivity] section (oat, morris, "
@@ -49,18 +49,15 @@ void register_sensitivity(CLI::App& app) {
   cmd->add_option("job", options->job_file, "calibration job with a [sensitivity] section (TOML)")
       ->required()
       ->check(CLI::ExistingFile);
-  cmd->add_option("--engine", options->engine, "override the job's engine: liggghts or native");
+  add_job_run_options(cmd, options->run);
   cmd->add_option("--out", options->out_dir, "where the tables and plots go (default: <run_dir>/sensitivity)");
-  cmd->add_option("--parallel", options->parallel, "simulations at once (default: the job's parallel_runs)");
   cmd->callback([options] {
     run_command([&] {
       CalibrationJob job = load_job_file(options->job_file);
       if (!job.sensitivity) throw ConfigError(options->job_file + ": no [sensitivity] section");
-      if (!options->engine.empty()) job.engine = options->engine;
-      if (options->parallel > 0) job.parallel_runs = options->parallel;
-      const auto engine = make_engine(job.engine, job.mpi_ranks, job.run_dir);
+      const auto engine = engine_for_job(job, options->run);
       ProgressBoard board(std::cerr);
-      Evaluator evaluator(*engine, job.run_dir, job.parallel_runs, &board);
+      Evaluator evaluator(*engine, job.run_dir, simulations_at_once(job), &board);
       const SensitivityReport report = run_sensitivity(job, evaluator, board);
       const std::filesystem::path out =
           options->out_dir.empty() ? job.run_dir / "sensitivity" : std::filesystem::path(options->out_dir);

@@ -11,6 +11,7 @@ std::string to_string(Failure::Kind kind) {
     case Failure::Kind::crashed: return "crashed";
     case Failure::Kind::parse: return "parse";
     case Failure::Kind::io: return "io";
+    case Failure::Kind::not_run: return "not_run";
   }
   return "unknown";
 }

@@ -14,7 +14,9 @@ namespace graincal {
 // A classified failure of a simulation or a parse. `kind` is one short word a report can
 // group by; `message` is for people.
 struct Failure {
-  enum class Kind { engine_error, lost_atoms, timeout, nan, crashed, parse, io };
+  // not_run: the run never started or was cut short from outside (Ctrl-C, a scheduler that
+  // refused the job): nothing of the deck's, so, like a timeout, a rerun tries it again.
+  enum class Kind { engine_error, lost_atoms, timeout, nan, crashed, parse, io, not_run };
   Kind kind;
   std::string message;
 };

@@ -70,3 +70,19 @@ std::string target_unit(const std::string& target) {
 }
 
 }  // namespace graincal
+
+namespace graincal {
+
+int simulations_at_once(const CalibrationJob& job) {
+  if (job.executor.kind == ExecutorSettings::Kind::slurm && job.executor.max_queued > 0) return job.executor.max_queued;
+  return job.parallel_runs;
+}
+
+void set_executor_kind(CalibrationJob& job, const std::string& kind) {
+  const auto parsed = executor_kind_from_string(kind);
+  if (!parsed) throw ConfigError("--executor: '" + kind + "' is not 'local' or 'slurm'");
+  job.executor.kind = *parsed;
+  if (job.executor.slurm.tasks_per_run <= 0) job.executor.slurm.tasks_per_run = job.mpi_ranks;
+}
+
+}  // namespace graincal

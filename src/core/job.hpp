@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "core/curve.hpp"
+#include "core/executor.hpp"
 #include "core/frame_compliance.hpp"
 #include "core/scenario.hpp"
 #include "numerics/optimizer.hpp"
@@ -104,7 +105,8 @@ struct CalibrationJob {
   std::filesystem::path run_dir;
   std::string engine = "liggghts";  // liggghts | native
   int mpi_ranks = 1;
-  int parallel_runs = 2;            // simulations at once
+  int parallel_runs = 2;            // simulations at once (local executor)
+  ExecutorSettings executor;        // [executor]: local pool or Slurm
   std::vector<std::uint32_t> packing_seeds{1, 2, 3};
   std::vector<TestCase> tests;
   std::vector<FreeParameter> free;
@@ -114,6 +116,12 @@ struct CalibrationJob {
   DiagnosisJobSettings diagnosis;
   bool has_selfcheck = false;  // the job has [diagnosis.selfcheck]: its tests may omit `measurement`
 };
+
+// The evaluator's N: simulations at once, parallel_runs locally, max_queued under Slurm.
+int simulations_at_once(const CalibrationJob& job);
+// Switches the executor ("local" or "slurm", as calib's --executor); throws ConfigError for
+// another word. A job switched to Slurm without an [executor] table gets the defaults.
+void set_executor_kind(CalibrationJob& job, const std::string& kind);
 
 // Sets the scenario field a target names ("particle.shear_modulus_pa",
 // "particle_particle.static_friction", ...); throws ConfigError for an unknown target.

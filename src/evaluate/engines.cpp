@@ -5,9 +5,11 @@
 #include "native/engine.hpp"
 
 namespace graincal {
-std::unique_ptr<Engine> make_engine(const std::string& name, int mpi_ranks, const std::filesystem::path& cache_dir) {
+std::unique_ptr<Engine> make_engine(const std::string& name, int mpi_ranks, const std::filesystem::path& cache_dir,
+                                    const ExecutorSettings& executor, const std::atomic<bool>* cancel) {
   if (name == "liggghts")
-    return std::make_unique<liggghts::LiggghtsEngine>(liggghts::LiggghtsOptions{"liggghts", mpi_ranks, std::filesystem::absolute(cache_dir) / "packings"});
+    return std::make_unique<liggghts::LiggghtsEngine>(liggghts::LiggghtsOptions{
+        "liggghts", mpi_ranks, std::filesystem::absolute(cache_dir) / "packings", executor, cancel});
   if (name == "native") return std::make_unique<native::NativeEngine>();
   throw ConfigError("unknown engine '" + name + "' (expected liggghts or native)");
 }

@@ -23,7 +23,7 @@ void write_atomically(const fs::path& path, const std::string& text) {
 
 Failure::Kind kind_from_string(const std::string& s) {
   for (auto k : {Failure::Kind::engine_error, Failure::Kind::lost_atoms, Failure::Kind::timeout, Failure::Kind::nan,
-                 Failure::Kind::crashed, Failure::Kind::parse, Failure::Kind::io})
+                 Failure::Kind::crashed, Failure::Kind::parse, Failure::Kind::io, Failure::Kind::not_run})
     if (to_string(k) == s) return k;
   return Failure::Kind::engine_error;
 }
@@ -82,8 +82,9 @@ SimulationOutcome Evaluator::run_one(const Scenario& scenario) {
       board_->simulation_done(outcome.key, fmt::format("done: {} grains, {:.0f} s wall", outcome.result->particle_count,
                                                        outcome.result->wall_time_s));
   } else {
-    // Deterministic failures are remembered; a time-out may pass on a quieter machine.
-    if (outcome.result.error().kind != Failure::Kind::timeout)
+    // Deterministic failures are remembered; a time-out may pass on a quieter machine, and a
+    // run that never ran (interrupted, refused by the scheduler) is tried again.
+    if (outcome.result.error().kind != Failure::Kind::timeout && outcome.result.error().kind != Failure::Kind::not_run)
       write_atomically(dir / "failure.json", nlohmann::json{{"kind", to_string(outcome.result.error().kind)},
                                                            {"message", outcome.result.error().message}}
                                                  .dump());

@@ -15,6 +15,7 @@
 #include "io/instron.hpp"
 #include "io/toml_section.hpp"
 #include "io/units.hpp"
+#include "core/executor.hpp"
 
 namespace graincal {
 namespace fs = std::filesystem;
@@ -26,7 +27,7 @@ namespace {
 using Keys = std::vector<std::string>;
 const Keys kJobKeys = {"name", "engine", "mpi_ranks", "parallel_runs", "run_dir", "material", "apparatus", "protocol",
                        "particles", "numerics", "test", "free", "objective", "optimizer", "sensitivity",
-                       "diagnosis"};
+                       "diagnosis", "executor"};
 const Keys kScenarioKeys = {"material", "apparatus", "protocol", "particles", "numerics", "packing_seed", "sample_mass_kg"};
 const Keys kApparatusKeys = {"type", "diameter_m", "height_m", "fill_height_m", "blank_test"};
 const Keys kProtocolKeys = {"preload_force_n", "preload_speed_m_s", "target_force_n", "loading_speed_m_s",
@@ -46,6 +47,8 @@ const Keys kObjectiveKeys = {"grid_points", "loading_weight", "unloading_weight"
 const Keys kOptimizerKeys = {"algorithm", "max_evaluations", "relative_x_tolerance", "relative_f_tolerance",
                              "initial_step", "random_seed", "jacobian_step"};
 const Keys kDiagnosisKeys = {"evaluations", "baseline_evaluations", "noise_replicates", "selfcheck"};
+const Keys kExecutorKeys = {"kind", "max_queued", "partition", "account", "time_limit_s", "tasks_per_run",
+                            "cpus_per_task", "extra_args", "poll_interval_s"};
 const Keys kSelfCheckKeys = {"effects", "include_null", "lab_packing_seed", "measure_wall_forces", "planted"};
 const Keys kMaterialKeys = {"name", "source", "particle", "wall", "particle_particle", "particle_wall"};
 const Keys kElasticKeys = {"name", "shear_modulus_pa", "poisson_ratio", "density_kg_m3"};
@@ -339,6 +342,40 @@ DiagnosisJobSettings read_diagnosis(const Section& s) {
   return d;
 }
 
+// [executor]: where the runs go. The Slurm fields are refused under kind = "local", where
+// they would do nothing; names and sbatch options pass the checks of core/executor.hpp.
+ExecutorSettings read_executor(const Section& s, int mpi_ranks, int parallel_runs) {
+  s.only(kExecutorKeys);
+  ExecutorSettings e;
+  const std::string kind = s.text("kind", "local");
+  const auto parsed = executor_kind_from_string(kind);
+  if (!parsed) s.error_at(s.node_of("kind"), "kind", fmt::format("'{}' is not 'local' or 'slurm'", kind));
+  e.kind = *parsed;
+  if (e.kind == ExecutorSettings::Kind::local) {
+    for (const auto& key : kExecutorKeys)
+      if (key != "kind" && s.has(key)) s.error_at(s.node_of(key), key, "does not apply to kind 'local'");
+    return e;
+  }
+  e.max_queued = static_cast<int>(s.integer("max_queued", 1, 10000, parallel_runs));
+  for (const char* key : {"partition", "account"}) {
+    const std::string name = s.text(key, "");
+    if (s.has(key))
+      if (auto problem = slurm_name_problem(name)) s.error_at(s.node_of(key), key, *problem);
+    (std::string(key) == "partition" ? e.slurm.partition : e.slurm.account) = name;
+  }
+  if (s.has("time_limit_s")) e.slurm.time_limit_s = s.positive("time_limit_s");
+  e.slurm.tasks_per_run = static_cast<int>(s.integer("tasks_per_run", 1, 4096, mpi_ranks));
+  if (e.slurm.tasks_per_run < mpi_ranks)
+    s.error_at(s.node_of("tasks_per_run"), "tasks_per_run",
+               fmt::format("must be >= mpi_ranks ({}): each run's mpirun needs a task per rank", mpi_ranks));
+  e.slurm.cpus_per_task = static_cast<int>(s.integer("cpus_per_task", 1, 1024, 1));
+  e.slurm.extra_args = s.texts("extra_args");
+  for (const auto& arg : e.slurm.extra_args)
+    if (auto problem = sbatch_arg_problem(arg)) s.error_at(s.node_of("extra_args"), "extra_args", *problem);
+  e.slurm.poll_interval_s = s.in_range("poll_interval_s", 0.1, 600, 1.0);
+  return e;
+}
+
 // A blank run must reach the test's loads and be much stiffer than the specimen: the frame's
 // travel from preload to target above half the specimen's is no frame (the grain file named
 // by mistake, a sample left in the cylinder).
@@ -375,6 +412,7 @@ const std::vector<ConfigSection>& config_sections() {
       {"[sensitivity]", kSensitivityKeys},
       {"[diagnosis]", kDiagnosisKeys},
       {"[diagnosis.selfcheck]", kSelfCheckKeys},
+      {"[executor]", kExecutorKeys},
       {"top level (scenario file)", kScenarioKeys},
       {"top level (material file)", kMaterialKeys},
       {"material: [particle] and [wall]", kElasticKeys},
@@ -413,6 +451,7 @@ CalibrationJob load_job_file(const fs::path& path) {
   job.mpi_ranks = static_cast<int>(root.in_range("mpi_ranks", 1, 64, 1));
   job.parallel_runs = static_cast<int>(root.in_range("parallel_runs", 1, 64, 2));
   job.run_dir = resolve(path, root.text("run_dir", "runs/" + job.name));
+  if (auto e = root.sub("executor")) job.executor = read_executor(*e, job.mpi_ranks, job.parallel_runs);
   const Scenario base = read_scenario(root, path, &job.packing_seeds);
   if (auto d = root.sub("diagnosis")) {
     job.diagnosis = read_diagnosis(*d);

@@ -16,6 +16,7 @@
 #include "core/scenario_json.hpp"
 #include "liggghts/deck_writer.hpp"
 #include "liggghts/output_parser.hpp"
+#include "runner/launcher.hpp"
 #include "runner/process.hpp"
 
 namespace graincal::liggghts {
@@ -40,7 +41,11 @@ std::mutex& fill_lock(const std::string& key) {
 
 }  // namespace
 
-LiggghtsEngine::LiggghtsEngine(LiggghtsOptions options) : options_(std::move(options)) {}
+LiggghtsEngine::LiggghtsEngine(LiggghtsOptions options) : options_(std::move(options)) {
+  // Under Slurm each run asks for a task per MPI rank (its mpirun runs inside the allocation).
+  if (options_.executor.slurm.tasks_per_run <= 0) options_.executor.slurm.tasks_per_run = options_.mpi_ranks;
+  launcher_ = make_launcher(options_.executor);
+}
 
 std::string LiggghtsEngine::version() const {
   // Parallel evaluations ask at once: probe once, under a lock (a race here once gave one
@@ -87,6 +92,10 @@ std::optional<Failure> check_run(const ProcessOutcome& outcome, const fs::path& 
   const std::string log = read_text_file(dir / kLogFile) + "\n" + read_text_file(dir / "screen.txt");
   if (outcome.timed_out)
     return Failure{Failure::Kind::timeout, fmt::format("LIGGGHTS did not finish within {:.0f} s in {}", limit_s, dir.string())};
+  // Interrupted or refused runs are not the deck's fault (not remembered by the cache).
+  if (outcome.cancelled) return Failure{Failure::Kind::not_run, "LIGGGHTS run cancelled (interrupted) in " + dir.string()};
+  if (outcome.failed_to_start && !outcome.message.empty())  // the launcher's reason: sbatch refused the job
+    return Failure{Failure::Kind::not_run, "could not submit LIGGGHTS: " + outcome.message + " (in " + dir.string() + ")"};
   if (outcome.failed_to_start)
     return Failure{Failure::Kind::crashed, "could not start LIGGGHTS (is it installed? see scripts/setup.sh)"};
   if (auto failure = classify_log(log)) {
@@ -110,16 +119,20 @@ Expected<fs::path> LiggghtsEngine::fill(const Scenario& scenario, const Progress
   const fs::path dir = options_.packing_cache_dir / key;
   std::lock_guard guard(fill_lock(key));
   if (fs::exists(dir / "done")) return dir;
-  fs::remove_all(dir);
-  write_files(dir, deck);
   const double limit = scenario.numerics.wall_time_limit_s;
+  const ProcessSpec spec = liggghts_process(options_, dir, limit);
+  // A fill a killed session left queued or running on Slurm is waited for, not started anew.
+  if (!launcher_->holds_earlier_run(dir, spec.output_path)) {
+    fs::remove_all(dir);
+    write_files(dir, deck);
+  }
   const auto tick = [&](double elapsed) {
     if (!progress) return;
     Progress p{"fill", 0, 0, 0, 0, elapsed};
     if (auto t = last_series_time(read_text_file(dir / "fill_progress.txt"))) p.simulated_time_s = *t;
     progress(p);
   };
-  const ProcessOutcome outcome = run_process(liggghts_process(options_, dir, limit), tick);
+  const ProcessOutcome outcome = launcher_->run(spec, tick, options_.cancel);
   if (auto failure = check_run(outcome, dir, "GRAINCAL_FILL_DONE", limit)) return tl::unexpected(*failure);
   std::ofstream(dir / "done") << "ok\n";
   return dir;
@@ -142,9 +155,13 @@ Expected<SimulationResult> LiggghtsEngine::run(const Scenario& s, const fs::path
     packing = std::move(*read);
     deck = write_compression_deck(s, packing);
   }
-  write_files(work_dir, deck);
-  std::ofstream(work_dir / "scenario.json") << to_json(s).dump(2) << "\n";
   const double limit = s.numerics.wall_time_limit_s;
+  const ProcessSpec spec = liggghts_process(options_, work_dir, limit);
+  // The same deck as a killed session's job, still queued or running: leave its files be.
+  if (!launcher_->holds_earlier_run(work_dir, spec.output_path)) {
+    write_files(work_dir, deck);
+    std::ofstream(work_dir / "scenario.json") << to_json(s).dump(2) << "\n";
+  }
   const auto tick = [&](double elapsed) {
     if (!progress) return;
     Progress p{"compress", 0, 0, 0, 0, elapsed};
@@ -163,7 +180,7 @@ Expected<SimulationResult> LiggghtsEngine::run(const Scenario& s, const fs::path
     }
     progress(p);
   };
-  const ProcessOutcome outcome = run_process(liggghts_process(options_, work_dir, limit), tick);
+  const ProcessOutcome outcome = launcher_->run(spec, tick, options_.cancel);
   if (auto failure = check_run(outcome, work_dir, "GRAINCAL_COMPRESSION_DONE", limit)) return tl::unexpected(*failure);
 
   auto series = parse_series(read_text_file(work_dir / kSeriesFile), (work_dir / kSeriesFile).string());

@@ -1,10 +1,14 @@
 #pragma once
 // The LIGGGHTS engine: deck writer -> runner -> output parser.
+#include <atomic>
 #include <filesystem>
+#include <memory>
 #include <mutex>
 #include <string>
 
 #include "core/engine.hpp"
+#include "core/executor.hpp"
+#include "runner/launcher.hpp"
 
 namespace graincal::liggghts {
 
@@ -12,6 +16,8 @@ struct LiggghtsOptions {
   std::string executable = "liggghts";
   int mpi_ranks = 1;                          // > 1 runs under mpirun -np
   std::filesystem::path packing_cache_dir;    // fills are shared here, keyed by their deck's hash
+  ExecutorSettings executor;                  // where fill and compression runs go (local or Slurm)
+  const std::atomic<bool>* cancel = nullptr;  // true: end the runs (the user's Ctrl-C)
 };
 
 class LiggghtsEngine final : public Engine {
@@ -30,6 +36,7 @@ class LiggghtsEngine final : public Engine {
 
  private:
   LiggghtsOptions options_;
+  std::shared_ptr<const Launcher> launcher_;
   mutable std::string version_;
   mutable std::mutex version_mutex_;
 };

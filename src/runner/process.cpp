@@ -65,6 +65,7 @@ ProcessOutcome run_process(const ProcessSpec& spec, const std::function<void(dou
       kill(-pid, SIGKILL);
       waitpid(pid, &status, 0);
       outcome.timed_out = !cancelled;
+      outcome.cancelled = cancelled;
       outcome.signal = SIGKILL;
       outcome.wall_time_s = elapsed();
       return outcome;

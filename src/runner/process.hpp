@@ -22,7 +22,9 @@ struct ProcessOutcome {
   int signal = 0;         // the signal that ended it, 0 if none
   bool timed_out = false;
   bool failed_to_start = false;
+  bool cancelled = false;  // *cancel ended it (the user's Ctrl-C), not its limit
   double wall_time_s = 0;
+  std::string message;     // why it failed to start or ended, where the launcher knows (sbatch's error)
 };
 
 // Blocks until the program ends or its limit passes (then its whole process group is

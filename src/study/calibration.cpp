@@ -245,8 +245,9 @@ CalibrationResult calibrate(const CalibrationJob& job, Evaluator& evaluator, Pro
   journal << nlohmann::json{{"event", "start"}, {"job", job.name}, {"time", static_cast<long>(std::time(nullptr))}}.dump()
           << "\n";
   board.set_plan(job.optimizer.max_evaluations);
-  board.message(fmt::format("fitting {} parameter(s) to {} test(s), {} packing seed(s) each, {} simulations at once",
-                            space.size(), job.tests.size(), job.packing_seeds.size(), job.parallel_runs));
+  board.message(fmt::format("fitting {} parameter(s) to {} test(s), {} packing seed(s) each, {} simulations at once{}",
+                            space.size(), job.tests.size(), job.packing_seeds.size(), simulations_at_once(job),
+                            job.executor.kind == ExecutorSettings::Kind::slurm ? " (Slurm jobs)" : ""));
 
   int index = 0;
   double best = 0;

@@ -14,7 +14,7 @@ namespace {
 
 Scenario ci_scale() { return load_scenario_file(std::filesystem::path(GRAINCAL_TEST_DATA) / "ci_scale" / "scenario.toml"); }
 
-liggghts::LiggghtsOptions options(const std::filesystem::path& dir) { return {"liggghts", 1, dir / "packings"}; }
+liggghts::LiggghtsOptions options(const std::filesystem::path& dir) { return {"liggghts", 1, dir / "packings", {}, nullptr}; }
 
 }  // namespace
 

@@ -21,7 +21,7 @@ Scenario ci_scenario() { return load_scenario_file(kData + "/ci_scale/scenario.t
 Expected<SimulationResult> run_with(const std::string& executable, const Scenario& s, const fs::path& dir) {
   fs::remove_all(dir);
   fs::create_directories(dir);
-  liggghts::LiggghtsEngine engine({executable, 1, dir / "packings"});
+  liggghts::LiggghtsEngine engine({executable, 1, dir / "packings", {}, nullptr});
   return engine.run(s, dir / "run", {});
 }
 }  // namespace
