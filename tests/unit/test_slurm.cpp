@@ -68,6 +68,21 @@ std::string job_state(const std::string& id) {
   return std::regex_search(text, m, std::regex("JobState=([A-Z_]+)")) ? m[1].str() : "unknown";
 }
 
+// The job's state once it is `want`, or the last one seen within 10 s (scancel's CANCELLED
+// may follow a moment of COMPLETING).
+std::string state_within_10_s(const std::string& id, const std::string& want) {
+  std::string state = job_state(id);
+  for (int k = 0; k < 100 && state != want; ++k, state = job_state(id))
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  return state;
+}
+
+// The id recorded in a run folder.
+std::string recorded_id(const fs::path& dir) {
+  const std::string text = read_text_file(dir / kSlurmJobIdFile);
+  return text.substr(0, text.find('\n'));
+}
+
 ProcessSpec shell_spec(const fs::path& dir, const std::string& command, double limit_s = 60) {
   return ProcessSpec{{"sh", "-c", command}, dir, dir / "screen.txt", limit_s, {}};
 }
@@ -279,9 +294,8 @@ TEST(Slurm, AHungLiggghtsIsScancelledAtItsLimit) {
   // The fill hung; its job is gone from the node.
   fs::path fill;
   for (const auto& entry : fs::directory_iterator(dir / "packings")) fill = entry.path();
-  const std::string id = read_text_file(fill / kSlurmJobIdFile);
-  ASSERT_FALSE(id.empty());
-  EXPECT_EQ(job_state(id.substr(0, id.find('\n'))), "CANCELLED");
+  ASSERT_FALSE(recorded_id(fill).empty());
+  EXPECT_EQ(state_within_10_s(recorded_id(fill), "CANCELLED"), "CANCELLED");
   std::cout << "[ measured ] hung run scancelled after " << wall << " s (limit 3 s)\n";
 }
 
@@ -298,8 +312,7 @@ TEST(Slurm, CancelScancelsTheJob) {
   EXPECT_TRUE(o.cancelled);
   EXPECT_FALSE(o.timed_out);
   EXPECT_LT(o.wall_time_s, 10.0);
-  EXPECT_EQ(job_state(read_text_file(dir / kSlurmJobIdFile).substr(0, read_text_file(dir / kSlurmJobIdFile).find('\n'))),
-            "CANCELLED");
+  EXPECT_EQ(state_within_10_s(recorded_id(dir), "CANCELLED"), "CANCELLED");
 }
 
 TEST(Slurm, ARestartPicksUpTheJobStillRunningInsteadOfSubmittingAgain) {
@@ -328,7 +341,7 @@ TEST(Slurm, ARestartPicksUpTheJobStillRunningInsteadOfSubmittingAgain) {
   const auto cancelled = submit_slurm_job(shell_spec(dir, "sleep 60"), {});
   ASSERT_TRUE(cancelled);
   std::system(("scancel " + *cancelled).c_str());
-  while (job_state(*cancelled) != "CANCELLED") std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  ASSERT_EQ(state_within_10_s(*cancelled, "CANCELLED"), "CANCELLED");
   EXPECT_FALSE(launcher->holds_earlier_run(dir, spec.output_path));
 }
 
@@ -428,10 +441,8 @@ std::string wait_for_running_fill(const fs::path& dir) {
   const auto start = std::chrono::steady_clock::now();
   while (seconds_since(start) < 60) {
     if (fs::exists(packings))
-      for (const auto& entry : fs::directory_iterator(packings)) {
-        const std::string text = read_text_file(entry.path() / kSlurmJobIdFile);
-        if (!text.empty()) id = text.substr(0, text.find('\n'));
-      }
+      for (const auto& entry : fs::directory_iterator(packings))
+        if (const std::string found = recorded_id(entry.path()); !found.empty()) id = found;
     if (!id.empty() && job_state(id) == "RUNNING") break;
     std::this_thread::sleep_for(std::chrono::milliseconds(100));
   }
@@ -458,10 +469,7 @@ TEST(Slurm, CtrlCOnCalibFitScancelsItsJobs) {
   EXPECT_EQ(WEXITSTATUS(status), 130);
   EXPECT_NE(read_text_file(log).find("interrupted: cancelling 1 Slurm job(s) of this run"), std::string::npos)
       << read_text_file(log);
-  std::string state = job_state(id);
-  for (int k = 0; k < 100 && state != "CANCELLED"; ++k, state = job_state(id))
-    std::this_thread::sleep_for(std::chrono::milliseconds(100));
-  EXPECT_EQ(state, "CANCELLED");
+  EXPECT_EQ(state_within_10_s(id, "CANCELLED"), "CANCELLED");
   EXPECT_FALSE(fs::exists(dir / "runs" / "slurm-equality" / "sims")
                    ? std::any_of(fs::recursive_directory_iterator(dir / "runs" / "slurm-equality" / "sims"),
                                  fs::recursive_directory_iterator(),
@@ -495,7 +503,7 @@ TEST(Slurm, ARestartedCalibrationWaitsForTheFillAKilledOneLeftRunning) {
   ASSERT_FALSE(r.best.failed) << quiet.str();
   EXPECT_EQ(r.simulations_run, 3);
   EXPECT_EQ(sbatch_calls, 3);  // the compressions; the fill was the killed session's job
-  EXPECT_EQ(job_state(id), "COMPLETED");
+  EXPECT_EQ(state_within_10_s(id, "COMPLETED"), "COMPLETED");
   std::cout << "[ measured ] restart after SIGKILL: " << sbatch_calls << " sbatch calls for " << r.simulations_run
             << " compressions, fill job " << id << " was the killed session's\n";
 }
@@ -511,12 +519,41 @@ TEST(Slurm, MpiRanksRunInsideTheJobsAllocation) {
   EXPECT_GT(r->particle_count, 60u);
   const std::string script = read_text_file(dir / "run" / kSlurmScript);
   EXPECT_NE(script.find("'mpirun' '-np' '2'"), std::string::npos) << script;
-  const std::string id = read_text_file(dir / "run" / kSlurmJobIdFile);
   const fs::path out = dir / "job.txt";
-  std::system(("scontrol show job -o " + id.substr(0, id.find('\n')) + " > " + out.string()).c_str());
+  std::system(("scontrol show job -o " + recorded_id(dir / "run") + " > " + out.string()).c_str());
   EXPECT_NE(read_text_file(out).find("NumTasks=2 "), std::string::npos) << read_text_file(out);
   // LIGGGHTS itself saw two ranks (whichever way the deck decomposes the domain).
   const std::string screen = read_text_file(dir / "run" / "screen.txt");
   EXPECT_NE(screen.find(" MPI processor grid"), std::string::npos) << screen;
   EXPECT_EQ(screen.find("1 by 1 by 1 MPI processor grid"), std::string::npos) << screen;
+}
+
+// A restart while the job still waits in the queue (held here) waits for it too, and the
+// time in the queue does not count against the run's limit (1 s here, 3 s held).
+TEST(Slurm, ARestartWaitsForAQueuedJobAndItsQueueTimeIsNotItsRunTime) {
+  REQUIRE_SLURM();
+  const fs::path dir = fresh_dir("queued");
+  const ProcessSpec spec = shell_spec(dir, "echo ran", /*limit_s=*/1);
+  // As submit_slurm_job does, but held from the start (--hold is no option graincal passes on).
+  std::ofstream(dir / kSlurmScript) << slurm_batch_script(spec);
+  const fs::path out = dir / "sbatch.txt";
+  ASSERT_EQ(std::system(("sbatch --parsable --hold --chdir=" + dir.string() + " --output=" + (dir / "screen.txt").string() +
+                         " " + (dir / kSlurmScript).string() + " > " + out.string())
+                            .c_str()),
+            0);
+  const std::string id = read_text_file(out).substr(0, read_text_file(out).find('\n'));
+  std::ofstream(dir / kSlurmJobIdFile) << id << "\n";
+  ASSERT_EQ(job_state(id), "PENDING");
+  const int before = slurm_submissions();
+  std::thread release([&] {
+    std::this_thread::sleep_for(std::chrono::seconds(3));
+    std::system(("scontrol release " + id).c_str());
+  });
+  const ProcessOutcome o = make_launcher(slurm_executor())->run(spec, {}, nullptr);
+  release.join();
+  EXPECT_FALSE(o.timed_out);
+  EXPECT_EQ(o.exit_code, 0);
+  EXPECT_GT(o.wall_time_s, 3.0);
+  EXPECT_EQ(read_text_file(dir / "screen.txt"), "ran\n");
+  EXPECT_EQ(slurm_submissions(), before);
 }
