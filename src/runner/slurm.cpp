@@ -87,7 +87,16 @@ struct JobStatus {
   std::string state;
   std::optional<int> exit_code;
   int signal = 0;
+  double run_time_s = 0;  // how long it has run (scontrol's RunTime), so a restart keeps counting
 };
+
+// "[days-]hh:mm:ss" in seconds.
+double slurm_duration_s(const std::string& text) {
+  std::smatch m;
+  if (!std::regex_match(text, m, std::regex("(?:([0-9]+)-)?([0-9]+):([0-9]+):([0-9]+)"))) return 0;
+  const double days = m[1].matched ? std::stod(m[1].str()) : 0;
+  return ((days * 24 + std::stod(m[2].str())) * 60 + std::stod(m[3].str())) * 60 + std::stod(m[4].str());
+}
 
 JobStatus query(const std::string& id) {
   JobStatus status;
@@ -102,6 +111,7 @@ JobStatus query(const std::string& id) {
       status.exit_code = std::stoi(m[2].str());
       status.signal = std::stoi(m[3].str());
     }
+    if (std::regex_search(c.output, m, std::regex("RunTime=([0-9:-]+)"))) status.run_time_s = slurm_duration_s(m[1].str());
     return status;
   }
   // Aged out of slurmctld: the accounting database, where there is one.
@@ -272,7 +282,8 @@ ProcessOutcome run_slurm(const ProcessSpec& spec, const SlurmOptions& options,
     if (t >= next_poll) {
       next_poll = t + options.poll_interval_s;
       status = query(id);
-      if (is_running(status.state) && !running_since_s) running_since_s = t;
+      // The limit runs from the job's start: a restart picking up a running job goes on counting.
+      if (is_running(status.state) && !running_since_s) running_since_s = t - status.run_time_s;
       const bool ended = !status.state.empty() && !is_waiting(status.state) && !is_running(status.state);
       // A job Slurm no longer knows (aged out, no accounting) has ended if its script said so;
       // half a minute of silence without that (slurmctld restarting is shorter) is a lost job.

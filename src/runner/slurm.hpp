@@ -42,7 +42,7 @@ std::optional<std::string> resumable_slurm_job(const std::filesystem::path& work
 // Submits spec as a batch job, or picks up resumable_slurm_job, and waits for it. Exit code
 // from the script's kSlurmExitCodeFile (else Slurm's ExitCode); timed_out when Slurm says
 // TIMEOUT or the limit (options.time_limit_s, else spec.time_limit_s, counted from the job's
-// start, not its time in the queue) passes, and then it is scancelled; failed_to_start with
+// start, not its time in the queue, also for a job picked up from an earlier session) passes, and then it is scancelled; failed_to_start with
 // sbatch's output in `message` when it refuses the job. *cancel true scancels the job.
 ProcessOutcome run_slurm(const ProcessSpec& spec, const SlurmOptions& options,
                          const std::function<void(double elapsed_s)>& on_tick = {},

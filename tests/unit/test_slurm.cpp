@@ -557,3 +557,18 @@ TEST(Slurm, ARestartWaitsForAQueuedJobAndItsQueueTimeIsNotItsRunTime) {
   EXPECT_EQ(read_text_file(dir / "screen.txt"), "ran\n");
   EXPECT_EQ(slurm_submissions(), before);
 }
+
+// A restart picking up a running job counts its limit from the job's start, not its own.
+TEST(Slurm, ARestartCountsTheLimitFromTheJobsStart) {
+  REQUIRE_SLURM();
+  const fs::path dir = fresh_dir("limit");
+  const ProcessSpec spec = shell_spec(dir, "sleep 60", /*limit_s=*/2);
+  const auto id = submit_slurm_job(spec, {});
+  ASSERT_TRUE(id) << id.error();
+  ASSERT_EQ(state_within_10_s(*id, "RUNNING"), "RUNNING");
+  std::this_thread::sleep_for(std::chrono::seconds(4));  // the killed session's job ran 4 s
+  const ProcessOutcome o = run_slurm(spec, {});
+  EXPECT_TRUE(o.timed_out);
+  EXPECT_LT(o.wall_time_s, 1.0);  // over its limit at the first poll
+  EXPECT_EQ(state_within_10_s(*id, "CANCELLED"), "CANCELLED");
+}
