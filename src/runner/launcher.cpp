@@ -15,7 +15,7 @@ class LocalLauncher final : public Launcher {
 
 class SlurmLauncher final : public Launcher {
  public:
-  explicit SlurmLauncher(SlurmOptions options) : options_(std::move(options)) {}
+  explicit SlurmLauncher(SlurmOptions options) : options_(std::move(options)) { check_slurm_options(options_); }
   ProcessOutcome run(const ProcessSpec& spec, const std::function<void(double)>& on_tick,
                      const std::atomic<bool>* cancel) const override {
     return run_slurm(spec, options_, on_tick, cancel);

@@ -26,7 +26,8 @@ class Launcher {
   }
 };
 
-// The launcher of `settings`: local runs as subprocesses, slurm runs as batch jobs with its options.
+// The launcher of `settings`: local runs as subprocesses, slurm runs as batch jobs with its
+// options (a bad one throws ConfigError here, before any run, not in each run).
 std::unique_ptr<Launcher> make_launcher(const ExecutorSettings& settings);
 
 }  // namespace graincal

@@ -165,12 +165,16 @@ std::string slurm_batch_script(const ProcessSpec& spec) {
   return script;
 }
 
-std::vector<std::string> sbatch_command(const ProcessSpec& spec, const SlurmOptions& options, const fs::path& script) {
+void check_slurm_options(const SlurmOptions& options) {
   for (const auto& [flag, name] : {std::pair{"partition", options.partition}, std::pair{"account", options.account}})
     if (!name.empty())
       if (auto problem = slurm_name_problem(name)) throw ConfigError(fmt::format("slurm {}: {}", flag, *problem));
   for (const auto& arg : options.extra_args)
     if (auto problem = sbatch_arg_problem(arg)) throw ConfigError("slurm extra_args: " + *problem);
+}
+
+std::vector<std::string> sbatch_command(const ProcessSpec& spec, const SlurmOptions& options, const fs::path& script) {
+  check_slurm_options(options);
   const double limit_s = options.time_limit_s > 0 ? options.time_limit_s : spec.time_limit_s;
   // Slurm counts whole minutes; one more than our own watchdog needs, so that the watchdog
   // (which knows the run's own limit to the second) usually ends it and Slurm is the backstop.

@@ -24,8 +24,12 @@ inline constexpr const char* kSlurmExitCodeFile = "slurm_exit_code";  // written
 // that is not a shell identifier.
 std::string slurm_batch_script(const ProcessSpec& spec);
 
+// Throws ConfigError for a partition, account or extra option that fails the checks of
+// core/executor.hpp (the job reader checks them with file and line; this guards other callers).
+void check_slurm_options(const SlurmOptions& options);
+
 // The sbatch command line that submits `script` for `spec` (partition, account, time, tasks,
-// extra options). Throws ConfigError for an option that fails the checks of core/executor.hpp.
+// extra options), after check_slurm_options.
 std::vector<std::string> sbatch_command(const ProcessSpec& spec, const SlurmOptions& options,
                                         const std::filesystem::path& script);
 

@@ -143,6 +143,11 @@ TEST(SlurmScript, OnlyWhitelistedSbatchOptionsPass) {
             "'--wrap=rm -rf /' is not an sbatch option graincal passes on (--qos=NAME, --constraint=NAME, "
             "--reservation=NAME, --mem-per-cpu=N[K|M|G], --mem=N[K|M|G], --exclusive, --nice=N)");
   EXPECT_NE(slurm_name_problem("-x"), std::nullopt);  // would read as an option
+  // Options that bypass the job reader are refused when the engine is made, not run by run.
+  ExecutorSettings e;
+  e.kind = ExecutorSettings::Kind::slurm;
+  e.slurm.extra_args = {"--wrap=id"};
+  EXPECT_THROW(make_engine("liggghts", 1, fs::temp_directory_path() / "graincal-test-slurm-opts", e), ConfigError);
   EXPECT_NE(slurm_name_problem(std::string(65, 'a')), std::nullopt);
 }
 
