@@ -357,12 +357,14 @@ ExecutorSettings read_executor(const Section& s, int mpi_ranks, int parallel_run
     return e;
   }
   e.max_queued = static_cast<int>(s.integer("max_queued", 1, 10000, parallel_runs));
-  for (const char* key : {"partition", "account"}) {
+  const auto slurm_name = [&](const std::string& key) {
     const std::string name = s.text(key, "");
     if (s.has(key))
       if (auto problem = slurm_name_problem(name)) s.error_at(s.node_of(key), key, *problem);
-    (std::string(key) == "partition" ? e.slurm.partition : e.slurm.account) = name;
-  }
+    return name;
+  };
+  e.slurm.partition = slurm_name("partition");
+  e.slurm.account = slurm_name("account");
   if (s.has("time_limit_s")) e.slurm.time_limit_s = s.positive("time_limit_s");
   e.slurm.tasks_per_run = static_cast<int>(s.integer("tasks_per_run", 1, 4096, mpi_ranks));
   if (e.slurm.tasks_per_run < mpi_ranks)
