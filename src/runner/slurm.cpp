@@ -81,47 +81,18 @@ void write_atomically(const fs::path& path, const std::string& text) {
   fs::rename(tmp, path);
 }
 
-// What Slurm says of a job: its state word ("" when Slurm no longer knows it) and, once it
-// ended, the exit code and signal of its batch script ("ExitCode=A:B").
-struct JobStatus {
-  std::string state;
-  std::optional<int> exit_code;
-  int signal = 0;
-  double run_time_s = 0;  // how long it has run (scontrol's RunTime), so a restart keeps counting
-};
-
-// "[days-]hh:mm:ss" in seconds.
-double slurm_duration_s(const std::string& text) {
-  std::smatch m;
-  if (!std::regex_match(text, m, std::regex("(?:([0-9]+)-)?([0-9]+):([0-9]+):([0-9]+)"))) return 0;
-  const double days = m[1].matched ? std::stod(m[1].str()) : 0;
-  return ((days * 24 + std::stod(m[2].str())) * 60 + std::stod(m[3].str())) * 60 + std::stod(m[4].str());
-}
-
-JobStatus query(const std::string& id) {
-  JobStatus status;
+SlurmJobStatus query(const std::string& id, const fs::path& work_dir = {}) {
   // slurmctld keeps a job for MinJobAge seconds after its end (default 300); scontrol asks it
   // directly and needs no accounting database, which a small cluster (and the local test
   // cluster) may lack.
   const Captured c = capture({"scontrol", "show", "job", "-o", id});
-  std::smatch m;
-  if (c.exit_code == 0 && std::regex_search(c.output, m, std::regex("JobState=([A-Z_]+)"))) {
-    status.state = m[1].str();
-    if (std::regex_search(c.output, m, std::regex("(^|\\s)ExitCode=([0-9]+):([0-9]+)"))) {
-      status.exit_code = std::stoi(m[2].str());
-      status.signal = std::stoi(m[3].str());
-    }
-    if (std::regex_search(c.output, m, std::regex("RunTime=([0-9:-]+)"))) status.run_time_s = slurm_duration_s(m[1].str());
-    return status;
-  }
+  if (c.exit_code == 0)
+    if (auto status = parse_scontrol_job(c.output, work_dir)) return *status;
   // Aged out of slurmctld: the accounting database, where there is one.
-  const Captured a = capture({"sacct", "-n", "-X", "-P", "-j", id, "-o", "State,ExitCode"});
-  if (a.exit_code == 0 && std::regex_search(a.output, m, std::regex("^([A-Z_]+)[^|\\n]*\\|([0-9]+):([0-9]+)"))) {
-    status.state = m[1].str();
-    status.exit_code = std::stoi(m[2].str());
-    status.signal = std::stoi(m[3].str());
-  }
-  return status;
+  const Captured a = capture({"sacct", "-n", "-X", "-P", "-j", id, "-o", "State,ExitCode,WorkDir"});
+  if (a.exit_code == 0)
+    if (auto status = parse_sacct_job(a.output, work_dir)) return *status;
+  return {};
 }
 
 bool is_waiting(const std::string& state) {
@@ -148,6 +119,43 @@ std::optional<std::string> recorded_job(const fs::path& work_dir) {
 void scancel(const std::string& id) { capture({"scancel", id}); }
 
 }  // namespace
+
+double slurm_duration_s(const std::string& text) {
+  std::smatch m;
+  if (!std::regex_match(text, m, std::regex("(?:([0-9]+)-)?([0-9]+):([0-9]+):([0-9]+)"))) return 0;
+  const double days = m[1].matched ? std::stod(m[1].str()) : 0;
+  return ((days * 24 + std::stod(m[2].str())) * 60 + std::stod(m[3].str())) * 60 + std::stod(m[4].str());
+}
+
+std::optional<SlurmJobStatus> parse_scontrol_job(const std::string& text, const fs::path& work_dir) {
+  std::smatch m;
+  if (!std::regex_search(text, m, std::regex("JobState=([A-Z_]+)"))) return std::nullopt;
+  SlurmJobStatus status;
+  status.state = m[1].str();
+  if (std::regex_search(text, m, std::regex("(^|\\s)ExitCode=([0-9]+):([0-9]+)"))) {
+    status.exit_code = std::stoi(m[2].str());
+    status.signal = std::stoi(m[3].str());
+  }
+  if (std::regex_search(text, m, std::regex("RunTime=([0-9:-]+)"))) status.run_time_s = slurm_duration_s(m[1].str());
+  // One line of "Key=value" fields; a path may hold spaces, so the field must end where the
+  // next key (or the line) begins: "/tmp/my" is not "/tmp/my run".
+  const std::string field = " WorkDir=" + work_dir.string();
+  static const std::regex next_key("^(\\s*$| [A-Za-z/]+=)");
+  for (auto at = text.find(field); at != std::string::npos && !status.in_work_dir; at = text.find(field, at + 1))
+    status.in_work_dir = std::regex_search(text.substr(at + field.size()), next_key);
+  return status;
+}
+
+std::optional<SlurmJobStatus> parse_sacct_job(const std::string& text, const fs::path& work_dir) {
+  std::smatch m;
+  if (!std::regex_search(text, m, std::regex("^([A-Z_]+)[^|\\n]*\\|([0-9]+):([0-9]+)\\|([^\\n]*)"))) return std::nullopt;
+  SlurmJobStatus status;
+  status.state = m[1].str();
+  status.exit_code = std::stoi(m[2].str());
+  status.signal = std::stoi(m[3].str());
+  status.in_work_dir = m[4].str() == work_dir.string();
+  return status;
+}
 
 std::string slurm_batch_script(const ProcessSpec& spec) {
   static const std::regex identifier("[A-Za-z_][A-Za-z0-9_]*");
@@ -232,7 +240,10 @@ tl::expected<std::string, std::string> submit_slurm_job(const ProcessSpec& spec,
 std::optional<std::string> resumable_slurm_job(const fs::path& work_dir, const fs::path& output_path) {
   const auto id = recorded_job(work_dir);
   if (!id) return std::nullopt;
-  const std::string state = query(*id).state;
+  const SlurmJobStatus status = query(*id, fs::absolute(work_dir));
+  const std::string& state = status.state;
+  // A job of another folder: the id is stale (a cluster whose job ids started again at 1).
+  if (!state.empty() && !status.in_work_dir) return std::nullopt;
   if (is_waiting(state) || is_running(state)) return id;
   // Ended: usable when its script ran to the end and left its output (whatever Slurm still says).
   if (state != "CANCELLED" && state != "TIMEOUT" && exit_code_file(work_dir) && fs::exists(output_path)) return id;
@@ -269,7 +280,7 @@ ProcessOutcome run_slurm(const ProcessSpec& spec, const SlurmOptions& options,
 
   std::optional<double> running_since_s;
   double next_poll = 0, next_tick = 1.0;
-  JobStatus status;
+  SlurmJobStatus status;
   int unknown_polls = 0;
   while (true) {
     const double t = elapsed();

@@ -19,6 +19,23 @@ inline constexpr const char* kSlurmScript = "slurm_job.sh";         // the batch
 inline constexpr const char* kSlurmJobIdFile = "slurm_job_id";     // the submitted job's id
 inline constexpr const char* kSlurmExitCodeFile = "slurm_exit_code";  // written by the script at its end
 
+// What Slurm says of a job: its state word ("" when Slurm no longer knows it) and, once it
+// ended, the exit code and signal of its batch script ("ExitCode=A:B").
+struct SlurmJobStatus {
+  std::string state;
+  std::optional<int> exit_code;
+  int signal = 0;
+  double run_time_s = 0;     // how long it has run (scontrol's RunTime), so a restart keeps counting
+  bool in_work_dir = false;  // its WorkDir is the folder asked about
+};
+// `scontrol show job -o <id>`'s line, and `sacct -n -X -P -o State,ExitCode,WorkDir`'s (the
+// fallback once slurmctld forgot the job, where the cluster keeps accounting); nullopt when
+// the text holds no job.
+std::optional<SlurmJobStatus> parse_scontrol_job(const std::string& text, const std::filesystem::path& work_dir);
+std::optional<SlurmJobStatus> parse_sacct_job(const std::string& text, const std::filesystem::path& work_dir);
+// "[days-]hh:mm:ss" in seconds (0 for anything else).
+double slurm_duration_s(const std::string& text);
+
 // The batch script of `spec`: its environment exported and its argv run, each word shell-quoted,
 // then the exit code written to kSlurmExitCodeFile. Throws ConfigError for an environment name
 // that is not a shell identifier.

@@ -151,6 +151,31 @@ TEST(SlurmScript, OnlyWhitelistedSbatchOptionsPass) {
   EXPECT_NE(slurm_name_problem(std::string(65, 'a')), std::nullopt);
 }
 
+TEST(SlurmScript, ReadsScontrolAndSacct) {
+  // As scontrol printed it on the local cluster (shortened).
+  const auto s = parse_scontrol_job(
+      "JobId=1 JobName=a.sh UserId=root(0) JobState=FAILED Reason=NonZeroExitCode Dependency=(null) ExitCode=3:0 "
+      "RunTime=1-02:03:04 TimeLimit=UNLIMITED WorkDir=/tmp/my run StdErr=/tmp/my run/a.out\n",
+      "/tmp/my run");
+  ASSERT_TRUE(s);
+  EXPECT_EQ(s->state, "FAILED");
+  EXPECT_EQ(s->exit_code, 3);
+  EXPECT_EQ(s->signal, 0);
+  EXPECT_DOUBLE_EQ(s->run_time_s, ((24 + 2) * 60 + 3) * 60 + 4);
+  EXPECT_TRUE(s->in_work_dir);
+  EXPECT_FALSE(parse_scontrol_job("JobState=RUNNING WorkDir=/tmp/my run2 Power=", "/tmp/my run")->in_work_dir);
+  EXPECT_FALSE(parse_scontrol_job("JobState=RUNNING WorkDir=/tmp/my run StdErr=x", "/tmp/my")->in_work_dir);
+  EXPECT_TRUE(parse_scontrol_job("JobState=RUNNING WorkDir=/tmp/my\n", "/tmp/my")->in_work_dir);
+  EXPECT_EQ(parse_scontrol_job("slurm_load_jobs error: Invalid job id specified\n", "/w"), std::nullopt);
+  // sacct -P: "CANCELLED by 0" carries the user; ExitCode 0:15 the signal.
+  const auto a = parse_sacct_job("CANCELLED by 0|0:15|/w\n", "/w");
+  ASSERT_TRUE(a);
+  EXPECT_EQ(a->state, "CANCELLED");
+  EXPECT_EQ(a->signal, 15);
+  EXPECT_TRUE(a->in_work_dir);
+  EXPECT_EQ(parse_sacct_job("Slurm accounting storage is disabled\n", "/w"), std::nullopt);
+}
+
 // ---- [executor] in a job file ----
 
 namespace {
@@ -341,6 +366,13 @@ TEST(Slurm, ARestartPicksUpTheJobStillRunningInsteadOfSubmittingAgain) {
   EXPECT_EQ(launcher->run(spec, {}, nullptr).exit_code, 0);
   EXPECT_LT(seconds_since(start), 3.0);
   EXPECT_EQ(slurm_submissions(), before);
+  // An id Slurm knows as another folder's job (ids that started again at 1) is no earlier run.
+  const fs::path other = fresh_dir("restart-other");
+  const auto others = submit_slurm_job(shell_spec(other, "sleep 30"), {});
+  ASSERT_TRUE(others);
+  std::ofstream(dir / kSlurmJobIdFile) << *others << "\n";
+  EXPECT_FALSE(launcher->holds_earlier_run(dir, spec.output_path));
+  std::system(("scancel " + *others).c_str());
   // A job that was cancelled is submitted anew.
   fs::remove(dir / kSlurmExitCodeFile);
   const auto cancelled = submit_slurm_job(shell_spec(dir, "sleep 60"), {});
