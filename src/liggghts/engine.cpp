@@ -93,7 +93,10 @@ std::optional<Failure> check_run(const ProcessOutcome& outcome, const fs::path& 
   if (outcome.timed_out)
     return Failure{Failure::Kind::timeout, fmt::format("LIGGGHTS did not finish within {:.0f} s in {}", limit_s, dir.string())};
   // Interrupted or refused runs are not the deck's fault (not remembered by the cache).
-  if (outcome.cancelled) return Failure{Failure::Kind::not_run, "LIGGGHTS run cancelled (interrupted) in " + dir.string()};
+  if (outcome.cancelled)
+    return Failure{Failure::Kind::not_run, outcome.message.empty()
+                                               ? "LIGGGHTS run cancelled (interrupted) in " + dir.string()
+                                               : "LIGGGHTS run cut short: " + outcome.message + " (in " + dir.string() + ")"};
   if (outcome.failed_to_start && !outcome.message.empty())  // the launcher's reason: sbatch refused the job
     return Failure{Failure::Kind::not_run, "could not submit LIGGGHTS: " + outcome.message + " (in " + dir.string() + ")"};
   if (outcome.failed_to_start)

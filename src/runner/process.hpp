@@ -22,7 +22,8 @@ struct ProcessOutcome {
   int signal = 0;         // the signal that ended it, 0 if none
   bool timed_out = false;
   bool failed_to_start = false;
-  bool cancelled = false;  // *cancel ended it (the user's Ctrl-C), not its limit
+  bool cancelled = false;  // *cancel (the user's Ctrl-C) or something outside it (a scancel by
+                           // hand, a node failure) ended it, not its limit or its own fault
   double wall_time_s = 0;
   std::string message;     // why it failed to start or ended, where the launcher knows (sbatch's error)
 };

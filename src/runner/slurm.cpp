@@ -102,6 +102,10 @@ bool is_waiting(const std::string& state) {
 bool is_running(const std::string& state) {
   return state == "RUNNING" || state == "COMPLETING" || state == "SIGNALING" || state == "STAGE_OUT";
 }
+// Ended from outside the run: a scancel (ours or by hand), the node, the scheduler.
+bool is_cut_short(const std::string& state) {
+  return state == "CANCELLED" || state == "NODE_FAIL" || state == "BOOT_FAIL" || state == "PREEMPTED";
+}
 
 std::optional<int> exit_code_file(const fs::path& work_dir) {
   std::istringstream in(read_text_file(work_dir / kSlurmExitCodeFile));
@@ -245,9 +249,15 @@ std::optional<std::string> resumable_slurm_job(const fs::path& work_dir, const f
   // A job of another folder: the id is stale (a cluster whose job ids started again at 1).
   if (!state.empty() && !status.in_work_dir) return std::nullopt;
   if (is_waiting(state) || is_running(state)) return id;
-  // Ended: usable when its script ran to the end and left its output (whatever Slurm still says).
-  if (state != "CANCELLED" && state != "TIMEOUT" && exit_code_file(work_dir) && fs::exists(output_path)) return id;
-  return std::nullopt;
+  // Ended: usable when its script ran to the end and left its output. A scancel kills the
+  // command, not the script, which then records the command's 143 (measured): so a job Slurm
+  // no longer knows counts only with an exit code below 128; a signalled one (a cancel, or a
+  // crash that a rerun then repeats) is submitted again.
+  const auto code = exit_code_file(work_dir);
+  if (!code || !fs::exists(output_path) || is_cut_short(state) || state == "TIMEOUT" || state == "DEADLINE")
+    return std::nullopt;
+  if (state.empty() && *code >= 128) return std::nullopt;
+  return id;
 }
 
 ProcessOutcome run_slurm(const ProcessSpec& spec, const SlurmOptions& options,
@@ -258,12 +268,11 @@ ProcessOutcome run_slurm(const ProcessSpec& spec, const SlurmOptions& options,
   const fs::path work_dir = fs::absolute(spec.work_dir);
   const double limit_s = options.time_limit_s > 0 ? options.time_limit_s : spec.time_limit_s;
 
-  std::string id;
   if (cancel && cancel->load()) {  // interrupted before it began: submit nothing
     outcome.cancelled = true;
-    outcome.message = "not submitted: interrupted";
     return outcome;
   }
+  std::string id;
   if (auto earlier = resumable_slurm_job(work_dir, fs::absolute(spec.output_path))) {
     id = *earlier;  // a restart: the job a previous graincal submitted
   } else {
@@ -291,7 +300,6 @@ ProcessOutcome run_slurm(const ProcessSpec& spec, const SlurmOptions& options,
       outcome.cancelled = cancelled;
       outcome.timed_out = !cancelled;
       outcome.signal = SIGKILL;
-      outcome.message = fmt::format("Slurm job {} {}", id, cancelled ? "cancelled" : "scancelled at the time limit");
       break;
     }
     if (t >= next_poll) {
@@ -302,18 +310,21 @@ ProcessOutcome run_slurm(const ProcessSpec& spec, const SlurmOptions& options,
       const bool ended = !status.state.empty() && !is_waiting(status.state) && !is_running(status.state);
       // A job Slurm no longer knows (aged out, no accounting) has ended if its script said so;
       // half a minute of silence without that (slurmctld restarting is shorter) is a lost job.
-      if (status.state.empty() && ++unknown_polls >= 30 && !exit_code_file(work_dir)) {
+      unknown_polls = status.state.empty() ? unknown_polls + 1 : 0;
+      if (unknown_polls >= 30 && !exit_code_file(work_dir)) {
+        outcome.cancelled = true;  // cut short from outside, nothing of the run's
         outcome.message = fmt::format("Slurm no longer knows job {} and it left no exit code", id);
-        outcome.signal = SIGKILL;
         break;
       }
       if (ended || (status.state.empty() && exit_code_file(work_dir))) {
         if (status.state == "TIMEOUT" || status.state == "DEADLINE") {
           outcome.timed_out = true;
           outcome.signal = SIGKILL;
-        } else if (status.state == "CANCELLED" && !exit_code_file(work_dir)) {
-          outcome.signal = SIGTERM;
-          outcome.message = fmt::format("Slurm job {} was cancelled outside graincal", id);
+        } else if (is_cut_short(status.state)) {
+          // Ended from outside (a scancel by hand, the node, the scheduler): not the run's fault,
+          // whatever exit code the script recorded for the killed command (143 after a scancel).
+          outcome.cancelled = true;
+          outcome.message = fmt::format("Slurm job {} ended {} (not by graincal)", id, status.state);
         } else {
           // The script's own record first: Slurm's ExitCode of a batch job is the script's.
           for (int wait = 0; wait < 50 && !exit_code_file(work_dir); ++wait)

@@ -64,7 +64,9 @@ std::optional<std::string> resumable_slurm_job(const std::filesystem::path& work
 // from the script's kSlurmExitCodeFile (else Slurm's ExitCode); timed_out when Slurm says
 // TIMEOUT or the limit (options.time_limit_s, else spec.time_limit_s, counted from the job's
 // start, not its time in the queue, also for a job picked up from an earlier session) passes, and then it is scancelled; failed_to_start with
-// sbatch's output in `message` when it refuses the job. *cancel true scancels the job.
+// sbatch's output in `message` when it refuses the job. *cancel true scancels the job
+// (cancelled); a job ended from outside (scancel by hand, NODE_FAIL, BOOT_FAIL, PREEMPTED, or
+// one Slurm forgot without an exit code) is cancelled too, with the reason in `message`.
 ProcessOutcome run_slurm(const ProcessSpec& spec, const SlurmOptions& options,
                          const std::function<void(double elapsed_s)>& on_tick = {},
                          const std::atomic<bool>* cancel = nullptr);

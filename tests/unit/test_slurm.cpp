@@ -345,6 +345,30 @@ TEST(Slurm, CancelScancelsTheJob) {
   EXPECT_EQ(state_within_10_s(recorded_id(dir), "CANCELLED"), "CANCELLED");
 }
 
+// Someone's scancel is no failure of the run: cancelled, with the reason, and the engine's
+// failure is not_run (a rerun submits it again).
+TEST(Slurm, AJobCancelledByHandIsCutShortNotFailed) {
+  REQUIRE_SLURM();
+  const fs::path dir = fresh_dir("by-hand");
+  ProcessOutcome o;
+  std::thread waiter([&] { o = run_slurm(shell_spec(dir, "sleep 60"), {}); });
+  while (recorded_id(dir).empty()) std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  const std::string id = recorded_id(dir);
+  ASSERT_EQ(state_within_10_s(id, "RUNNING"), "RUNNING");
+  std::system(("scancel " + id).c_str());
+  waiter.join();
+  EXPECT_TRUE(o.cancelled);
+  EXPECT_FALSE(o.timed_out);
+  EXPECT_EQ(o.message, "Slurm job " + id + " ended CANCELLED (not by graincal)");
+  // Its script recorded the killed command's code; once Slurm forgets the job (simulated: an id
+  // it never gave), that signalled code does not pass for a finished run.
+  EXPECT_EQ(read_text_file(dir / kSlurmExitCodeFile), "143\n");
+  std::ofstream(dir / kSlurmJobIdFile) << "999999\n";
+  EXPECT_FALSE(make_launcher(slurm_executor())->holds_earlier_run(dir, dir / "screen.txt"));
+  std::ofstream(dir / kSlurmExitCodeFile) << "0\n";  // a normal end is used as it is
+  EXPECT_TRUE(make_launcher(slurm_executor())->holds_earlier_run(dir, dir / "screen.txt"));
+}
+
 TEST(Slurm, ARestartPicksUpTheJobStillRunningInsteadOfSubmittingAgain) {
   REQUIRE_SLURM();
   const fs::path dir = fresh_dir("restart");
