@@ -16,7 +16,8 @@ PARTITION=debug
 
 die() { echo "slurm-local: $*" >&2; exit 1; }
 
-node_idle() { sinfo -h -N -o '%T' 2>/dev/null | grep -Eq '^(idle|mixed|allocated)'; }
+# sinfo retries a controller that does not answer for about 10 s; 3 s tell here.
+node_idle() { timeout 3 sinfo -h -N -o '%T' 2>/dev/null | grep -Eq '^(idle|mixed|allocated)'; }
 
 write_conf() {
   if [ -f "$CONF" ] && ! grep -qF "$MARKER" "$CONF"; then

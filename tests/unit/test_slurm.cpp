@@ -49,7 +49,9 @@ const std::string& slurm_problem() {
     const std::string script = std::string(GRAINCAL_SOURCE_DIR) + "/scripts/slurm-local.sh";
     if (std::system((script + " status").c_str()) == 0) return std::string();
     const fs::path log = fs::temp_directory_path() / "graincal-test-slurm-start.txt";
-    if (std::system((script + " start > " + log.string() + " 2>&1").c_str()) == 0) return std::string();
+    // The daemons need root: a CI user with password-less sudo gets them that way.
+    const std::string start = (geteuid() == 0 ? "" : "sudo -n ") + script + " start > " + log.string() + " 2>&1";
+    if (std::system(start.c_str()) == 0) return std::string();
     return "scripts/slurm-local.sh start failed: " + read_text_file(log);
   }();
   return problem;
