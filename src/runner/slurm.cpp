@@ -249,10 +249,10 @@ std::optional<std::string> resumable_slurm_job(const fs::path& work_dir, const f
   // A job of another folder: the id is stale (a cluster whose job ids started again at 1).
   if (!state.empty() && !status.in_work_dir) return std::nullopt;
   if (is_waiting(state) || is_running(state)) return id;
-  // Ended: usable when its script ran to the end and left its output. A scancel kills the
-  // command, not the script, which then records the command's 143 (measured): so a job Slurm
-  // no longer knows counts only with an exit code below 128; a signalled one (a cancel, or a
-  // crash that a rerun then repeats) is submitted again.
+  // Ended: usable when its script ran to the end and left its output. After a scancel the
+  // script may still record the killed command's 143 before the kill reaches it (seen in some
+  // runs): so a job Slurm no longer knows counts only with an exit code below 128; a signalled
+  // one (a cancel, or a crash that a rerun then repeats) is submitted again.
   const auto code = exit_code_file(work_dir);
   if (!code || !fs::exists(output_path) || is_cut_short(state) || state == "TIMEOUT" || state == "DEADLINE")
     return std::nullopt;

@@ -362,9 +362,10 @@ TEST(Slurm, AJobCancelledByHandIsCutShortNotFailed) {
   EXPECT_TRUE(o.cancelled);
   EXPECT_FALSE(o.timed_out);
   EXPECT_EQ(o.message, "Slurm job " + id + " ended CANCELLED (not by graincal)");
-  // Its script recorded the killed command's code; once Slurm forgets the job (simulated: an id
-  // it never gave), that signalled code does not pass for a finished run.
-  EXPECT_EQ(read_text_file(dir / kSlurmExitCodeFile), "143\n");
+  // Its script may have recorded the killed command's 143 (it races Slurm's kill: seen in some
+  // runs); once Slurm forgets the job (simulated: an id it never gave), that signalled code
+  // does not pass for a finished run.
+  std::ofstream(dir / kSlurmExitCodeFile) << "143\n";
   std::ofstream(dir / kSlurmJobIdFile) << "999999\n";
   EXPECT_FALSE(make_launcher(slurm_executor())->holds_earlier_run(dir, dir / "screen.txt"));
   std::ofstream(dir / kSlurmExitCodeFile) << "0\n";  // a normal end is used as it is
