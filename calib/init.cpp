@@ -27,6 +27,9 @@ void register_init(CLI::App& app) {
   cmd->add_option("--name", options->init.name, "the job's name (default: <material>-<first file>)");
   cmd->add_option("--blank", options->init.blank_test, "a blank run (piston on the empty base) to subtract the frame's travel")
       ->check(CLI::ExistingFile);
+  cmd->add_option("--fill", options->init.fill,
+                  "how the lab filled: mass (each specimen's weighed mass poured in, the default) or levelled (filled "
+                  "and levelled at the fill height)");
   cmd->add_option("--out", options->out, "the job file to write");
   cmd->add_flag("--force", options->force, "overwrite an existing job file");
   cmd->callback([options] {

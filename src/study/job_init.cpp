@@ -120,13 +120,22 @@ JobInit init_job(const JobInitOptions& o) {
 
   const double shear_modulus = material.particle.shear_modulus_pa;
   const double friction = std::clamp(material.particle_particle.static_friction, 0.1, 1.0);
-  init.notes.push_back(fmt::format(
-      "graincal fills the cylinder by pouring from above the bed ([numerics.fill]); if your lab fills another way "
-      "(funnel, height, rate), describe it there, and run `calib diagnose` if the fit's plot misses the seating or the "
-      "unloading"));
-  init.notes.push_back(fmt::format("each evaluation runs {} simulations ({} specimens x 2 packing seeds); run `calib "
-                                   "run` on one first to see its time and its checks",
-                                   2 * o.measurements.size(), o.measurements.size()));
+  if (o.fill != "mass" && o.fill != "levelled")
+    throw ConfigError("--fill: '" + o.fill + "' is not a fill method (mass or levelled)");
+  const bool levelled = o.fill == "levelled";
+  init.notes.push_back(
+      levelled ? fmt::format("the lab levelled each bed at the fill height (--fill levelled): graincal pours the cylinder "
+                             "full and cuts the bed at {}, and each specimen's weighed mass is kept in a comment; a fill "
+                             "by the weighed mass (--fill mass) leaves a poured top about a grain above a levelled one",
+                             mm(fill_height_m))
+               : "graincal pours each specimen's weighed mass from above the bed ([numerics.fill]); if your lab levels "
+                 "the bed at the fill height, --fill levelled says so; if it fills another way (funnel, height, rate), "
+                 "describe it there, and run `calib diagnose` if the fit's plot misses the seating or the unloading");
+  // Levelled specimens are one scenario: each packing seed's run serves them all (the cache).
+  const std::size_t runs = levelled ? 2 : 2 * o.measurements.size();
+  init.notes.push_back(fmt::format("each evaluation runs {} simulations ({} x 2 packing seeds); run `calib run` on one "
+                                   "first to see its time and its checks, and `calib ratecheck` for faster speed-ups",
+                                   runs, levelled ? "one levelled bed" : fmt::format("{} specimens", o.measurements.size())));
 
   std::string t;
   t += fmt::format("# Calibration job written by `calib init` from {} Bluehill export(s) of one lot.\n", o.measurements.size());
@@ -170,9 +179,13 @@ JobInit init_job(const JobInitOptions& o) {
   t += "wall_time_limit_s = 3600\n";
   for (std::size_t k = 0; k < headers.size(); ++k) {
     const LabHeader& h = headers[k];
-    t += fmt::format("\n[[test]]\nname = {}\nmeasurement = {}\nsample_mass_kg = {}        # '{}'\n",
-                     quoted(file_safe_name(o.measurements[k].stem().string())), quoted(relative_to(o.measurements[k], job_dir)),
-                     gram(h.fill_mass_kg->value_si), h.fill_mass_kg->label);
+    t += fmt::format("\n[[test]]\nname = {}\nmeasurement = {}\n", quoted(file_safe_name(o.measurements[k].stem().string())),
+                     quoted(relative_to(o.measurements[k], job_dir)));
+    if (levelled)
+      t += fmt::format("# weighed {:g} g ('{}'); levelled at the fill height, so the model's mass follows from its bed\n",
+                       1e3 * h.fill_mass_kg->value_si, h.fill_mass_kg->label);
+    else
+      t += fmt::format("sample_mass_kg = {}        # '{}'\n", gram(h.fill_mass_kg->value_si), h.fill_mass_kg->label);
   }
   t += fmt::format("\n# Bounds: a factor 5 either side of the material's shear modulus ({}), friction 0.1 to 1.\n",
                    mpa(shear_modulus));

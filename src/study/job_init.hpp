@@ -16,6 +16,9 @@ struct JobInitOptions {
   std::vector<double> radius_m;          // the grain sizes (equal-volume sphere radii)
   std::vector<double> mass_fraction;     // one per radius; empty: equal fractions
   std::filesystem::path blank_test;      // the machine's blank run (piston on the empty base); empty: none
+  // How the lab filled: "mass" (each specimen's weighed mass poured in; the default) or
+  // "levelled" (filled and levelled at the fill height; the weighed mass is its outcome).
+  std::string fill = "mass";
 };
 
 struct JobInit {

@@ -192,8 +192,34 @@ TEST(JobInit, TheBundledLotsJobIsWhatInitWrites) {
   // data/examples/lab_lot/job.toml is calib init's output (its README gives the command).
   JobInitOptions o = options_for(specimens(kLot), kLot / "job.toml");
   o.name = "sunflower-lot";
+  o.fill = "levelled";  // the lot's beds were levelled at 80 mm
   EXPECT_EQ(init_job(o).job_text, read_text_file(kLot / "job.toml"))
       << "rerun the command in data/examples/lab_lot/README.md";
+}
+
+// --fill levelled: no test is filled by mass (each fills the cylinder and is cut at the fill
+// height), the weighed masses stay as comments, and the specimens share one bed per seed.
+TEST(JobInit, ALevelledLotFillsToTheFillHeight) {
+  const fs::path dir = fresh_dir("graincal_job_init_levelled");
+  JobInitOptions o = options_for(specimens(kLot), dir / "job.toml");
+  o.fill = "levelled";
+  const JobInit init = init_job(o);
+  EXPECT_EQ(init.job_text.find("sample_mass_kg ="), std::string::npos);
+  EXPECT_NE(init.job_text.find("# weighed 264 g ('Fill mass (g)')"), std::string::npos);
+  std::ofstream(dir / "job.toml") << init.job_text;
+  const CalibrationJob job = load_job_file(dir / "job.toml");
+  ASSERT_EQ(job.tests.size(), 3u);
+  for (const auto& t : job.tests) {
+    EXPECT_EQ(t.scenario.sample_mass_kg, 0) << t.name;
+    EXPECT_DOUBLE_EQ(t.scenario.apparatus.fill_height_m, 0.08) << t.name;
+  }
+  o.fill = "funnel";
+  try {
+    init_job(o);
+    ADD_FAILURE() << "no error";
+  } catch (const ConfigError& e) {
+    EXPECT_STREQ(e.what(), "--fill: 'funnel' is not a fill method (mass or levelled)");
+  }
 }
 
 TEST(JobInit, ABlankRunGoesIntoTheJobAndIsSubtracted) {
