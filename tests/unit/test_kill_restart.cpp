@@ -1,0 +1,192 @@
+// A calibration killed with SIGKILL at random moments and restarted each time ends with the
+// result of one uninterrupted run, and its run folder holds no more simulations than that
+// run's: no finished simulation is lost or run twice. The CLI runs a CI-scale fit on the native
+// kernel (deterministic, about a second a simulation), so that the kills land in the fill, in
+// compressions, between evaluations and in the uncertainty step alike.
+#include <gtest/gtest.h>
+
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <random>
+#include <thread>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include "core/text_file.hpp"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+const fs::path kData = GRAINCAL_TEST_DATA;
+
+// The CI-scale oedometer (tests/data/ci_scale) on the native kernel, G and mu_s free.
+void write_job(const fs::path& dir) {
+  fs::create_directories(dir);
+  std::ofstream(dir / "job.toml") << fmt::format(R"(name = "kill-restart"
+engine = "native"
+parallel_runs = 2
+run_dir = "runs"
+material = "{}"
+
+[apparatus]
+diameter_m = 0.040
+height_m = 0.080
+fill_height_m = 0.040
+
+[protocol]
+preload_force_n = 5.0
+preload_speed_m_s = 4.16667e-4
+target_force_n = 100.0
+loading_speed_m_s = 8.33333e-3
+unloading_speed_m_s = 8.33333e-3
+end_force_n = 2.0
+
+[particles]
+distribution = "discrete"
+radius_m = [0.0035, 0.0040, 0.0045]
+mass_fraction = [0.3, 0.4, 0.3]
+
+[numerics]
+packing_seeds = [2, 3]
+piston_speedup = 2.4
+preload_speedup = 20.0
+output_interval_s = 2.5e-4
+wall_time_limit_s = 300
+
+[numerics.fill]
+insertion_time_s = 0.1
+settle_time_s = 0.3
+kinetic_energy_settled_j_per_particle = 1e-8
+
+[[test]]
+name = "d40"
+measurement = "{}"
+
+[[free]]
+name = "shear_modulus_pa"
+lower = 2e6
+upper = 60e6
+scale = "log"
+start = 22e6
+
+[[free]]
+name = "static_friction"
+lower = 0.1
+upper = 1.0
+start = 0.3
+
+[optimizer]
+algorithm = "lm"
+max_evaluations = 6
+)",
+                                                 (fs::absolute(kData) / "../../data/materials/sunflower.toml").string(),
+                                                 (dir / "lab.csv").string());
+}
+
+pid_t start_fit(const fs::path& dir) {
+  const pid_t pid = fork();
+  if (pid == 0) {
+    const int log = ::open((dir / "fit.log").c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
+    dup2(log, 1);
+    dup2(log, 2);
+    chdir(dir.c_str());
+    execl(GRAINCAL_CALIB_EXE, "calib", "fit", "job.toml", nullptr);
+    _exit(127);
+  }
+  return pid;
+}
+
+int wait_for(pid_t pid) {
+  int status = 0;
+  waitpid(pid, &status, 0);
+  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+}
+
+std::size_t simulation_folders(const fs::path& run_dir) {
+  std::size_t n = 0;
+  if (fs::exists(run_dir / "sims"))
+    for (const auto& entry : fs::directory_iterator(run_dir / "sims"))
+      if (fs::exists(entry.path() / "result.json")) ++n;
+  return n;
+}
+
+// "simulation <key> done" lines of a fit log: one per simulation a process finished running
+// (cache hits print none).
+std::size_t finished_simulations(const std::string& log) {
+  std::size_t n = 0;
+  for (std::size_t at = log.find("simulation "); at != std::string::npos; at = log.find("simulation ", at + 1)) {
+    const std::size_t line_end = log.find('\n', at);
+    if (log.substr(at, line_end - at).find(" done:") != std::string::npos) ++n;
+  }
+  return n;
+}
+
+nlohmann::json result_of(const fs::path& dir) {
+  return nlohmann::json::parse(graincal::read_text_file(dir / "runs" / "result" / "result.json"));
+}
+
+}  // namespace
+
+TEST(KillRestart, RandomSigkillsThenRestartsEndWithTheUninterruptedResult) {
+  const fs::path root = fs::temp_directory_path() / "graincal-kill-restart";
+  fs::remove_all(root);
+  const fs::path straight = root / "straight", killed = root / "killed";
+  write_job(straight);
+  write_job(killed);
+  // The lab: the same oedometer at G = 11 MPa, mu_s = 0.6 on packing seed 11, which the fit never fills.
+  const std::string synth = fmt::format(
+      "{} synth {} --engine native --seed 11 --noise-seed 11 --set particle.shear_modulus_pa=11e6 "
+      "--set particle_particle.static_friction=0.6 --out {} --work {} > {} 2>&1",
+      GRAINCAL_CALIB_EXE, (kData / "ci_scale" / "scenario.toml").string(), (straight / "lab.csv").string(),
+      (root / "synth").string(), (root / "synth.log").string());
+  ASSERT_EQ(std::system(synth.c_str()), 0) << graincal::read_text_file(root / "synth.log");
+  fs::copy_file(straight / "lab.csv", killed / "lab.csv");
+
+  const auto t0 = std::chrono::steady_clock::now();
+  ASSERT_EQ(wait_for(start_fit(straight)), 0) << graincal::read_text_file(straight / "fit.log");
+  const double straight_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+
+  // Four kills, each after 5-20 % of an uninterrupted run's time (a restart that finds most of
+  // the work done would otherwise finish before its kill), each restart going on from the
+  // folder the last one left.
+  std::mt19937 rng(20261218);
+  std::uniform_real_distribution<double> moment(0.05, 0.2);
+  int kills = 0;
+  for (int attempt = 0; attempt < 4; ++attempt) {
+    const pid_t pid = start_fit(killed);
+    std::this_thread::sleep_for(std::chrono::duration<double>(moment(rng) * straight_s));
+    if (kill(pid, SIGKILL) == 0) ++kills;
+    wait_for(pid);
+  }
+  const std::size_t finished_before_last = finished_simulations(graincal::read_text_file(killed / "fit.log"));
+  ASSERT_EQ(wait_for(start_fit(killed)), 0) << graincal::read_text_file(killed / "fit.log");
+  EXPECT_GE(kills, 3);
+
+  const nlohmann::json a = result_of(straight), b = result_of(killed);
+  EXPECT_EQ(a["parameters"], b["parameters"]);
+  EXPECT_EQ(a["objective"], b["objective"]);
+  EXPECT_EQ(a["history"].size(), b["history"].size());
+  // Every simulation the uninterrupted run finished is in the killed run's folder once: a
+  // simulation cut short leaves no result and is run again, a finished one is never rerun.
+  EXPECT_EQ(simulation_folders(straight / "runs"), simulation_folders(killed / "runs"));
+  EXPECT_EQ(b["simulations_run"].get<int>() + b["cache_hits"].get<int>(),
+            a["simulations_run"].get<int>() + a["cache_hits"].get<int>());
+  // The killed processes together finished exactly as many simulations as the uninterrupted
+  // one: none twice. The kills left work for the last restart, and it resumed after some.
+  const std::size_t total = static_cast<std::size_t>(a["simulations_run"].get<int>());
+  EXPECT_EQ(finished_simulations(graincal::read_text_file(straight / "fit.log")), total);
+  EXPECT_EQ(finished_simulations(graincal::read_text_file(killed / "fit.log")), total);
+  std::cout << fmt::format("    {} kills; {} of {} simulations finished before the last restart; uninterrupted {:.1f} s\n",
+                           kills, finished_before_last, total, straight_s);
+  EXPECT_GT(finished_before_last, 0u);
+  EXPECT_LT(finished_before_last, total);
+}
