@@ -1,7 +1,6 @@
 // calib ratecheck job.toml: how far faster preload and loading stages move one test's curve
 // against the packing band, and the fastest speed-ups a fit can use (study/rate_check.hpp).
 #include <iostream>
-#include <sstream>
 
 #include <fmt/format.h>
 
@@ -14,29 +13,10 @@
 
 namespace graincal::cli {
 
-namespace {
-
-std::vector<double> parse_factors(const std::string& option, const std::string& text) {
-  std::vector<double> out;
-  std::stringstream in(text);
-  std::string item;
-  while (std::getline(in, item, ',')) {
-    try {
-      std::size_t used = 0;
-      out.push_back(std::stod(item, &used));
-      if (used != item.size()) throw std::invalid_argument(item);
-    } catch (const std::exception&) {
-      throw ConfigError(fmt::format("{}: '{}' is not a number (give factors such as 2,4,8)", option, item));
-    }
-  }
-  return out;
-}
-
-}  // namespace
-
 void register_ratecheck(CLI::App& app) {
   struct Options {
-    std::string job_file, engine, preload = "2,4,8", loading = "2";
+    std::string job_file, engine;
+    std::vector<double> preload{2, 4, 8}, loading{2};
     int parallel = 0, test = 1;
     std::size_t seeds = 2;
     double tolerance = 0.5;
@@ -50,8 +30,9 @@ void register_ratecheck(CLI::App& app) {
   cmd->add_option("--parallel", options->parallel, "simulations at once (default: the job's parallel_runs)");
   cmd->add_option("--test", options->test, "which [[test]] of the job, from 1 (default 1)");
   cmd->add_option("--seeds", options->seeds, "how many of the job's packing seeds (default 2, at least 2)");
-  cmd->add_option("--preload-factors", options->preload, "multiples of preload_speedup to try (default 2,4,8)");
-  cmd->add_option("--loading-factors", options->loading, "multiples of piston_speedup to try (default 2)");
+  cmd->add_option("--preload-factors", options->preload, "multiples of preload_speedup to try (default 2,4,8)")
+      ->delimiter(',');
+  cmd->add_option("--loading-factors", options->loading, "multiples of piston_speedup to try (default 2)")->delimiter(',');
   cmd->add_option("--tolerance", options->tolerance,
                   "largest shift, as a fraction of the packing band, that passes (default 0.5)");
   cmd->callback([options] {
@@ -63,8 +44,8 @@ void register_ratecheck(CLI::App& app) {
       if (options->test < 1) throw ConfigError("--test counts from 1");
       settings.test = static_cast<std::size_t>(options->test - 1);
       settings.seeds = options->seeds;
-      settings.preload_factors = parse_factors("--preload-factors", options->preload);
-      settings.loading_factors = parse_factors("--loading-factors", options->loading);
+      settings.preload_factors = options->preload;
+      settings.loading_factors = options->loading;
       settings.tolerance = options->tolerance;
       const auto engine = make_engine(job.engine, job.mpi_ranks, job.run_dir);
       ProgressBoard board(std::cerr);
