@@ -23,6 +23,9 @@ struct ImpactCase {
   std::optional<ImpactSphere> other;  // absent: the sphere hits the wall
   ElasticMaterial wall;
   PairProperties pair;
+  // > 0: the EEPA contact law with this plasticity ratio (core/contact_plasticity.hpp); the
+  // pair's restitution is then edinburgh's own (no Hertz-damping conversion).
+  double plasticity_ratio = 0;
   double gravity_m_s2 = 0;     // magnitude, along -z
   double duration_s = 0;       // > 0: run this long (sliding/rolling); 0: until separation
   double timestep_s = 0;       // 0: Hertz contact time / steps_per_contact

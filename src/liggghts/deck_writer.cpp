@@ -7,6 +7,7 @@
 
 #include <fmt/format.h>
 
+#include "core/contact_plasticity.hpp"
 #include "core/error.hpp"
 
 namespace graincal::liggghts {
@@ -86,29 +87,22 @@ std::string pair_matrix(double pp, double pw) { return fmt::format("2 {} {} {} {
 // Type 1: grain, type 2: wall steel. Pair matrices are (11 12 21 22).
 // law.plasticity_ratio > 0 switches the normal model to edinburgh (EEPA) with the unloading
 // stiffness k2 = k1 / (1 - lambda_p) on every pair, no adhesion, exponents 1.5 (Hertz loading),
-// and the restitution that gives Hertz's damping at the reference overlap (edinburgh_restitution).
+// and the restitution and rolling friction that give Hertz's damping and CDT torque at the
+// reference overlap (edinburgh_pair_properties).
 // law.cohesion_energy_density_j_m3 > 0 adds SJKR cohesion on every pair.
 std::string material_block(const MaterialSet& m, double timestep, const ContactLaw& law = {},
                            double reference_overlap_m = 0) {
   const double plasticity_ratio = law.plasticity_ratio;
   const bool eepa = plasticity_ratio > 0;
-  MaterialSet contact = m;  // EEPA takes the restitution that gives Hertz's damping
+  MaterialSet contact = m;  // EEPA takes the restitution and rolling friction of Hertz's at the reference overlap
   if (eepa) {
-    contact.particle_particle.restitution = edinburgh_restitution(m.particle_particle.restitution, reference_overlap_m);
-    contact.particle_wall.restitution = edinburgh_restitution(m.particle_wall.restitution, reference_overlap_m);
+    contact.particle_particle = edinburgh_pair_properties(m.particle_particle, reference_overlap_m);
+    contact.particle_wall = edinburgh_pair_properties(m.particle_wall, reference_overlap_m);
   }
   std::string out = material_property_lines(contact);
   if (eepa) {
     if (plasticity_ratio >= 1) throw ConfigError(fmt::format("contact_plasticity_ratio {} must be below 1", plasticity_ratio));
-    const double k2_over_k1 = 1 / (1 - plasticity_ratio);
-    out += fmt::format("fix m6 all property/global UnloadingStiffness peratomtypepair {}\n",
-                       pair_matrix(k2_over_k1, k2_over_k1));
-    out += "fix m7 all property/global coefficientAdhesionStiffness peratomtypepair 2 0 0 0 0\n";
-    out += "fix m8 all property/global pullOffForce peratomtypepair 2 0 0 0 0\n";
-    out += "fix m9 all property/global surfaceEnergy peratomtypepair 2 0 0 0 0\n";
-    out += "fix m10 all property/global coefficientPlasticityDepth peratomtypepair 2 0 0 0 0\n";
-    out += "fix m11 all property/global adhesionExponent scalar 1.5\n";
-    out += "fix m12 all property/global overlapExponent scalar 1.5\n";
+    out += eepa_property_lines(1 / (1 - plasticity_ratio));
   }
   if (law.cohesion_energy_density_j_m3 > 0)
     out += fmt::format("fix mcoh all property/global cohesionEnergyDensity peratomtypepair {}\n",
@@ -188,14 +182,16 @@ std::string piston_stl(double radius_m) {
 
 }  // namespace
 
-double edinburgh_restitution(double restitution, double reference_overlap_m) {
-  if (restitution >= 1 || restitution <= 0) return restitution;
-  const double beta = std::log(restitution) / std::sqrt(std::log(restitution) * std::log(restitution) + kPi * kPi);
-  // Hertz: gamma = 2 sqrt(5/6) |beta| sqrt(m Sn), Sn = 2 Y sqrt(R delta); edinburgh:
-  // gamma = 2 |beta'| sqrt(m kn), kn = 4/3 Y sqrt(R): equal at delta when
-  // |beta'| = sqrt(5/6) |beta| sqrt(1.5 sqrt(delta)) (delta in metres: the SI number LIGGGHTS uses).
-  const double b = std::min(0.999, std::sqrt(5.0 / 6.0) * std::abs(beta) * std::sqrt(1.5 * std::sqrt(reference_overlap_m)));
-  return std::exp(-b * kPi / std::sqrt(1 - b * b));
+std::string eepa_property_lines(double k2_over_k1) {
+  std::string out;
+  out += fmt::format("fix m6 all property/global UnloadingStiffness peratomtypepair {}\n", pair_matrix(k2_over_k1, k2_over_k1));
+  out += "fix m7 all property/global coefficientAdhesionStiffness peratomtypepair 2 0 0 0 0\n";
+  out += "fix m8 all property/global pullOffForce peratomtypepair 2 0 0 0 0\n";
+  out += "fix m9 all property/global surfaceEnergy peratomtypepair 2 0 0 0 0\n";
+  out += "fix m10 all property/global coefficientPlasticityDepth peratomtypepair 2 0 0 0 0\n";
+  out += "fix m11 all property/global adhesionExponent scalar 1.5\n";
+  out += "fix m12 all property/global overlapExponent scalar 1.5\n";
+  return out;
 }
 
 std::string checked_identifier(const std::string& text, const std::string& field) {

@@ -42,12 +42,10 @@ DeckFiles write_clump_deck(const Scenario& scenario);
 // ParaView frames every `every_steps`: kVtkDir/particles_<step>.vtp (XML PolyData) with id,
 // type, radius, v, omega, f and c_coord (compute contact/atom: particle neighbours only).
 std::string vtk_dump_commands(long every_steps);
-// Contact plasticity (Scenario::contact_plasticity_ratio > 0) runs the compression with the
-// `edinburgh` (EEPA) normal model, whose damping is over ten times Hertz's at oedometer
-// overlaps; the deck passes the restitution that gives Hertz's normal damping at a reference
-// overlap of this fraction of the mean radius (docs/decisions/0004-liggghts-contact-laws-and-clumps.md).
-inline constexpr double kEepaReferenceOverlapRatio = 0.002;
-double edinburgh_restitution(double restitution, double reference_overlap_m);
+// The `fix property/global` lines edinburgh (EEPA) needs beyond the Hertz ones, for unloading
+// stiffness k2 = k2_over_k1 k1 on every pair, no adhesion and exponents 1.5
+// (core/contact_plasticity.hpp).
+std::string eepa_property_lines(double k2_over_k1);
 
 // The Hertz-Mindlin contact material of a deck, types 1 = grain and 2 = wall: the
 // `fix property/global` lines youngsModulus and poissonsRatio (per type), coefficientRestitution,

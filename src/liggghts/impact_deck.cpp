@@ -13,6 +13,7 @@
 #include "core/text_file.hpp"
 #include "liggghts/output_parser.hpp"
 #include "core/pair_coefficients.hpp"
+#include "liggghts/deck_writer.hpp"
 #include "runner/process.hpp"
 
 namespace graincal::liggghts {
@@ -106,7 +107,10 @@ ImpactDeck write_impact_deck(const ImpactCase& c) {
   d += fmt::format("fix m4 all property/global coefficientFriction peratomtypepair {}\n", pair(c.pair.static_friction));
   d += fmt::format("fix m5 all property/global coefficientRollingFriction peratomtypepair {}\n",
                    pair(c.pair.rolling_friction));
-  d += "pair_style gran model hertz tangential history rolling_friction cdt\npair_coeff * *\n";
+  const std::string model = fmt::format("model {} tangential history rolling_friction cdt",
+                                        c.plasticity_ratio > 0 ? "edinburgh" : "hertz");
+  if (c.plasticity_ratio > 0) d += eepa_property_lines(1 / (1 - c.plasticity_ratio));
+  d += fmt::format("pair_style gran {}\npair_coeff * *\n", model);
   d += fmt::format("timestep {}\n", n(deck.timestep_s));
   d += fmt::format("create_atoms 1 single 0.0 0.0 {} units box\n", n(z1));
   d += set_atom(1, c.sphere);
@@ -114,7 +118,7 @@ ImpactDeck write_impact_deck(const ImpactCase& c) {
     d += fmt::format("create_atoms 2 single 0.0 0.0 {} units box\n", n(-r2));
     d += set_atom(2, *c.other);
   } else {
-    d += "fix wall all wall/gran model hertz tangential history rolling_friction cdt primitive type 2 zplane 0.0\n";
+    d += fmt::format("fix wall all wall/gran {} primitive type 2 zplane 0.0\n", model);
   }
   if (c.gravity_m_s2 > 0) d += fmt::format("fix grav all gravity {} vector 0.0 0.0 -1.0\n", n(c.gravity_m_s2));
   d += "fix integr all nve/sphere\n";

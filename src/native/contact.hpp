@@ -3,6 +3,7 @@
 // rolling), with the kinematics of /usr/include/liggghts/surface_model_default.h.
 // Sphere-sphere and sphere-wall share this code: a wall is j with omega_j = 0, crj = 0,
 // R* = R_i and m* = m_i (fix_wall_gran_base.h sets meff = mass; the normal model reff = radi).
+#include "native/normal_edinburgh.hpp"
 #include "native/normal_hertz.hpp"
 #include "native/rolling_cdt.hpp"
 #include "native/tangential_history.hpp"
@@ -26,17 +27,15 @@ struct ContactOutput {
   double fn_n;    // signed normal force
 };
 
-// Forced inline: GCC kept it out of line in the pair loop, 4 % of the native throughput (measured).
-[[gnu::always_inline]] inline ContactOutput resolve_contact(const PairCoefficients& c, const ContactInput& in,
-                                     double dt_s, Vec3& shear_m) {
+// Tangential and rolling sub-models on top of a normal force: the rest of one contact.
+[[gnu::always_inline]] inline ContactOutput compose_contact(const PairCoefficients& c, const ContactInput& in,
+                                                            const NormalForce& normal, double dt_s, Vec3& shear_m) {
   const Vec3 en = in.en;
   const double vn = dot(in.v_rel_m_s, en);
   const Vec3 vt = in.v_rel_m_s - vn * en;
   // surface_model_default.h: vtr = vt - delta x wr with wr = (cri w_i + crj w_j)/r,
   // i.e. vt + e_n x (cri w_i + crj w_j): the relative velocity of the contact points.
   const Vec3 vtr = vt + cross(en, in.cri_m * in.omega_i + in.crj_m * in.omega_j);
-
-  const NormalForce normal = hertz_normal(c, in.overlap_m, in.reff_m, in.meff_kg, vn);
   const Vec3 ft = history_tangential(normal, c.friction, en, vtr, dt_s, shear_m);
   // tangential_model_history.h: torque_i = -cri (e_n x Ft), torque_j = -crj (e_n x Ft)
   const Vec3 en_x_ft = cross(en, ft);
@@ -48,6 +47,37 @@ struct ContactOutput {
   out.torque_i = -in.cri_m * en_x_ft - roll;
   out.torque_j = -in.crj_m * en_x_ft + roll;
   return out;
+}
+
+// Forced inline: GCC kept it out of line in the pair loop, 4 % of the native throughput (measured).
+// The elastic contact: Hertz normal law.
+[[gnu::always_inline]] inline ContactOutput resolve_contact(const PairCoefficients& c, const ContactInput& in,
+                                     double dt_s, Vec3& shear_m) {
+  const double vn = dot(in.v_rel_m_s, in.en);
+  const NormalForce normal = hertz_normal(c, in.overlap_m, in.reff_m, in.meff_kg, vn);
+  return compose_contact(c, in, normal, dt_s, shear_m);
+}
+
+// The plastic contact (c.plastic()): EEPA normal law with its history.
+[[gnu::always_inline]] inline ContactOutput resolve_plastic_contact(const PairCoefficients& c, const ContactInput& in,
+                                                                    double dt_s, Vec3& shear_m, NormalHistory& history) {
+  const double vn = dot(in.v_rel_m_s, in.en);
+  const NormalForce normal = edinburgh_normal(c, in.overlap_m, in.reff_m, in.meff_kg, vn, history);
+  return compose_contact(c, in, normal, dt_s, shear_m);
+}
+
+// Everything a contact remembers between steps (a wall contact's, one per particle and wall).
+struct ContactHistory {
+  Vec3 shear_m;
+  NormalHistory normal;
+};
+
+// Either law, as the pair's coefficients say (walls: one branch per contact, outside any
+// vectorised loop).
+inline ContactOutput resolve_any_contact(const PairCoefficients& c, const ContactInput& in, double dt_s,
+                                         ContactHistory& history) {
+  return c.plastic() ? resolve_plastic_contact(c, in, dt_s, history.shear_m, history.normal)
+                     : resolve_contact(c, in, dt_s, history.shear_m);
 }
 
 }  // namespace graincal::native

@@ -9,20 +9,15 @@
 namespace graincal::native {
 
 // Bump whenever the kernel's results change for the same scenario, to invalidate caches.
-// 4: the bed height of a levelled bed is its nominal fill height, of a bed filled by mass its
-// mean surface (it was the top grain).
-std::string NativeEngine::version() const { return std::string("graincal-native-4 (") + graincal_git_commit() + ")"; }
+// 5: contact plasticity runs (it was refused).
+std::string NativeEngine::version() const { return std::string("graincal-native-5 (") + graincal_git_commit() + ")"; }
 
 std::string NativeEngine::fingerprint(const Scenario& scenario) const {
-  return "graincal-native-4\n" + to_json(scenario).dump();
+  return "graincal-native-5\n" + to_json(scenario).dump();
 }
 
 Expected<SimulationResult> NativeEngine::run(const Scenario& scenario, const std::filesystem::path& work_dir,
                                              const graincal::ProgressFn& progress) const {
-  // The native kernel has no plastic contact law: refuse rather than run the elastic one.
-  if (scenario.contact_plasticity_ratio != 0)
-    return tl::unexpected(Failure{Failure::Kind::engine_error,
-                                  "the native engine does not implement contact plasticity (use liggghts)"});
   if (scenario.cohesion_energy_density_j_m3 != 0)
     return tl::unexpected(Failure{Failure::Kind::engine_error, "the native engine does not implement cohesion (use liggghts)"});
   if (scenario.sizes.clumps())

@@ -11,6 +11,10 @@ class NativeEngine final : public Engine {
   std::string name() const override { return "native"; }
   std::string version() const override;
   std::string fingerprint(const Scenario& scenario) const override;
+  // EEPA plasticity (native/normal_edinburgh.hpp); no clumps, no cohesion yet.
+  bool supports(EngineCapability capability) const override {
+    return capability == EngineCapability::plastic_contacts;
+  }
   Expected<SimulationResult> run(const Scenario& scenario, const std::filesystem::path& work_dir,
                                  const graincal::ProgressFn& progress) const override;
 

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <numbers>
 
+#include "core/contact_plasticity.hpp"
 #include "core/error.hpp"
 #include "native/simulation.hpp"
 
@@ -20,7 +21,9 @@ ImpactResult simulate_impact(const ImpactCase& c) {
   const ImpactSphere& a = c.sphere;
   const bool two = c.other.has_value();
   const ElasticMaterial& partner_material = two ? c.other->material : c.wall;
-  const PairCoefficients coeff = mix_pair(a.material, partner_material, c.pair);
+  const PairCoefficients elastic = mix_pair(a.material, partner_material, c.pair);
+  const PairCoefficients coeff =
+      c.plasticity_ratio > 0 ? with_eepa(elastic, c.plasticity_ratio, c.pair.restitution) : elastic;
   const double ma = sphere_mass(a);
   const double reff = two ? a.radius_m * c.other->radius_m / (a.radius_m + c.other->radius_m)
                           : a.radius_m;

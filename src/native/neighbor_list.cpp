@@ -1,6 +1,7 @@
 #include "native/neighbor_list.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 namespace graincal::native {
@@ -19,13 +20,11 @@ void NeighborList::build(const Particles& p) {
   ++builds_;
   const std::size_t n = p.size();
   std::vector<std::uint32_t> old_start = std::move(row_start), old_partner = std::move(partner);
-  std::vector<double> old_sx = std::move(shear_x), old_sy = std::move(shear_y),
-                      old_sz = std::move(shear_z);
+  const auto histories = history_arrays();
+  std::array<std::vector<double>, kHistoryArrays> old_history;
+  for (std::size_t h = 0; h < kHistoryArrays; ++h) old_history[h] = std::move(*histories[h]);
   row_start.assign(n + 1, 0);
   partner.clear();
-  shear_x.clear();
-  shear_y.clear();
-  shear_z.clear();
   x0_ = p.x;
   y0_ = p.y;
   z0_ = p.z;
@@ -87,9 +86,7 @@ void NeighborList::build(const Particles& p) {
   }
 
   // Carry the history over: both rows are sorted, so a merge finds the surviving pairs.
-  shear_x.assign(partner.size(), 0);
-  shear_y.assign(partner.size(), 0);
-  shear_z.assign(partner.size(), 0);
+  for (auto* h : histories) h->assign(partner.size(), 0);
   if (old_start.size() == n + 1) {
     for (std::size_t i = 0; i < n; ++i) {
       std::uint32_t a = old_start[i], b = row_start[i];
@@ -99,9 +96,7 @@ void NeighborList::build(const Particles& p) {
         } else if (partner[b] < old_partner[a]) {
           ++b;
         } else {
-          shear_x[b] = old_sx[a];
-          shear_y[b] = old_sy[a];
-          shear_z[b] = old_sz[a];
+          for (std::size_t h = 0; h < kHistoryArrays; ++h) (*histories[h])[b] = old_history[h][a];
           ++a;
           ++b;
         }
@@ -117,23 +112,20 @@ void NeighborList::compact(const std::vector<char>& keep) {
   for (std::size_t i = 0; i < n_old; ++i)
     if (keep[i]) new_index[i] = count++;
   std::vector<std::uint32_t> start{0}, part;
-  std::vector<double> sx, sy, sz;
+  const auto histories = history_arrays();
+  std::array<std::vector<double>, kHistoryArrays> kept;
   for (std::size_t i = 0; i < n_old; ++i) {
     if (!keep[i]) continue;
     for (std::uint32_t k = row_start[i]; k < row_start[i + 1]; ++k) {
       if (!keep[partner[k]]) continue;
       part.push_back(new_index[partner[k]]);  // order-preserving: rows stay sorted
-      sx.push_back(shear_x[k]);
-      sy.push_back(shear_y[k]);
-      sz.push_back(shear_z[k]);
+      for (std::size_t h = 0; h < kHistoryArrays; ++h) kept[h].push_back((*histories[h])[k]);
     }
     start.push_back(static_cast<std::uint32_t>(part.size()));
   }
   row_start = std::move(start);
   partner = std::move(part);
-  shear_x = std::move(sx);
-  shear_y = std::move(sy);
-  shear_z = std::move(sz);
+  for (std::size_t h = 0; h < kHistoryArrays; ++h) *histories[h] = std::move(kept[h]);
   x0_.clear();  // forces a rebuild, which merges this history in
 }
 

@@ -2,6 +2,7 @@
 // Half pair list (j > i) from cell lists with a skin, holding each pair's shear history.
 // Rebuilt when some particle has moved more than skin/2 since the last build (then no pair
 // can have come within contact unseen). History survives a rebuild by matching (i, j).
+#include <array>
 #include <cstdint>
 #include <vector>
 
@@ -23,9 +24,15 @@ class NeighborList {
 
   // CSR rows: pairs of i are [row_start[i], row_start[i+1]); partner[k] > i, sorted.
   std::vector<std::uint32_t> row_start, partner;
+  // Per pair: shear displacement, and the EEPA law's history (native/normal_edinburgh.hpp).
   std::vector<double> shear_x, shear_y, shear_z;
+  std::vector<double> plastic_overlap_m, previous_overlap_m;
 
  private:
+  static constexpr std::size_t kHistoryArrays = 5;
+  std::array<std::vector<double>*, kHistoryArrays> history_arrays() {
+    return {&shear_x, &shear_y, &shear_z, &plastic_overlap_m, &previous_overlap_m};
+  }
   double skin_m_;
   std::size_t builds_ = 0;
   std::vector<double> x0_, y0_, z0_;  // positions at the last build

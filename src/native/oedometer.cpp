@@ -9,6 +9,7 @@
 
 #include <fmt/format.h>
 
+#include "core/contact_plasticity.hpp"
 #include "core/error.hpp"
 #include "core/packing.hpp"
 #include "native/simulation.hpp"
@@ -29,9 +30,16 @@ constexpr double insertion_volume_fraction = 0.25;
 // 15 % more is inserted so that the levelling step has something to cut.
 constexpr double fill_solid_fraction = 0.6 * 1.15;
 
-void set_materials(Simulation& sim, const MaterialSet& m) {
-  sim.particle_particle = mix_pair(m.particle, m.particle, m.particle_particle);
-  const PairCoefficients wall = mix_pair(m.particle, m.wall, m.particle_wall);
+// plasticity_ratio > 0: the EEPA law on every pair and wall, with the restitution and rolling
+// friction converted at reference_overlap_m, as the LIGGGHTS compression deck writes them.
+void set_materials(Simulation& sim, const MaterialSet& m, double plasticity_ratio = 0, double reference_overlap_m = 0) {
+  const auto pair = [&](const ElasticMaterial& other, const PairProperties& properties) {
+    if (plasticity_ratio == 0) return mix_pair(m.particle, other, properties);
+    const PairProperties converted = edinburgh_pair_properties(properties, reference_overlap_m);
+    return with_eepa(mix_pair(m.particle, other, converted), plasticity_ratio, converted.restitution);
+  };
+  sim.particle_particle = pair(m.particle, m.particle_particle);
+  const PairCoefficients wall = pair(m.wall, m.particle_wall);
   sim.base.coefficients = wall;
   sim.side.coefficients = wall;
   sim.piston.coefficients = wall;
@@ -86,7 +94,7 @@ class OedometerRun {
 
   // Switches to the scenario's material and runs exactly `time_s` (no early stop).
   void use_material() {
-    set_materials(sim_, s_.material);
+    set_materials(sim_, s_.material, s_.contact_plasticity_ratio, kEepaReferenceOverlapRatio * s_.sizes.mean_radius_m());
     sim_.dt_s = timestep_s(s_);
     result_.timestep_s = sim_.dt_s;
     result_.rayleigh_time_s = sim_.dt_s / s_.numerics.timestep_rayleigh_fraction;
@@ -127,13 +135,13 @@ class OedometerRun {
     frame();
   }
 
-  void compress() {
+  // piston_start_m < 0: just above the highest particle, 5 % of the smallest radius.
+  void compress(double piston_start_m = -1) {
     sim_.compute_forces();  // forces with the compression material
     const Protocol& pr = s_.protocol;
     const double approach_speed = pr.preload_speed_m_s * s_.numerics.preload_speedup;
     sim_.piston.active = true;
-    // Just above the highest particle: 5 % of the smallest radius.
-    sim_.piston.z_m = sim_.bed_top_m() + 0.05 * s_.sizes.min_radius_m();
+    sim_.piston.z_m = piston_start_m >= 0 ? piston_start_m : sim_.bed_top_m() + 0.05 * s_.sizes.min_radius_m();
     sim_.piston.velocity_z_m_s = -approach_speed * std::max(1.0, s_.numerics.approach_speedup);
     double peak = 0;
     move_piston(Stage::approach, [](double f) { return f > 0; });
@@ -317,12 +325,17 @@ SimulationResult run_oedometer_from_packing(const Scenario& s, const std::vector
                                             const KernelOptions& kernel) {
   OedometerRun run(s, work_dir, on_progress, kernel);
   run.load(packing);
-  if (settle == PackingSettle::like_liggghts_deck)
+  double piston_start_m = -1;
+  if (settle == PackingSettle::like_liggghts_deck) {
+    // As write_compression_deck places it: half the smallest radius above the packing's top
+    // grain as read, before the re-settle.
+    piston_start_m = run.sim().bed_top_m() + 0.5 * s.sizes.min_radius_m();
     run.settle_with_material(kCompressionSettleTime_s);
-  else
+  } else {
     run.settle(0.1 * s.numerics.fill.settle_time_s, s.numerics.fill.settle_time_s);
+  }
   run.record_fill();
-  run.compress();
+  run.compress(piston_start_m);
   return run.finish();
 }
 

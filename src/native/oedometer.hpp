@@ -48,9 +48,10 @@ enum class PackingSettle {
   // Settle with s.fill_material for 0.1 to 1 x fill.settle_time_s (stops early below the
   // kinetic-energy threshold), then switch to s.material.
   fill_material,
-  // What the LIGGGHTS compression deck does with packing.data: switch to s.material at once and
-  // settle exactly kCompressionSettleTime_s (no early stop), so that both engines compress
-  // the same packing the same way.
+  // What the LIGGGHTS compression deck does with packing.data: switch to s.material at once,
+  // settle exactly kCompressionSettleTime_s (no early stop) and start the piston half the
+  // smallest radius above the packing's top grain, so that both engines compress the same
+  // packing the same way.
   like_liggghts_deck,
 };
 

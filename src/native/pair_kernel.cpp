@@ -55,10 +55,11 @@ void index_list(const Particles& p, const NeighborList& nl, PairForceScratch& s)
 // loop the compiler vectorises. The AVX2 clone (with gathers) is chosen at run time where the
 // CPU has it; FMA contraction is off for this file, so every clone gives the same bits.
 // Returns the largest overlap / min radius.
-[[gnu::target_clones("avx2", "default")]] double contact_loop(const PairCoefficients& c, double dt_s,
-                                                             const Particles& p, NeighborList& nl,
-                                                             PairForceScratch& s, std::size_t begin,
-                                                             std::size_t end) {
+// Plastic: the EEPA law with its per-pair history (c.plastic()), else Hertz.
+template <bool Plastic>
+[[gnu::always_inline]] inline double contact_loop_body(const PairCoefficients& c, double dt_s, const Particles& p,
+                                                       NeighborList& nl, PairForceScratch& s, std::size_t begin,
+                                                       std::size_t end) {
   const std::uint32_t* __restrict owner = s.owner.data();
   const std::uint32_t* __restrict partner = nl.partner.data();
   const double* __restrict x = p.x.data();
@@ -77,6 +78,8 @@ void index_list(const Particles& p, const NeighborList& nl, PairForceScratch& s)
   double* __restrict sx = nl.shear_x.data();
   double* __restrict sy = nl.shear_y.data();
   double* __restrict sz = nl.shear_z.data();
+  double* __restrict plastic_overlap = Plastic ? nl.plastic_overlap_m.data() : nullptr;
+  double* __restrict previous_overlap = Plastic ? nl.previous_overlap_m.data() : nullptr;
   double* __restrict fx = s.fx.data();
   double* __restrict fy = s.fy.data();
   double* __restrict fz = s.fz.data();
@@ -110,7 +113,15 @@ void index_list(const Particles& p, const NeighborList& nl, PairForceScratch& s)
     in.omega_i = Vec3{wx[i], wy[i], wz[i]};
     in.omega_j = Vec3{wx[j], wy[j], wz[j]};
     Vec3 shear{sx[t], sy[t], sz[t]};
-    const ContactOutput out = resolve_contact(c, in, dt_s, shear);
+    ContactOutput out;
+    if constexpr (Plastic) {
+      NormalHistory history{plastic_overlap[t], previous_overlap[t]};
+      out = resolve_plastic_contact(c, in, dt_s, shear, history);
+      plastic_overlap[t] = touching ? history.plastic_overlap_m : 0.0;
+      previous_overlap[t] = touching ? history.previous_overlap_m : 0.0;
+    } else {
+      out = resolve_contact(c, in, dt_s, shear);
+    }
     // An open contact has no force, adds nothing to the sums, and its history is reset
     // (surfacesClose).
     sx[t] = touching ? shear.x : 0.0;
@@ -129,6 +140,26 @@ void index_list(const Particles& p, const NeighborList& nl, PairForceScratch& s)
   }
   for (std::size_t t = begin; t < end; ++t) max_ratio = std::max(max_ratio, ratio[t]);
   return max_ratio;
+}
+
+[[gnu::target_clones("avx2", "default")]] double elastic_contact_loop(const PairCoefficients& c, double dt_s,
+                                                                     const Particles& p, NeighborList& nl,
+                                                                     PairForceScratch& s, std::size_t begin,
+                                                                     std::size_t end) {
+  return contact_loop_body<false>(c, dt_s, p, nl, s, begin, end);
+}
+
+[[gnu::target_clones("avx2", "default")]] double plastic_contact_loop(const PairCoefficients& c, double dt_s,
+                                                                     const Particles& p, NeighborList& nl,
+                                                                     PairForceScratch& s, std::size_t begin,
+                                                                     std::size_t end) {
+  return contact_loop_body<true>(c, dt_s, p, nl, s, begin, end);
+}
+
+double contact_loop(const PairCoefficients& c, double dt_s, const Particles& p, NeighborList& nl, PairForceScratch& s,
+                    std::size_t begin, std::size_t end) {
+  return c.plastic() ? plastic_contact_loop(c, dt_s, p, nl, s, begin, end)
+                     : elastic_contact_loop(c, dt_s, p, nl, s, begin, end);
 }
 
 // Particle q's pair forces, added in the plain loop's order: that loop subtracts an entry's
@@ -208,6 +239,7 @@ double add_pair_forces_plain(const PairCoefficients& c, double dt_s, Particles& 
       if (rsq >= radsum * radsum) {
         // surfacesClose: the history of an open contact is reset
         nl.shear_x[k] = nl.shear_y[k] = nl.shear_z[k] = 0;
+        nl.plastic_overlap_m[k] = nl.previous_overlap_m[k] = 0;
         continue;
       }
       const double r = std::sqrt(rsq);
@@ -222,11 +254,14 @@ double add_pair_forces_plain(const PairCoefficients& c, double dt_s, Particles& 
       in.v_rel_m_s = vi - p.vel(j);
       in.omega_i = wi;
       in.omega_j = p.omega(j);
-      Vec3 shear{nl.shear_x[k], nl.shear_y[k], nl.shear_z[k]};
-      const ContactOutput out = resolve_contact(c, in, dt_s, shear);
-      nl.shear_x[k] = shear.x;
-      nl.shear_y[k] = shear.y;
-      nl.shear_z[k] = shear.z;
+      ContactHistory history{{nl.shear_x[k], nl.shear_y[k], nl.shear_z[k]},
+                             {nl.plastic_overlap_m[k], nl.previous_overlap_m[k]}};
+      const ContactOutput out = resolve_any_contact(c, in, dt_s, history);
+      nl.shear_x[k] = history.shear_m.x;
+      nl.shear_y[k] = history.shear_m.y;
+      nl.shear_z[k] = history.shear_m.z;
+      nl.plastic_overlap_m[k] = history.normal.plastic_overlap_m;
+      nl.previous_overlap_m[k] = history.normal.previous_overlap_m;
       fi += out.force_i;
       ti += out.torque_i;
       p.fx[j] -= out.force_i.x;

@@ -10,13 +10,6 @@ namespace graincal::native {
 
 namespace {
 
-Vec3 load3(const std::vector<double>& v, std::size_t i) { return {v[3 * i], v[3 * i + 1], v[3 * i + 2]}; }
-void store3(std::vector<double>& v, std::size_t i, Vec3 a) {
-  v[3 * i] = a.x;
-  v[3 * i + 1] = a.y;
-  v[3 * i + 2] = a.z;
-}
-
 // v += f/m h, omega += torque/I h (the order within a step does not matter: no coupling).
 void half_kick(Particles& p, double h) {
   for (std::size_t i = 0; i < p.size(); ++i) {
@@ -34,9 +27,9 @@ void half_kick(Particles& p, double h) {
 }  // namespace
 
 void Simulation::resize_wall_history() {
-  const std::size_t n3 = 3 * particles.size();
-  for (auto* h : {&base_shear_, &side_shear_, &piston_shear_})
-    if (h->size() != n3) h->resize(n3, 0.0);
+  const std::size_t n = particles.size();
+  for (auto* h : {&base_history_, &side_history_, &piston_history_})
+    if (h->size() != n) h->resize(n);
 }
 
 void Simulation::step() {
@@ -91,19 +84,19 @@ void Simulation::update_wall_candidates() {
   c.piston_z_m = piston.z_m;
   c.base_z_m = base.z_m;
   const Particles& p = particles;
-  auto collect = [&](std::vector<std::uint32_t>& out, std::vector<double>& history, auto gap_of) {
+  auto collect = [&](std::vector<std::uint32_t>& out, std::vector<ContactHistory>& history, auto gap_of) {
     out.clear();
     for (std::size_t i = 0; i < p.size(); ++i) {
       if (gap_of(i) < skin)
         out.push_back(static_cast<std::uint32_t>(i));
       else
-        store3(history, i, Vec3{});
+        history[i] = ContactHistory{};
     }
   };
-  collect(c.base, base_shear_, [&](std::size_t i) { return base.facing * (p.z[i] - base.z_m) - p.radius[i]; });
-  collect(c.piston, piston_shear_,
+  collect(c.base, base_history_, [&](std::size_t i) { return base.facing * (p.z[i] - base.z_m) - p.radius[i]; });
+  collect(c.piston, piston_history_,
           [&](std::size_t i) { return piston.facing * (p.z[i] - piston.z_m) - p.radius[i]; });
-  collect(c.side, side_shear_, [&](std::size_t i) {
+  collect(c.side, side_history_, [&](std::size_t i) {
     return side.radius_m - std::sqrt(p.x[i] * p.x[i] + p.y[i] * p.y[i]) - p.radius[i];
   });
 }
@@ -114,7 +107,7 @@ void Simulation::wall_contacts() {
   update_wall_candidates();
   // One sphere-wall contact: as a pair with j = wall (omega_j = 0, crj = 0, R* = r, m* = m).
   auto touch = [&](std::size_t i, Vec3 en, double overlap, Vec3 v_wall,
-                   const PairCoefficients& coeff, std::vector<double>& history) -> Vec3 {
+                   const PairCoefficients& coeff, ContactHistory& history) -> Vec3 {
     const double ri = p.radius[i];
     ContactInput in;
     in.en = en;
@@ -126,9 +119,7 @@ void Simulation::wall_contacts() {
     in.v_rel_m_s = p.vel(i) - v_wall;
     in.omega_i = p.omega(i);
     in.omega_j = Vec3{};
-    Vec3 shear = load3(history, i);
-    const ContactOutput out = resolve_contact(coeff, in, dt_s, shear);
-    store3(history, i, shear);
+    const ContactOutput out = resolve_any_contact(coeff, in, dt_s, history);
     p.fx[i] += out.force_i.x;
     p.fy[i] += out.force_i.y;
     p.fz[i] += out.force_i.z;
@@ -140,32 +131,32 @@ void Simulation::wall_contacts() {
   };
   // Candidates in increasing order, as a loop over all particles meets them: the same sums.
   auto plane = [&](const PlaneWall& w, const std::vector<std::uint32_t>& candidates,
-                   std::vector<double>& history, Vec3& total) {
+                   std::vector<ContactHistory>& history, Vec3& total) {
     if (!w.active) return;
     const Vec3 en{0, 0, w.facing};
     const Vec3 v_wall{0, 0, w.velocity_z_m_s};
     for (const std::uint32_t i : candidates) {
       const double overlap = p.radius[i] - w.facing * (p.z[i] - w.z_m);
       if (overlap > 0) {
-        total += touch(i, en, overlap, v_wall, w.coefficients, history);
+        total += touch(i, en, overlap, v_wall, w.coefficients, history[i]);
       } else {
-        store3(history, i, Vec3{});
+        history[i] = ContactHistory{};
       }
     }
   };
-  plane(base, wall_candidates_.base, base_shear_, loads_.base_n);
-  plane(piston, wall_candidates_.piston, piston_shear_, loads_.piston_n);
+  plane(base, wall_candidates_.base, base_history_, loads_.base_n);
+  plane(piston, wall_candidates_.piston, piston_history_, loads_.piston_n);
   if (side.active) {
     for (const std::uint32_t i : wall_candidates_.side) {
       const double dist = std::sqrt(p.x[i] * p.x[i] + p.y[i] * p.y[i]);
       const double overlap = dist + p.radius[i] - side.radius_m;
       if (overlap > 0 && dist > 0) {
         const Vec3 en{-p.x[i] / dist, -p.y[i] / dist, 0};  // inward: wall -> particle
-        const Vec3 f = touch(i, en, overlap, Vec3{}, side.coefficients, side_shear_);
+        const Vec3 f = touch(i, en, overlap, Vec3{}, side.coefficients, side_history_[i]);
         loads_.side_n += f;
         loads_.side_radial_n += std::fabs(dot(f, en));
       } else {
-        store3(side_shear_, i, Vec3{});
+        side_history_[i] = ContactHistory{};
       }
     }
   }
@@ -173,15 +164,15 @@ void Simulation::wall_contacts() {
 
 void Simulation::remove(const std::vector<char>& keep) {
   resize_wall_history();
-  auto compact3 = [&](std::vector<double>& h) {
+  auto compact = [&](std::vector<ContactHistory>& h) {
     std::size_t out = 0;
     for (std::size_t i = 0; i < keep.size(); ++i)
-      if (keep[i]) store3(h, out++, load3(h, i));
-    h.resize(3 * out);
+      if (keep[i]) h[out++] = h[i];
+    h.resize(out);
   };
-  compact3(base_shear_);
-  compact3(side_shear_);
-  compact3(piston_shear_);
+  compact(base_history_);
+  compact(side_history_);
+  compact(piston_history_);
   neighbors.compact(keep);
   particles.compact(keep);
 }

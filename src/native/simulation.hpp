@@ -3,6 +3,7 @@
 // gravity, and the LAMMPS/LIGGGHTS velocity-Verlet step (fix nve/sphere).
 #include <vector>
 
+#include "native/contact.hpp"
 #include "native/neighbor_list.hpp"
 #include "core/pair_coefficients.hpp"
 #include "native/pair_kernel.hpp"
@@ -72,8 +73,8 @@ class Simulation {
   double time_s_ = 0;
   WallLoads loads_;
   double max_overlap_ratio_ = 0;
-  // Shear history of each particle with each wall (reset when the contact opens).
-  std::vector<double> base_shear_, side_shear_, piston_shear_;  // 3 per particle
+  // History of each particle's contact with each wall (reset when the contact opens).
+  std::vector<ContactHistory> base_history_, side_history_, piston_history_;
   PairForceScratch pair_scratch_;
   // The particles that may touch each wall before the next rebuild (gap below the skin when
   // built), rebuilt with the pair list and whenever a plane wall has moved half the skin.

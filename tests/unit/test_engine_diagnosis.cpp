@@ -8,6 +8,7 @@
 #include <regex>
 
 #include "study/engine_diagnosis.hpp"
+#include "core/contact_plasticity.hpp"
 #include "core/error.hpp"
 #include "core/packing.hpp"
 #include "core/scenario_json.hpp"
@@ -167,11 +168,11 @@ TEST(EngineDeck, EdinburghRestitutionGivesHertzDampingAtTheReferenceOverlap) {
   const double pi = std::numbers::pi;
   const double beta = std::log(e) / std::sqrt(std::log(e) * std::log(e) + pi * pi);
   const double hertz = 2 * std::sqrt(5.0 / 6.0) * std::abs(beta) * std::sqrt(m * 2 * y * std::sqrt(r * d));
-  const double e2 = liggghts::edinburgh_restitution(e, d);
+  const double e2 = edinburgh_restitution(e, d);
   const double eepa = std::sqrt(4 * m * (4.0 / 3.0) * y * std::sqrt(r) / (1 + std::pow(pi / std::log(e2), 2)));
   EXPECT_NEAR(eepa / hertz, 1.0, 1e-12);  // an identity up to rounding
   EXPECT_NEAR(e2, 0.96055, 5e-5);          // by hand: beta' = 0.012811
-  EXPECT_DOUBLE_EQ(liggghts::edinburgh_restitution(1.0, d), 1.0);
+  EXPECT_DOUBLE_EQ(edinburgh_restitution(1.0, d), 1.0);
 }
 
 TEST(EngineDiagnosisModel, ImplementsWhatTheEngineCanDo) {
@@ -184,8 +185,8 @@ TEST(EngineDiagnosisModel, ImplementsWhatTheEngineCanDo) {
   test.name = "d40";
   test.scenario = base_scenario();
   job.tests = {test};
-  // Engines that support what the two real ones do: the native kernel the base model only,
-  // LIGGGHTS plastic contacts and clumps too.
+  // An engine with the base model only and one with every capability (the real native kernel
+  // has plastic contacts but no clumps: NativeEepa.TheNativeEngineRunsPlasticContactsOnly).
   struct Fake final : Engine {
     std::string engine_name;
     bool full_model = false;

@@ -7,6 +7,7 @@
 #include <cstring>
 #include <random>
 
+#include "core/contact_plasticity.hpp"
 #include "native/oedometer.hpp"
 #include "native/pair_kernel.hpp"
 #include "native/reference_materials.hpp"
@@ -56,8 +57,10 @@ PairCoefficients sunflower_pair(double rolling_friction) {
 }  // namespace
 
 TEST(NativePairKernel, BatchedPassesGiveThePlainLoopsBitsOnAnyThreadCount) {
-  for (const double rolling : {0.0, 0.3}) {
-    const PairCoefficients c = sunflower_pair(rolling);
+  // Hertz with and without rolling friction, and the EEPA law (its own loop and histories).
+  const std::vector<PairCoefficients> laws{sunflower_pair(0.0), sunflower_pair(0.3),
+                                           with_eepa(sunflower_pair(0.3), 0.4, 0.97)};
+  for (const PairCoefficients& c : laws) {
     for (const int threads : {1, 2, 3}) {
       Particles plain = jumbled_particles(7, 300), batched = plain;
       NeighborList plain_list(0.001), batched_list(0.001);
@@ -78,7 +81,8 @@ TEST(NativePairKernel, BatchedPassesGiveThePlainLoopsBitsOnAnyThreadCount) {
         for (const auto field : {&Particles::fx, &Particles::fy, &Particles::fz, &Particles::tx, &Particles::ty,
                                  &Particles::tz})
           EXPECT_TRUE(same_values(plain.*field, batched.*field)) << "threads " << threads << " step " << step;
-        for (const auto field : {&NeighborList::shear_x, &NeighborList::shear_y, &NeighborList::shear_z})
+        for (const auto field : {&NeighborList::shear_x, &NeighborList::shear_y, &NeighborList::shear_z,
+                                 &NeighborList::plastic_overlap_m, &NeighborList::previous_overlap_m})
           EXPECT_TRUE(same_bits(plain_list.*field, batched_list.*field)) << "threads " << threads;
         touching = 0;
         for (double sx : plain_list.shear_x) touching += sx != 0;
@@ -86,6 +90,13 @@ TEST(NativePairKernel, BatchedPassesGiveThePlainLoopsBitsOnAnyThreadCount) {
       // The case is only a check if it holds contacts and open pairs alike.
       EXPECT_GT(touching, 100u);
       EXPECT_LT(touching, plain_list.partner.size());
+      if (c.plastic()) {
+        // Some pairs unload (the plastic overlap stays above lambda delta), some load.
+        std::size_t unloading = 0;
+        for (std::size_t k = 0; k < plain_list.partner.size(); ++k)
+          unloading += plain_list.plastic_overlap_m[k] > c.eepa_plastic_overlap_fraction * plain_list.previous_overlap_m[k];
+        EXPECT_GT(unloading, 20u);
+      }
     }
   }
 }
@@ -93,14 +104,17 @@ TEST(NativePairKernel, BatchedPassesGiveThePlainLoopsBitsOnAnyThreadCount) {
 // One thread only: the thread counts are compared above, and a few-grain run on two threads is
 // all synchronisation (90 s instead of 1 s on a busy 2-core machine).
 TEST(NativePairKernel, BatchedAndPlainGiveTheSameOedometerCurve) {
-  const Scenario s = test_scenarios::small_oedometer();
-  const SimulationResult plain = run_oedometer(s, {}, {}, {1, true});
-  const SimulationResult r = run_oedometer(s, {}, {}, {1, false});
-  EXPECT_EQ(r.steps, plain.steps);
-  EXPECT_TRUE(same_bits(r.series.piston_force_n, plain.series.piston_force_n));
-  EXPECT_TRUE(same_bits(r.series.piston_z_m, plain.series.piston_z_m));
-  EXPECT_TRUE(same_bits(r.series.base_force_n, plain.series.base_force_n));
-  EXPECT_EQ(r.max_overlap_ratio, plain.max_overlap_ratio);
+  for (const double plasticity : {0.0, 0.3}) {
+    Scenario s = test_scenarios::small_oedometer();
+    s.contact_plasticity_ratio = plasticity;
+    const SimulationResult plain = run_oedometer(s, {}, {}, {1, true});
+    const SimulationResult r = run_oedometer(s, {}, {}, {1, false});
+    EXPECT_EQ(r.steps, plain.steps);
+    EXPECT_TRUE(same_bits(r.series.piston_force_n, plain.series.piston_force_n));
+    EXPECT_TRUE(same_bits(r.series.piston_z_m, plain.series.piston_z_m));
+    EXPECT_TRUE(same_bits(r.series.base_force_n, plain.series.base_force_n));
+    EXPECT_EQ(r.max_overlap_ratio, plain.max_overlap_ratio);
+  }
 }
 
 // A sphere rests on the base and the piston falls onto it from 20 skins above, moving 0.1 skin
