@@ -23,7 +23,7 @@ struct ImpactCase {
   std::optional<ImpactSphere> other;  // absent: the sphere hits the wall
   ElasticMaterial wall;
   PairProperties pair;
-  // > 0: the EEPA contact law with this plasticity ratio (core/contact_plasticity.hpp); the
+  // > 0: the EEPA contact law with this plasticity ratio (core/eepa.hpp); the
   // pair's restitution is then edinburgh's own (no Hertz-damping conversion).
   double plasticity_ratio = 0;
   double gravity_m_s2 = 0;     // magnitude, along -z

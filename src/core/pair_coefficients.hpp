@@ -17,7 +17,7 @@ struct PairCoefficients {
   // gamma = factor sqrt(m* sqrt(R* delta)): one square root per contact instead of two.
   double normal_damping_factor = 0;      // -2 sqrt(5/6) beta sqrt(2 E*)
   double tangential_damping_factor = 0;  // -2 sqrt(5/6) beta sqrt(8 G*)
-  // EEPA plasticity (core/contact_plasticity.hpp: with_eepa); all zero for elastic Hertz.
+  // EEPA plasticity (core/eepa.hpp: with_eepa); all zero for elastic Hertz.
   double eepa_unloading_stiffness_ratio = 0;  // k2 / k1 = 1 / (1 - lambda_p); 0: elastic
   double eepa_plastic_overlap_fraction = 0;   // (1 - k1/k2)^(2/3): plastic overlap / max overlap
   double eepa_damping_factor = 0;             // gamma_n = gamma_t = factor sqrt(m* kn)

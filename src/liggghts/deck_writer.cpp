@@ -7,7 +7,7 @@
 
 #include <fmt/format.h>
 
-#include "core/contact_plasticity.hpp"
+#include "core/eepa.hpp"
 #include "core/error.hpp"
 
 namespace graincal::liggghts {
@@ -16,7 +16,6 @@ namespace {
 constexpr double kPi = std::numbers::pi;
 // The side wall and the base are primitives (a 3840-triangle STL side wall ran 1.7 times slower
 // on the 100 mm bed); only the piston is a mesh, because it must move.
-constexpr int kPistonSegments = 48;
 constexpr double kPerturbationStep_m = 1e-7;  // a perturbation replicate's higher piston start
 
 bool is_prime(std::uint64_t n) {
@@ -168,8 +167,8 @@ long steps_for(double seconds, double dt) { return std::max(1L, std::lround(seco
 
 std::string piston_stl(double radius_m) {
   std::string out = "solid piston\n";
-  for (int k = 0; k < kPistonSegments; ++k) {
-    const double a = 2 * kPi * k / kPistonSegments, b = 2 * kPi * (k + 1) / kPistonSegments;
+  for (int k = 0; k < kPistonMeshSegments; ++k) {
+    const double a = 2 * kPi * k / kPistonMeshSegments, b = 2 * kPi * (k + 1) / kPistonMeshSegments;
     // Normal points down, into the bed.
     out += " facet normal 0 0 -1\n  outer loop\n   vertex 0 0 0\n";
     out += fmt::format("   vertex {} {} 0\n   vertex {} {} 0\n", n(radius_m * std::cos(b)), n(radius_m * std::sin(b)),

@@ -13,6 +13,9 @@ namespace graincal::liggghts {
 // File name -> contents. The deck is always "in.deck"; meshes and data files sit beside it.
 using DeckFiles = std::map<std::string, std::string>;
 
+// The piston mesh (piston.stl) is a fan of this many triangles around the cylinder axis.
+inline constexpr int kPistonMeshSegments = 48;
+
 // Output file names the decks write, read back by the output parser.
 inline constexpr const char* kDeckName = "in.deck";
 inline constexpr const char* kPackingDump = "packing.dump";
@@ -44,7 +47,7 @@ DeckFiles write_clump_deck(const Scenario& scenario);
 std::string vtk_dump_commands(long every_steps);
 // The `fix property/global` lines edinburgh (EEPA) needs beyond the Hertz ones, for unloading
 // stiffness k2 = k2_over_k1 k1 on every pair, no adhesion and exponents 1.5
-// (core/contact_plasticity.hpp).
+// (core/eepa.hpp).
 std::string eepa_property_lines(double k2_over_k1);
 
 // The Hertz-Mindlin contact material of a deck, types 1 = grain and 2 = wall: the

@@ -162,6 +162,17 @@ Expected<SimulationResult> LiggghtsEngine::run(const Scenario& s, const fs::path
     packing = std::move(*read);
     deck = write_compression_deck(s, packing);
   }
+  return run_deck(s, deck, packing, work_dir, progress);
+}
+
+Expected<SimulationResult> LiggghtsEngine::compress(const Scenario& s, const Packing& packing, const fs::path& work_dir,
+                                                    const ProgressFn& progress) const {
+  if (s.sizes.clumps()) return fail(Failure::Kind::engine_error, "a given packing is compressed as spheres, not clumps");
+  return run_deck(s, write_compression_deck(s, packing), packing, work_dir, progress);
+}
+
+Expected<SimulationResult> LiggghtsEngine::run_deck(const Scenario& s, const DeckFiles& deck, const Packing& packing,
+                                                    const fs::path& work_dir, const ProgressFn& progress) const {
   const double limit = s.numerics.wall_time_limit_s;
   const ProcessSpec spec = liggghts_process(options_, work_dir, limit);
   // The same deck as a killed session's job, still queued or running: leave its files be.

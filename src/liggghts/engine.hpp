@@ -7,6 +7,8 @@
 #include <string>
 
 #include "core/engine.hpp"
+#include "core/packing.hpp"
+#include "liggghts/deck_writer.hpp"
 #include "core/executor.hpp"
 #include "runner/launcher.hpp"
 
@@ -33,8 +35,15 @@ class LiggghtsEngine final : public Engine {
   // The cached fill folder of `scenario` (runs the fill deck when it is not cached); it holds
   // kPackingDump.
   Expected<std::filesystem::path> fill(const Scenario& scenario, const ProgressFn& progress) const;
+  // Compresses a given packing of spheres as run() compresses the fill's (the cross-checks'
+  // regular packings).
+  Expected<SimulationResult> compress(const Scenario& scenario, const Packing& packing,
+                                      const std::filesystem::path& work_dir, const ProgressFn& progress) const;
 
  private:
+  // The compression deck (or the clump deck, which fills too) run in work_dir and read back.
+  Expected<SimulationResult> run_deck(const Scenario& scenario, const DeckFiles& deck, const Packing& packing,
+                                      const std::filesystem::path& work_dir, const ProgressFn& progress) const;
   LiggghtsOptions options_;
   std::shared_ptr<const Launcher> launcher_;
   mutable std::string version_;

@@ -3,7 +3,7 @@
 #include <cmath>
 #include <numbers>
 
-#include "core/contact_plasticity.hpp"
+#include "core/eepa.hpp"
 #include "core/error.hpp"
 #include "native/simulation.hpp"
 

@@ -3,7 +3,7 @@
 // with exponents 1.5, term by term from /usr/include/liggghts/normal_model_edinburgh.h
 // (NormalModel<EDINBURGH>::surfacesIntersect with fixKc off, limitForce and tangential_damping
 // on, their defaults; f_adh = surfaceEnergy = coefficientAdhesionStiffness = 0, so k_adh = 0).
-// The pair's constants come from core/contact_plasticity.hpp (with_eepa).
+// The pair's constants come from core/eepa.hpp (with_eepa).
 #include <cmath>
 
 #include "core/pair_coefficients.hpp"

@@ -9,7 +9,7 @@
 
 #include <fmt/format.h>
 
-#include "core/contact_plasticity.hpp"
+#include "core/eepa.hpp"
 #include "core/error.hpp"
 #include "core/packing.hpp"
 #include "native/simulation.hpp"

@@ -66,7 +66,7 @@ GoldenCase load_golden_case(const std::filesystem::path& file) {
   if (const toml::table* o = doc["other"].as_table()) c.other = sphere(*o);
   if (const toml::table* w = doc["wall"].as_table()) c.wall = material(*w);
   c.pair = {need(*p, "restitution"), (*p)["static_friction"].value_or(0.0), (*p)["rolling_friction"].value_or(0.0)};
-  c.plasticity_ratio = (*p)["plasticity_ratio"].value_or(0.0);
+  c.plasticity_ratio = (*p)["eepa_lambda_p"].value_or(0.0);
   if (const toml::table* r = doc["run"].as_table()) {
     c.gravity_m_s2 = (*r)["gravity_m_s2"].value_or(0.0);
     c.duration_s = (*r)["duration_s"].value_or(0.0);

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "core/error.hpp"
+#include "core/packing.hpp"
 #include "core/result.hpp"
 #include "core/scenario.hpp"
 #include "liggghts/engine.hpp"
@@ -54,5 +55,34 @@ Expected<IndependentFillComparison> compare_independent_fills(const Scenario& s,
                                                               const liggghts::LiggghtsOptions& options,
                                                               const std::vector<std::uint32_t>& seeds,
                                                               const std::filesystem::path& work_dir);
+
+// A packing with no rearrangement to amplify rounding: `columns` columns of `layers` equal
+// spheres (radius s.sizes.min_radius_m(), density of s.material) stacked exactly on a ring of
+// radius ring_radius_m, at mid-facet angles of the LIGGGHTS piston mesh, far enough apart that
+// only the spheres of a column touch (each other, the base and the piston). Every contact
+// force is vertical, so both engines compress the same series of contacts the same way, and
+// the quasi-static piston height at force F is analytic (column_piston_z_m).
+std::vector<Sphere> column_packing(const Scenario& s, int columns, int layers, double ring_radius_m);
+
+// Quasi-static piston height over the columns at piston force F: the top of the stacks,
+// 2 R layers, less every contact's overlap (F / columns plus the weight above it), Hertz on
+// loading; with s.contact_plasticity_ratio > 0 and peak_force_n > 0, EEPA unloaded from the
+// overlaps at peak_force_n (k2 (delta^1.5 - delta_p^1.5) = force, delta_p^1.5 = lambda_p delta_max^1.5).
+double column_piston_z_m(const Scenario& s, int columns, int layers, double force_n, double peak_force_n = 0);
+
+struct ColumnComparison {
+  SimulationResult liggghts, native;
+  double nrmse = 0;  // native against LIGGGHTS
+  // An engine's lowest piston height (at its peak force) and last one (at its end force), with
+  // the analytic heights at those forces.
+  struct Heights {
+    double peak_z_m = 0, end_z_m = 0, analytic_peak_z_m = 0, analytic_end_z_m = 0;
+  };
+  Heights liggghts_heights, native_heights;
+};
+
+Expected<ColumnComparison> compare_on_columns(const Scenario& s, int columns, int layers, double ring_radius_m,
+                                              const liggghts::LiggghtsOptions& options,
+                                              const std::filesystem::path& work_dir);
 
 }  // namespace graincal::verify

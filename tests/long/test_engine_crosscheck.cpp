@@ -1,5 +1,10 @@
 // LIGGGHTS against the native kernel on the CI-scale oedometer (tests/data/ci_scale: 40 mm
-// cylinder, about a hundred sunflower spheres). Minutes of LIGGGHTS: label `long`.
+// cylinder, about a hundred sunflower spheres), elastic and with EEPA plasticity: the mean
+// curves of three fills each within the seed band. Minutes of LIGGGHTS: label `long`. One
+// packing compressed by both engines is no check at this size: the bed is chaotic, and on five
+// packings the engines' curves differed by 0.01-0.13 NRMSE, as much as two packings differ
+// (docs/results.md); tests/unit/test_engine_columns.cpp compares the contact laws on columns
+// that cannot rearrange.
 #include <gtest/gtest.h>
 
 #include <cstdio>
@@ -18,14 +23,15 @@ liggghts::LiggghtsOptions options(const std::filesystem::path& dir) { return {"l
 
 }  // namespace
 
-TEST(EngineCrosscheck, SamePackingCurvesAgree) {
-  const auto dir = std::filesystem::temp_directory_path() / "graincal_crosscheck_same";
-  const auto cmp = verify::compare_same_packing(ci_scale(), options(dir), dir);
+TEST(EngineCrosscheck, IndependentFillsPlasticWithinSeedScatter) {
+  const auto dir = std::filesystem::temp_directory_path() / "graincal_crosscheck_independent_plastic";
+  Scenario plastic = ci_scale();
+  plastic.contact_plasticity_ratio = 0.35;
+  const auto cmp = verify::compare_independent_fills(plastic, options(dir), {1, 2, 3}, dir);
   ASSERT_TRUE(cmp) << cmp.error().message;
-  std::printf("    same packing: %zu grains, NRMSE native vs liggghts %.4f (tol %.3f)\n", cmp->liggghts.particle_count,
-              cmp->nrmse, verify::kSamePackingNrmse);
-  EXPECT_EQ(cmp->liggghts.particle_count, cmp->native.particle_count);
-  EXPECT_LE(cmp->nrmse, verify::kSamePackingNrmse);
+  std::printf("    independent fills, lambda_p 0.35: mean-curve NRMSE %.4f, scatter liggghts %.4f native %.4f, band %.4f\n",
+              cmp->mean_difference_nrmse, cmp->liggghts_scatter_nrmse, cmp->native_scatter_nrmse, cmp->band_nrmse);
+  EXPECT_TRUE(cmp->within_band());
 }
 
 TEST(EngineCrosscheck, IndependentFillsWithinSeedScatter) {

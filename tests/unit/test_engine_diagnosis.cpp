@@ -8,7 +8,7 @@
 #include <regex>
 
 #include "study/engine_diagnosis.hpp"
-#include "core/contact_plasticity.hpp"
+#include "core/eepa.hpp"
 #include "core/error.hpp"
 #include "core/packing.hpp"
 #include "core/scenario_json.hpp"

@@ -10,7 +10,7 @@
 
 #include <fmt/format.h>
 
-#include "core/contact_plasticity.hpp"
+#include "core/eepa.hpp"
 #include "core/error.hpp"
 #include "native/contact.hpp"
 #include "native/engine.hpp"

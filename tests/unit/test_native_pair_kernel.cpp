@@ -7,7 +7,7 @@
 #include <cstring>
 #include <random>
 
-#include "core/contact_plasticity.hpp"
+#include "core/eepa.hpp"
 #include "native/oedometer.hpp"
 #include "native/pair_kernel.hpp"
 #include "native/reference_materials.hpp"

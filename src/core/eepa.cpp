@@ -1,4 +1,4 @@
-#include "core/contact_plasticity.hpp"
+#include "core/eepa.hpp"
 
 #include <algorithm>
 #include <cmath>
