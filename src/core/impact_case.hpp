@@ -26,6 +26,8 @@ struct ImpactCase {
   // > 0: the EEPA contact law with this plasticity ratio (core/eepa.hpp); the
   // pair's restitution is then edinburgh's own (no Hertz-damping conversion).
   double plasticity_ratio = 0;
+  // > 0: SJKR cohesion with this energy density on the contact (cohesion_model_sjkr.h).
+  double cohesion_energy_density_j_m3 = 0;
   double gravity_m_s2 = 0;     // magnitude, along -z
   double duration_s = 0;       // > 0: run this long (sliding/rolling); 0: until separation
   double timestep_s = 0;       // 0: Hertz contact time / steps_per_contact
@@ -42,6 +44,7 @@ struct ImpactCase {
 struct ImpactResult {
   double contact_duration_s = 0;  // time with overlap > 0 (first contact)
   double max_overlap_m = 0;
+  double final_overlap_m = 0;     // at the end of the run (a resting sphere's)
   Vec3 velocity_m_s;              // of the upper sphere at the end (rebound or after duration)
   Vec3 angular_velocity_rad_s;
   Vec3 other_velocity_m_s;

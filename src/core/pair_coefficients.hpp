@@ -22,6 +22,9 @@ struct PairCoefficients {
   double eepa_plastic_overlap_fraction = 0;   // (1 - k1/k2)^(2/3): plastic overlap / max overlap
   double eepa_damping_factor = 0;             // gamma_n = gamma_t = factor sqrt(m* kn)
   bool plastic() const { return eepa_unloading_stiffness_ratio > 0; }
+  // SJKR cohesion (LIGGGHTS cohesionEnergyDensity); 0: none.
+  double cohesion_energy_density_j_m3 = 0;
+  bool cohesive() const { return cohesion_energy_density_j_m3 > 0; }
 };
 
 // Mixes two materials and a pair's properties as LIGGGHTS 3.8 does

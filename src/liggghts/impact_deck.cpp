@@ -107,9 +107,14 @@ ImpactDeck write_impact_deck(const ImpactCase& c) {
   d += fmt::format("fix m4 all property/global coefficientFriction peratomtypepair {}\n", pair(c.pair.static_friction));
   d += fmt::format("fix m5 all property/global coefficientRollingFriction peratomtypepair {}\n",
                    pair(c.pair.rolling_friction));
-  const std::string model = fmt::format("model {} tangential history rolling_friction cdt",
-                                        c.plasticity_ratio > 0 ? "edinburgh" : "hertz");
+  // LIGGGHTS takes the sub-models in this order: model, tangential, cohesion, rolling_friction.
+  const std::string model = fmt::format("model {} tangential history{} rolling_friction cdt",
+                                        c.plasticity_ratio > 0 ? "edinburgh" : "hertz",
+                                        c.cohesion_energy_density_j_m3 > 0 ? " cohesion sjkr" : "");
   if (c.plasticity_ratio > 0) d += eepa_property_lines(1 / (1 - c.plasticity_ratio));
+  if (c.cohesion_energy_density_j_m3 > 0)
+    d += fmt::format("fix mcoh all property/global cohesionEnergyDensity peratomtypepair {}\n",
+                     pair(c.cohesion_energy_density_j_m3));
   d += fmt::format("pair_style gran {}\npair_coeff * *\n", model);
   d += fmt::format("timestep {}\n", n(deck.timestep_s));
   d += fmt::format("create_atoms 1 single 0.0 0.0 {} units box\n", n(z1));
@@ -196,6 +201,7 @@ Expected<ImpactResult> parse_impact_dump(const std::string& text, const ImpactCa
   // With one dump per step, the steps in contact are counted as the native kernel counts them.
   r.contact_duration_s = deck.dump_every == 1 ? static_cast<double>(contact_steps) * deck.timestep_s : 0.0;
   const Frame& last = frames.back();
+  r.final_overlap_m = overlap(last);
   r.velocity_m_s = last.xv.at(1).second;
   r.angular_velocity_rad_s = last.omega.at(1);
   if (c.other) r.other_velocity_m_s = last.xv.at(2).second;

@@ -3,6 +3,7 @@
 // rolling), with the kinematics of /usr/include/liggghts/surface_model_default.h.
 // Sphere-sphere and sphere-wall share this code: a wall is j with omega_j = 0, crj = 0,
 // R* = R_i and m* = m_i (fix_wall_gran_base.h sets meff = mass; the normal model reff = radi).
+#include "native/cohesion_sjkr.hpp"
 #include "native/normal_edinburgh.hpp"
 #include "native/normal_hertz.hpp"
 #include "native/rolling_cdt.hpp"
@@ -18,6 +19,7 @@ struct ContactInput {
   double cri_m, crj_m;  // contact radii r - delta/2 (crj = 0 for a wall)
   Vec3 v_rel_m_s;       // v_i - v_j (v_j: wall velocity)
   Vec3 omega_i, omega_j;
+  double cohesion_area_m2 = 0;  // SJKR contact area (native/cohesion_sjkr.hpp), for cohesive pairs
 };
 
 struct ContactOutput {
@@ -66,18 +68,29 @@ struct ContactOutput {
   return compose_contact(c, in, normal, dt_s, shear_m);
 }
 
+// The cohesive contact (c.cohesive()): Hertz, then SJKR's attraction k A along e_n.
+[[gnu::always_inline]] inline ContactOutput resolve_cohesive_contact(const PairCoefficients& c, const ContactInput& in,
+                                                                     double dt_s, Vec3& shear_m) {
+  ContactOutput out = resolve_contact(c, in, dt_s, shear_m);
+  const double fn_cohesion = -c.cohesion_energy_density_j_m3 * in.cohesion_area_m2;  // Fn_coh = -k A
+  out.force_i += fn_cohesion * in.en;
+  out.fn_n += fn_cohesion;
+  return out;
+}
+
 // Everything a contact remembers between steps (a wall contact's, one per particle and wall).
 struct ContactHistory {
   Vec3 shear_m;
   NormalHistory normal;
 };
 
-// Either law, as the pair's coefficients say (walls: one branch per contact, outside any
+// Any law, as the pair's coefficients say (walls: one branch per contact, outside any
 // vectorised loop).
 inline ContactOutput resolve_any_contact(const PairCoefficients& c, const ContactInput& in, double dt_s,
                                          ContactHistory& history) {
-  return c.plastic() ? resolve_plastic_contact(c, in, dt_s, history.shear_m, history.normal)
-                     : resolve_contact(c, in, dt_s, history.shear_m);
+  if (c.plastic()) return resolve_plastic_contact(c, in, dt_s, history.shear_m, history.normal);
+  if (c.cohesive()) return resolve_cohesive_contact(c, in, dt_s, history.shear_m);
+  return resolve_contact(c, in, dt_s, history.shear_m);
 }
 
 }  // namespace graincal::native

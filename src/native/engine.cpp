@@ -9,7 +9,7 @@
 namespace graincal::native {
 
 // Bump whenever the kernel's results change for the same scenario, to invalidate caches.
-// 5: contact plasticity runs (it was refused).
+// 5: contact plasticity and cohesion run (they were refused).
 std::string NativeEngine::version() const { return std::string("graincal-native-5 (") + graincal_git_commit() + ")"; }
 
 std::string NativeEngine::fingerprint(const Scenario& scenario) const {
@@ -18,8 +18,6 @@ std::string NativeEngine::fingerprint(const Scenario& scenario) const {
 
 Expected<SimulationResult> NativeEngine::run(const Scenario& scenario, const std::filesystem::path& work_dir,
                                              const graincal::ProgressFn& progress) const {
-  if (scenario.cohesion_energy_density_j_m3 != 0)
-    return tl::unexpected(Failure{Failure::Kind::engine_error, "the native engine does not implement cohesion (use liggghts)"});
   if (scenario.sizes.clumps())
     return tl::unexpected(Failure{Failure::Kind::engine_error,
                                   "the native engine has spheres only, no clumps (use liggghts)"});

@@ -11,9 +11,10 @@ class NativeEngine final : public Engine {
   std::string name() const override { return "native"; }
   std::string version() const override;
   std::string fingerprint(const Scenario& scenario) const override;
-  // EEPA plasticity (native/normal_edinburgh.hpp); no clumps, no cohesion yet.
+  // EEPA plasticity (native/normal_edinburgh.hpp) and SJKR cohesion (native/cohesion_sjkr.hpp);
+  // no clumps.
   bool supports(EngineCapability capability) const override {
-    return capability == EngineCapability::plastic_contacts;
+    return capability == EngineCapability::plastic_contacts || capability == EngineCapability::cohesion;
   }
   Expected<SimulationResult> run(const Scenario& scenario, const std::filesystem::path& work_dir,
                                  const graincal::ProgressFn& progress) const override;

@@ -22,8 +22,8 @@ ImpactResult simulate_impact(const ImpactCase& c) {
   const bool two = c.other.has_value();
   const ElasticMaterial& partner_material = two ? c.other->material : c.wall;
   const PairCoefficients elastic = mix_pair(a.material, partner_material, c.pair);
-  const PairCoefficients coeff =
-      c.plasticity_ratio > 0 ? with_eepa(elastic, c.plasticity_ratio, c.pair.restitution) : elastic;
+  PairCoefficients coeff = c.plasticity_ratio > 0 ? with_eepa(elastic, c.plasticity_ratio, c.pair.restitution) : elastic;
+  coeff.cohesion_energy_density_j_m3 = c.cohesion_energy_density_j_m3;
   const double ma = sphere_mass(a);
   const double reff = two ? a.radius_m * c.other->radius_m / (a.radius_m + c.other->radius_m)
                           : a.radius_m;
@@ -89,6 +89,7 @@ ImpactResult simulate_impact(const ImpactCase& c) {
     }
   }
   const Particles& p = sim.particles;
+  res.final_overlap_m = overlap_now();
   res.velocity_m_s = p.vel(0);
   res.angular_velocity_rad_s = p.omega(0);
   if (two) res.other_velocity_m_s = p.vel(1);

@@ -55,8 +55,11 @@ void index_list(const Particles& p, const NeighborList& nl, PairForceScratch& s)
 // loop the compiler vectorises. The AVX2 clone (with gathers) is chosen at run time where the
 // CPU has it; FMA contraction is off for this file, so every clone gives the same bits.
 // Returns the largest overlap / min radius.
-// Plastic: the EEPA law with its per-pair history (c.plastic()), else Hertz.
-template <bool Plastic>
+// The contact laws a loop is instantiated for: Hertz, Hertz with SJKR cohesion, EEPA (with its
+// per-pair history).
+enum class Law { hertz, hertz_sjkr, eepa };
+
+template <Law L>
 [[gnu::always_inline]] inline double contact_loop_body(const PairCoefficients& c, double dt_s, const Particles& p,
                                                        NeighborList& nl, PairForceScratch& s, std::size_t begin,
                                                        std::size_t end) {
@@ -78,8 +81,9 @@ template <bool Plastic>
   double* __restrict sx = nl.shear_x.data();
   double* __restrict sy = nl.shear_y.data();
   double* __restrict sz = nl.shear_z.data();
-  double* __restrict plastic_overlap = Plastic ? nl.plastic_overlap_m.data() : nullptr;
-  double* __restrict previous_overlap = Plastic ? nl.previous_overlap_m.data() : nullptr;
+  constexpr bool plastic = L == Law::eepa;
+  double* __restrict plastic_overlap = plastic ? nl.plastic_overlap_m.data() : nullptr;
+  double* __restrict previous_overlap = plastic ? nl.previous_overlap_m.data() : nullptr;
   double* __restrict fx = s.fx.data();
   double* __restrict fy = s.fy.data();
   double* __restrict fz = s.fz.data();
@@ -114,11 +118,14 @@ template <bool Plastic>
     in.omega_j = Vec3{wx[j], wy[j], wz[j]};
     Vec3 shear{sx[t], sy[t], sz[t]};
     ContactOutput out;
-    if constexpr (Plastic) {
+    if constexpr (plastic) {
       NormalHistory history{plastic_overlap[t], previous_overlap[t]};
       out = resolve_plastic_contact(c, in, dt_s, shear, history);
       plastic_overlap[t] = touching ? history.plastic_overlap_m : 0.0;
       previous_overlap[t] = touching ? history.previous_overlap_m : 0.0;
+    } else if constexpr (L == Law::hertz_sjkr) {
+      in.cohesion_area_m2 = sjkr_pair_area_m2(r, ri, rj);
+      out = resolve_cohesive_contact(c, in, dt_s, shear);
     } else {
       out = resolve_contact(c, in, dt_s, shear);
     }
@@ -146,20 +153,28 @@ template <bool Plastic>
                                                                      const Particles& p, NeighborList& nl,
                                                                      PairForceScratch& s, std::size_t begin,
                                                                      std::size_t end) {
-  return contact_loop_body<false>(c, dt_s, p, nl, s, begin, end);
+  return contact_loop_body<Law::hertz>(c, dt_s, p, nl, s, begin, end);
+}
+
+[[gnu::target_clones("avx2", "default")]] double cohesive_contact_loop(const PairCoefficients& c, double dt_s,
+                                                                      const Particles& p, NeighborList& nl,
+                                                                      PairForceScratch& s, std::size_t begin,
+                                                                      std::size_t end) {
+  return contact_loop_body<Law::hertz_sjkr>(c, dt_s, p, nl, s, begin, end);
 }
 
 [[gnu::target_clones("avx2", "default")]] double plastic_contact_loop(const PairCoefficients& c, double dt_s,
                                                                      const Particles& p, NeighborList& nl,
                                                                      PairForceScratch& s, std::size_t begin,
                                                                      std::size_t end) {
-  return contact_loop_body<true>(c, dt_s, p, nl, s, begin, end);
+  return contact_loop_body<Law::eepa>(c, dt_s, p, nl, s, begin, end);
 }
 
 double contact_loop(const PairCoefficients& c, double dt_s, const Particles& p, NeighborList& nl, PairForceScratch& s,
                     std::size_t begin, std::size_t end) {
-  return c.plastic() ? plastic_contact_loop(c, dt_s, p, nl, s, begin, end)
-                     : elastic_contact_loop(c, dt_s, p, nl, s, begin, end);
+  if (c.plastic()) return plastic_contact_loop(c, dt_s, p, nl, s, begin, end);
+  if (c.cohesive()) return cohesive_contact_loop(c, dt_s, p, nl, s, begin, end);
+  return elastic_contact_loop(c, dt_s, p, nl, s, begin, end);
 }
 
 // Particle q's pair forces, added in the plain loop's order: that loop subtracts an entry's
@@ -254,6 +269,7 @@ double add_pair_forces_plain(const PairCoefficients& c, double dt_s, Particles& 
       in.v_rel_m_s = vi - p.vel(j);
       in.omega_i = wi;
       in.omega_j = p.omega(j);
+      if (c.cohesive()) in.cohesion_area_m2 = sjkr_pair_area_m2(r, ri, rj);
       ContactHistory history{{nl.shear_x[k], nl.shear_y[k], nl.shear_z[k]},
                              {nl.plastic_overlap_m[k], nl.previous_overlap_m[k]}};
       const ContactOutput out = resolve_any_contact(c, in, dt_s, history);

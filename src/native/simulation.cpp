@@ -119,6 +119,7 @@ void Simulation::wall_contacts() {
     in.v_rel_m_s = p.vel(i) - v_wall;
     in.omega_i = p.omega(i);
     in.omega_j = Vec3{};
+    if (coeff.cohesive()) in.cohesion_area_m2 = sjkr_wall_area_m2(ri, overlap);
     const ContactOutput out = resolve_any_contact(coeff, in, dt_s, history);
     p.fx[i] += out.force_i.x;
     p.fy[i] += out.force_i.y;

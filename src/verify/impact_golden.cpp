@@ -67,6 +67,7 @@ GoldenCase load_golden_case(const std::filesystem::path& file) {
   if (const toml::table* w = doc["wall"].as_table()) c.wall = material(*w);
   c.pair = {need(*p, "restitution"), (*p)["static_friction"].value_or(0.0), (*p)["rolling_friction"].value_or(0.0)};
   c.plasticity_ratio = (*p)["eepa_lambda_p"].value_or(0.0);
+  c.cohesion_energy_density_j_m3 = (*p)["cohesion_energy_density_j_m3"].value_or(0.0);
   if (const toml::table* r = doc["run"].as_table()) {
     c.gravity_m_s2 = (*r)["gravity_m_s2"].value_or(0.0);
     c.duration_s = (*r)["duration_s"].value_or(0.0);
@@ -89,6 +90,7 @@ std::map<std::string, double> measure_impact(const ImpactCase& c, const ImpactRe
   std::map<std::string, double> m;
   m["contact_duration_s"] = r.contact_duration_s;
   m["max_overlap_m"] = r.max_overlap_m;
+  m["final_overlap_m"] = r.final_overlap_m;
   m["restitution"] = -v1.z / v0.z;
   m["tangential_restitution"] = vt0 > 0 ? v1.x / v0.x : 0;
   m["rebound_angle_deg"] = std::atan2(vt1, v1.z) * 180 / std::numbers::pi;

@@ -127,20 +127,29 @@ double column_piston_z_m(const Scenario& s, int columns, int layers, double forc
   // Hertz: F = 4/3 E* sqrt(R*) delta^1.5; a wall contact has R* = r, two equal spheres r / 2.
   const double k_wall = 4.0 / 3.0 * mix_pair(m.particle, m.wall, m.particle_wall).youngs_eff_pa * std::sqrt(r);
   const double k_pair = 4.0 / 3.0 * mix_pair(m.particle, m.particle, m.particle_particle).youngs_eff_pa * std::sqrt(r / 2);
-  const double lambda_p = s.contact_plasticity_ratio;
-  const auto overlap = [&](double k1, double load, double peak_load) {
+  const double lambda_p = s.contact_plasticity_ratio, cohesion = s.cohesion_energy_density_j_m3;
+  const auto overlap = [&](double k1, double load, double peak_load, bool wall) {
     if (lambda_p > 0 && peak_load > 0) {
       const double k2 = k1 / (1 - lambda_p);
       return std::pow(load / k2 + lambda_p * peak_load / k1, 2.0 / 3.0);
     }
-    return std::pow(load / k1, 2.0 / 3.0);
+    if (cohesion == 0) return std::pow(load / k1, 2.0 / 3.0);
+    // SJKR: k1 delta^1.5 - k A(delta) = load, A = pi (2 R delta - delta^2) on a wall and
+    // pi (R delta - delta^2 / 4) between two equal spheres; bisection (Hertz outgrows k A).
+    const auto excess = [&](double d) {
+      const double area = wall ? std::numbers::pi * (2 * r * d - d * d) : std::numbers::pi * (r * d - d * d / 4);
+      return k1 * std::pow(d, 1.5) - cohesion * area - load;
+    };
+    double lo = 0, hi = r;
+    for (int i = 0; i < 200; ++i) (excess(0.5 * (lo + hi)) > 0 ? hi : lo) = 0.5 * (lo + hi);
+    return 0.5 * (lo + hi);
   };
   double z = 2 * r * layers;
   const double f = force_n / columns, f_peak = peak_force_n / columns;
   for (int k = 0; k <= layers; ++k) {  // k = 0: piston contact; k = layers: base contact
     const bool wall = k == 0 || k == layers;
     const double above = k * weight;    // the spheres above contact k
-    z -= overlap(wall ? k_wall : k_pair, f + above, peak_force_n > 0 ? f_peak + above : 0);
+    z -= overlap(wall ? k_wall : k_pair, f + above, peak_force_n > 0 ? f_peak + above : 0, wall);
   }
   return z;
 }

@@ -67,7 +67,8 @@ std::vector<Sphere> column_packing(const Scenario& s, int columns, int layers, d
 // Quasi-static piston height over the columns at piston force F: the top of the stacks,
 // 2 R layers, less every contact's overlap (F / columns plus the weight above it), Hertz on
 // loading; with s.contact_plasticity_ratio > 0 and peak_force_n > 0, EEPA unloaded from the
-// overlaps at peak_force_n (k2 (delta^1.5 - delta_p^1.5) = force, delta_p^1.5 = lambda_p delta_max^1.5).
+// overlaps at peak_force_n (k2 (delta^1.5 - delta_p^1.5) = force, delta_p^1.5 = lambda_p delta_max^1.5);
+// with s.cohesion_energy_density_j_m3 > 0, SJKR's attraction over each contact's area.
 double column_piston_z_m(const Scenario& s, int columns, int layers, double force_n, double peak_force_n = 0);
 
 struct ColumnComparison {

@@ -20,10 +20,11 @@ namespace {
 constexpr int kColumns = 6, kLayers = 2;
 constexpr double kRing_m = 0.010;
 
-Scenario column_scenario(double plasticity_ratio) {
+Scenario column_scenario(double plasticity_ratio, double cohesion_j_m3 = 0) {
   Scenario s = load_scenario_file(std::filesystem::path(GRAINCAL_TEST_DATA) / "ci_scale" / "scenario.toml");
   s.sizes = {{0.004}, {1.0}};
   s.contact_plasticity_ratio = plasticity_ratio;
+  s.cohesion_energy_density_j_m3 = cohesion_j_m3;
   return s;
 }
 
@@ -68,4 +69,13 @@ TEST(EngineColumns, EepaColumnsFollowTheAnalyticHeightsOnBothEngines) {
   // The plastic set is there to see: the EEPA columns end well below the Hertz ones.
   const double hertz_end = verify::column_piston_z_m(column_scenario(0), kColumns, kLayers, 2.0);
   EXPECT_LT(plastic.native_heights.end_z_m, hertz_end - 0.3 * (2 * 0.004 * kLayers - plastic.native_heights.peak_z_m));
+}
+
+TEST(EngineColumns, SjkrColumnsFollowTheAnalyticHeightsOnBothEngines) {
+  // 2e6 J/m3: the middle of the cohesion effect's range (0 to 4e6).
+  const auto cohesive = compare(column_scenario(0, 2e6), "sjkr");
+  expect_agreement(cohesive);
+  // The attraction is there to see: the cohesive columns end lower than the Hertz ones.
+  const double hertz_end = verify::column_piston_z_m(column_scenario(0), kColumns, kLayers, 2.0);
+  EXPECT_LT(cohesive.native_heights.end_z_m, hertz_end - 0.1 * (2 * 0.004 * kLayers - cohesive.native_heights.peak_z_m));
 }

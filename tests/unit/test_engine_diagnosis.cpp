@@ -186,7 +186,7 @@ TEST(EngineDiagnosisModel, ImplementsWhatTheEngineCanDo) {
   test.scenario = base_scenario();
   job.tests = {test};
   // An engine with the base model only and one with every capability (the real native kernel
-  // has plastic contacts but no clumps: NativeEepa.TheNativeEngineRunsPlasticContactsOnly).
+  // has plastic and cohesive contacts but no clumps: NativeEepa.TheNativeEngineRunsPlasticAndCohesiveContactsButNoClumps).
   struct Fake final : Engine {
     std::string engine_name;
     bool full_model = false;

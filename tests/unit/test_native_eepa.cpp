@@ -113,9 +113,9 @@ TEST(NativeEepa, RejectsRatiosOutsideTheOpenUnitInterval) {
   }
 }
 
-TEST(NativeEepa, TheNativeEngineRunsPlasticContactsOnly) {
+TEST(NativeEepa, TheNativeEngineRunsPlasticAndCohesiveContactsButNoClumps) {
   const NativeEngine engine;
   EXPECT_TRUE(engine.supports(EngineCapability::plastic_contacts));
+  EXPECT_TRUE(engine.supports(EngineCapability::cohesion));
   EXPECT_FALSE(engine.supports(EngineCapability::multisphere_clumps));
-  EXPECT_FALSE(engine.supports(EngineCapability::cohesion));
 }

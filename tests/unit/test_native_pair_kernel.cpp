@@ -57,9 +57,12 @@ PairCoefficients sunflower_pair(double rolling_friction) {
 }  // namespace
 
 TEST(NativePairKernel, BatchedPassesGiveThePlainLoopsBitsOnAnyThreadCount) {
-  // Hertz with and without rolling friction, and the EEPA law (its own loop and histories).
+  // Hertz with and without rolling friction, the EEPA law (its own loop and histories) and
+  // Hertz with SJKR cohesion (its own loop).
+  PairCoefficients cohesive = sunflower_pair(0.3);
+  cohesive.cohesion_energy_density_j_m3 = 2e6;
   const std::vector<PairCoefficients> laws{sunflower_pair(0.0), sunflower_pair(0.3),
-                                           with_eepa(sunflower_pair(0.3), 0.4, 0.97)};
+                                           with_eepa(sunflower_pair(0.3), 0.4, 0.97), cohesive};
   for (const PairCoefficients& c : laws) {
     for (const int threads : {1, 2, 3}) {
       Particles plain = jumbled_particles(7, 300), batched = plain;
@@ -104,9 +107,10 @@ TEST(NativePairKernel, BatchedPassesGiveThePlainLoopsBitsOnAnyThreadCount) {
 // One thread only: the thread counts are compared above, and a few-grain run on two threads is
 // all synchronisation (90 s instead of 1 s on a busy 2-core machine).
 TEST(NativePairKernel, BatchedAndPlainGiveTheSameOedometerCurve) {
-  for (const double plasticity : {0.0, 0.3}) {
+  for (const auto& [plasticity, cohesion] : {std::pair{0.0, 0.0}, std::pair{0.3, 0.0}, std::pair{0.0, 2e6}}) {
     Scenario s = test_scenarios::small_oedometer();
     s.contact_plasticity_ratio = plasticity;
+    s.cohesion_energy_density_j_m3 = cohesion;
     const SimulationResult plain = run_oedometer(s, {}, {}, {1, true});
     const SimulationResult r = run_oedometer(s, {}, {}, {1, false});
     EXPECT_EQ(r.steps, plain.steps);
