@@ -25,6 +25,7 @@ void register_diagnose(CLI::App& app) {
     std::optional<int> evaluations, baseline_evaluations, noise_replicates;
     bool selfcheck = false, no_null = false;
     std::vector<std::string> effects;
+    std::string confirm_engine;
   };
   auto options = std::make_shared<Options>();
   auto* cmd = app.add_subcommand("diagnose", "locate the sim-to-real gap after a fit and rank candidate effects "
@@ -47,6 +48,10 @@ void register_diagnose(CLI::App& app) {
   cmd->add_option("--effects", options->effects, "self-check only these effects (default: [diagnosis.selfcheck] effects)")
       ->delimiter(',');
   cmd->add_flag("--no-null", options->no_null, "self-check without the null case");
+  cmd->add_option("--confirm-engine", options->confirm_engine,
+                  "re-score the baseline and the two leading candidates on this engine (liggghts or native) after "
+                  "the diagnosis: a fast engine explores, the reference confirms")
+      ->check(CLI::IsMember({"liggghts", "native"}));
   cmd->callback([options] {
     run_command([&] {
       const auto start = std::chrono::steady_clock::now();
@@ -72,6 +77,17 @@ void register_diagnose(CLI::App& app) {
                               options->effects.empty() ? "" : fmt::format(" --effects {}", fmt::join(options->effects, ",")));
       const fs::path out = !options->out_dir.empty() ? fs::path(options->out_dir)
                                                      : job.run_dir / (options->selfcheck ? "selfcheck" : "diagnosis");
+      std::unique_ptr<Engine> confirm_engine;
+      std::unique_ptr<Evaluator> confirm_evaluator;
+      if (!options->confirm_engine.empty()) {
+        if (options->selfcheck) throw ConfigError("--confirm-engine confirms a diagnosis, not a self-check");
+        CalibrationJob reference_job = job;
+        JobRunOptions reference_run = options->run;
+        reference_run.engine = options->confirm_engine;
+        confirm_engine = engine_for_job(reference_job, reference_run);
+        confirm_evaluator = std::make_unique<Evaluator>(*confirm_engine, job.run_dir, simulations_at_once(job), &board);
+        o.confirm_evaluator = confirm_evaluator.get();
+      }
       const auto r = diagnosis::diagnose_job(job, o, evaluator, board, out);
       const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
       std::cout << diagnosis::write_diagnose_job_outputs(job, r, {evaluator.simulations_run(), evaluator.cache_hits(), wall}, out);

@@ -327,15 +327,38 @@ std::string write_diagnose_job_outputs(const CalibrationJob& job, const Diagnose
       "cache, wall time {:.0f} s.\n",
       r.budget_text, r.baseline_source, r.predictions, r.failed_predictions, counts.simulations_run, counts.cache_hits,
       counts.wall_time_s);
-  std::ofstream(files.markdown, std::ios::app) << budget_md;
+  std::string confirm_md;
+  if (r.confirmation) {
+    const Confirmation& c = *r.confirmation;
+    confirm_md = fmt::format("\n## Confirmed on {}\n\n{}\n\n| fit | gap on {} | gap on {} | beyond noise | beyond noise | "
+                             "closes | closes |\n|---|---|---|---|---|---|---|\n",
+                             c.confirmed_on, c.summary, c.explored_on, c.confirmed_on);
+    for (const ConfirmedFit& f : c.fits)
+      confirm_md += fmt::format("| {} | {:.4g} | {:.4g} | {:.4g} | {:.4g} | {:.0f} % | {:.0f} % |\n", f.label, f.gap_explored,
+                                f.gap_confirmed, f.excess_explored, f.excess_confirmed, 100 * f.reduction_explored,
+                                100 * f.reduction_confirmed);
+  }
+  std::ofstream(files.markdown, std::ios::app) << budget_md << confirm_md;
   nlohmann::json j = to_json(d);
+  if (r.confirmation) {
+    nlohmann::json fits = nlohmann::json::array();
+    for (const ConfirmedFit& f : r.confirmation->fits)
+      fits.push_back({{"label", f.label}, {"effects", f.effects}, {"gap_explored", f.gap_explored},
+                      {"gap_confirmed", f.gap_confirmed}, {"excess_explored", f.excess_explored},
+                      {"excess_confirmed", f.excess_confirmed}, {"reduction_explored", f.reduction_explored},
+                      {"reduction_confirmed", f.reduction_confirmed}});
+    j["confirmation"] = {{"explored_on", r.confirmation->explored_on}, {"confirmed_on", r.confirmation->confirmed_on},
+                         {"fits", fits}, {"not_confirmed", r.confirmation->not_confirmed},
+                         {"agrees", r.confirmation->agrees}, {"predictions", r.confirmation->predictions}};
+  }
   j["budget"] = {{"evaluations_per_fit", r.evaluations}, {"tests", job.tests.size()},
                  {"packing_seeds", job.packing_seeds}, {"predictions", r.predictions},
                  {"failed_predictions", r.failed_predictions}, {"simulations_run", counts.simulations_run},
                  {"cache_hits", counts.cache_hits}, {"wall_time_s", counts.wall_time_s},
                  {"baseline_source", r.baseline_source}};
   std::ofstream(files.json) << j.dump(2) << "\n";
-  return d.verdict + "\n\n" + candidate_table_markdown(d) + budget_md + fmt::format("report in {}\n", files.markdown.string());
+  return d.verdict + "\n\n" + candidate_table_markdown(d) + budget_md + confirm_md +
+         fmt::format("report in {}\n", files.markdown.string());
 }
 
 }  // namespace graincal::diagnosis

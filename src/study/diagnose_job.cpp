@@ -81,7 +81,14 @@ DiagnoseJobResult diagnose_job(const CalibrationJob& job, const DiagnoseJobOptio
   // fit's curves) from the fit's optimum with the candidates' budget, so that a candidate
   // is never credited with what the baseline fit left unconverged.
   settings.baseline.refit = true;
-  out.diagnosis = diagnose(model, measured_test_set(job), baseline, settings);
+  const TestSet measured = measured_test_set(job);
+  out.diagnosis = diagnose(model, measured, baseline, settings);
+  if (options.confirm_evaluator) {
+    const EngineDiagnosisModel reference(job, *options.confirm_evaluator);
+    board.message(fmt::format("confirming the baseline and the two leading candidates on {}", reference.name()));
+    out.confirmation = confirm_diagnosis(*out.diagnosis, model, reference, measured, settings.segments, 2);
+    board.message(out.confirmation->summary);
+  }
   out.predictions = model.predictions();
   out.failed_predictions = model.failed_predictions();
   return out;

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "diagnosis/confirm.hpp"
 #include "diagnosis/diagnosis.hpp"
 #include "diagnosis/selfcheck.hpp"
 #include "evaluate/evaluator.hpp"
@@ -29,11 +30,15 @@ struct DiagnoseJobOptions {
   // case's report (report/diagnosis_report.hpp); empty: none.
   std::function<void(const CalibrationResult&, const CalibrationJob&)> write_baseline_fit;
   std::function<void(const DiagnosisResult&, const std::filesystem::path&)> write_case_report;
+  // Multi-fidelity: re-score the baseline and the two leading candidates on this evaluator's
+  // engine (a reference such as LIGGGHTS behind a fast exploring engine); null: none.
+  Evaluator* confirm_evaluator = nullptr;
 };
 
 struct DiagnoseJobResult {
   std::optional<DiagnosisResult> diagnosis;  // set unless a self-check ran
   std::optional<SelfCheckResult> selfcheck;
+  std::optional<Confirmation> confirmation;  // with DiagnoseJobOptions::confirm_evaluator
   std::string budget_text;      // the DEM budget in words
   std::string baseline_source;  // where the baseline came from
   int evaluations = 0;          // per candidate fit, as used

@@ -1,0 +1,93 @@
+#include "diagnosis/confirm.hpp"
+
+#include <algorithm>
+
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+
+#include "diagnosis/effects/registry.hpp"
+#include "diagnosis/stages/stages.hpp"
+
+namespace graincal::diagnosis {
+
+namespace {
+
+struct Scores {
+  double gap = 0, excess = 0;
+};
+
+Scores score(const DiagnosisModel& model, const TestSet& measured, const std::vector<std::string>& effects,
+             const ParamValues& values, const SegmentSettings& segments) {
+  const auto r = residuals_at(model, measured, effects, values, segments);
+  return {rms_gap(r, kAllResiduals), excess_gap(r)};
+}
+
+// Why the reference cannot run a candidate (empty: it can).
+std::string unsupported(const DiagnosisModel& reference, const Candidate& c) {
+  for (const auto& name : c.effects)
+    if (!supports(reference, find_effect(name))) return fmt::format("{} does not implement {}", reference.name(), name);
+  return {};
+}
+
+}  // namespace
+
+Confirmation confirm_diagnosis(const DiagnosisResult& d, const DiagnosisModel& explored, const DiagnosisModel& reference,
+                               const TestSet& measured, const SegmentSettings& segments, std::size_t leaders) {
+  Confirmation out;
+  out.explored_on = explored.name();
+  out.confirmed_on = reference.name();
+  const auto add = [&](const std::string& label, const std::vector<std::string>& effects, const ParamValues& values) {
+    ConfirmedFit f;
+    f.label = label;
+    f.effects = effects;
+    const Scores e = score(explored, measured, effects, values, segments);
+    const Scores c = score(reference, measured, effects, values, segments);
+    out.predictions += 1;
+    f.gap_explored = e.gap;
+    f.excess_explored = e.excess;
+    f.gap_confirmed = c.gap;
+    f.excess_confirmed = c.excess;
+    if (!out.fits.empty()) {
+      f.reduction_explored = reduction(out.fits.front().gap_explored, f.gap_explored);
+      f.reduction_confirmed = reduction(out.fits.front().gap_confirmed, f.gap_confirmed);
+    }
+    out.fits.push_back(f);
+  };
+  add("baseline", {}, d.baseline.values);
+  std::size_t taken = 0;
+  for (const Candidate& c : d.candidates) {
+    if (taken == leaders) break;
+    if (!c.fitted) continue;
+    ++taken;
+    if (std::string why = unsupported(reference, c); !why.empty()) {
+      out.not_confirmed.push_back(fmt::format("{}: {}", c.label, why));
+      continue;
+    }
+    add(c.label, c.effects, c.fit.values);
+  }
+  const Candidate* best = d.best_candidate();
+  std::string best_line;
+  if (best) {
+    const auto it = std::find_if(out.fits.begin() + 1, out.fits.end(), [&](const ConfirmedFit& f) { return f.label == best->label; });
+    if (it != out.fits.end()) {
+      out.agrees = it->reduction_confirmed >= 0.5 * it->reduction_explored;
+      best_line = fmt::format(" The named effect, {}, closes {:.0f} % of the gap on {} and {:.0f} % on {}: {}.", best->label,
+                              100 * it->reduction_explored, out.explored_on, 100 * it->reduction_confirmed, out.confirmed_on,
+                              out.agrees ? "the reference confirms it" : "the reference does NOT confirm it (less than half)");
+    }
+  }
+  std::vector<std::string> rows;
+  for (const ConfirmedFit& f : out.fits) {
+    std::string row = fmt::format("{} {:.4g} / {:.4g} (beyond noise {:.4g} / {:.4g}", f.label, f.gap_explored, f.gap_confirmed,
+                                  f.excess_explored, f.excess_confirmed);
+    if (f.label != "baseline")
+      row += fmt::format(", closes {:.0f} % / {:.0f} %", 100 * f.reduction_explored, 100 * f.reduction_confirmed);
+    rows.push_back(row + ")");
+  }
+  out.summary = fmt::format("Confirmed on {} ({} predictions), gap on {} / on {}: {}.{}", out.confirmed_on, out.predictions,
+                            out.explored_on, out.confirmed_on, fmt::join(rows, "; "), best_line);
+  if (!out.not_confirmed.empty()) out.summary += fmt::format(" Not confirmed: {}.", fmt::join(out.not_confirmed, "; "));
+  return out;
+}
+
+}  // namespace graincal::diagnosis
