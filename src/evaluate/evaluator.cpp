@@ -1,5 +1,6 @@
 #include "evaluate/evaluator.hpp"
 
+#include <chrono>
 #include <fstream>
 #include <sstream>
 #include <thread>
@@ -97,9 +98,19 @@ SimulationOutcome Evaluator::run_one(const Scenario& scenario) {
 
 std::vector<SimulationOutcome> Evaluator::run_all(const std::vector<Scenario>& scenarios) {
   std::vector<SimulationOutcome> outcomes(scenarios.size(), SimulationOutcome{"", fail(Failure::Kind::io, "not run"), false});
-  std::atomic<std::size_t> next{0};
+  std::atomic<std::size_t> next{0}, finished{0};
+  const auto start = std::chrono::steady_clock::now();
+  // Batches of three or more (a noise probe's packings, a parallel prediction) say how far
+  // they are after every simulation that ran.
+  const bool report = board_ && scenarios.size() >= 3;
   const auto worker = [&] {
-    for (std::size_t k = next++; k < scenarios.size(); k = next++) outcomes[k] = run_one(scenarios[k]);
+    for (std::size_t k = next++; k < scenarios.size(); k = next++) {
+      outcomes[k] = run_one(scenarios[k]);
+      const std::size_t done = ++finished;
+      if (report && !outcomes[k].from_cache)
+        board_->batch_progress(done, scenarios.size(),
+                               std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+    }
   };
   const int threads = std::min<int>(parallel_runs_, static_cast<int>(scenarios.size()));
   std::vector<std::thread> pool;

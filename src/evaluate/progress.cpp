@@ -72,6 +72,14 @@ void ProgressBoard::evaluation_done(int index, double objective, const std::stri
        << std::flush;
 }
 
+void ProgressBoard::batch_progress(std::size_t done, std::size_t total, double elapsed_s) {
+  std::lock_guard guard(mutex_);
+  std::string left;
+  if (done > 0 && done < total)
+    left = fmt::format(", ~{} left", clock(elapsed_s / static_cast<double>(done) * static_cast<double>(total - done)));
+  out_ << fmt::format("[{}] batch: {} of {} simulations done{}\n", clock(this->elapsed_s()), done, total, left) << std::flush;
+}
+
 void ProgressBoard::message(const std::string& text) {
   std::lock_guard guard(mutex_);
   out_ << fmt::format("[{}] {}\n", clock(elapsed_s()), text) << std::flush;
