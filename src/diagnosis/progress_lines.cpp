@@ -25,11 +25,19 @@ void ProgressLines::prediction_scored(const PredictionEvent& e) {
   const double elapsed = std::chrono::duration<double>(now - fit_started_).count();
   const double each = elapsed / static_cast<double>(e.index);
   const std::size_t left = e.budget > e.index ? e.budget - e.index : 0;
-  say(fmt::format("{} prediction {} of ~{}: objective {:.4g} (best of this fit {:.4g}){}", e.fit, e.index, e.budget,
+  // The whole diagnosis: the last finished fit's estimate, less the time since (known once a
+  // candidate fit has finished).
+  std::string whole;
+  if (whole_minutes_left_ >= 0) {
+    const double since = std::chrono::duration<double>(now - whole_estimated_at_).count() / 60;
+    whole = fmt::format(", ~{:.0f} min in the diagnosis", std::max(0.0, whole_minutes_left_ - since));
+  }
+  say(fmt::format("{} prediction {} of ~{}: objective {:.4g} (best of this fit {:.4g}){}{}", e.fit, e.index, e.budget,
                   e.objective, e.best_objective,
                   each > 0 ? fmt::format("; {:.0f} s each, ~{:.1f} min left in this fit", each,
                                          each * static_cast<double>(left) / 60)
-                           : ""));
+                           : "",
+                  whole));
 }
 
 void ProgressLines::baseline_fitted(const DiagnosisResult& d) {
@@ -49,6 +57,8 @@ void ProgressLines::scan_point(const ScanPointEvent& e) {
 
 void ProgressLines::fit_finished(const FitEvent& e) {
   last_event_ = std::chrono::steady_clock::now();
+  whole_minutes_left_ = e.minutes_left;
+  whole_estimated_at_ = last_event_;
   say(fmt::format("fit {} of ~{}: {} objective {:.4g} (gap {:+.0f} %); best so far {} {:.4g}; ~{:.0f} min left",
                   e.fits_done, std::max(e.fits_planned, e.fits_done), e.candidate->label, e.candidate->fit.objective,
                   -100 * e.candidate->reduction, e.best_label, e.best_objective, e.minutes_left));

@@ -27,6 +27,9 @@ class ProgressLines final : public DiagnosisObserver {
   // The current fit and when it started, for its pace; when the last event came.
   std::string fit_;
   std::chrono::steady_clock::time_point fit_started_, last_event_ = std::chrono::steady_clock::now();
+  // The whole diagnosis's time left as the last finished fit estimated it, and when.
+  double whole_minutes_left_ = -1;
+  std::chrono::steady_clock::time_point whole_estimated_at_;
 };
 
 }  // namespace graincal::diagnosis

@@ -85,3 +85,15 @@ TEST(DiagnosisProgress, ProgressLinesPrintStagesAndPredictions) {
   EXPECT_EQ(lines[2].rfind("diagnosis: wall_friction prediction 2 of ~12: objective 0.25 (best of this fit 0.25)", 0), 0u)
       << lines[2];
 }
+
+TEST(DiagnosisProgress, PredictionLinesCarryTheDiagnosisTimeLeftOnceAFitHasFinished) {
+  std::vector<std::string> lines;
+  ProgressLines progress([&](const std::string& line) { lines.push_back(line); });
+  progress.prediction_scored({"wall_friction", 1, 12, 0.5, 0.5});
+  EXPECT_EQ(lines.back().find("in the diagnosis"), std::string::npos) << lines.back();  // no estimate yet
+  Candidate c;
+  c.label = "wall_friction";
+  progress.fit_finished({&c, 1, 7, "wall_friction", 0.25, 42.0});
+  progress.prediction_scored({"machine_compliance", 1, 12, 0.4, 0.4});
+  EXPECT_NE(lines.back().find(", ~42 min in the diagnosis"), std::string::npos) << lines.back();
+}
