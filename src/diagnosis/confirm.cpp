@@ -32,10 +32,11 @@ std::string unsupported(const DiagnosisModel& reference, const Candidate& c) {
 }  // namespace
 
 Confirmation confirm_diagnosis(const DiagnosisResult& d, const DiagnosisModel& explored, const DiagnosisModel& reference,
-                               const TestSet& measured, const SegmentSettings& segments, std::size_t leaders) {
+                               const TestSet& measured, const SegmentSettings& segments, std::size_t leaders,
+                               const std::string& explored_label, const std::string& reference_label) {
   Confirmation out;
-  out.explored_on = explored.name();
-  out.confirmed_on = reference.name();
+  out.explored_on = explored_label.empty() ? explored.name() : explored_label;
+  out.confirmed_on = reference_label.empty() ? reference.name() : reference_label;
   const auto add = [&](const std::string& label, const std::vector<std::string>& effects, const ParamValues& values) {
     ConfirmedFit f;
     f.label = label;

@@ -30,8 +30,10 @@ struct Confirmation {
   std::string summary;  // one paragraph, for the report and the console
 };
 
-// At most `leaders` fitted candidates, best first (d.candidates' order).
+// At most `leaders` fitted candidates, best first (d.candidates' order). The labels name the
+// two models in the report (empty: their name()).
 Confirmation confirm_diagnosis(const DiagnosisResult& d, const DiagnosisModel& explored, const DiagnosisModel& reference,
-                               const TestSet& measured, const SegmentSettings& segments, std::size_t leaders = 2);
+                               const TestSet& measured, const SegmentSettings& segments, std::size_t leaders = 2,
+                               const std::string& explored_label = {}, const std::string& reference_label = {});
 
 }  // namespace graincal::diagnosis

@@ -84,9 +84,16 @@ DiagnoseJobResult diagnose_job(const CalibrationJob& job, const DiagnoseJobOptio
   const TestSet measured = measured_test_set(job);
   out.diagnosis = diagnose(model, measured, baseline, settings);
   if (options.confirm_evaluator) {
-    const EngineDiagnosisModel reference(job, *options.confirm_evaluator);
-    board.message(fmt::format("confirming the baseline and the two leading candidates on {}", reference.name()));
-    out.confirmation = confirm_diagnosis(*out.diagnosis, model, reference, measured, settings.segments, 2);
+    EngineDiagnosisModel reference(job, *options.confirm_evaluator);
+    const std::string engine = options.confirm_evaluator->engine().name();
+    // The same noise probe on the reference, so that its gap beyond noise is measured alike.
+    if (noise_replicates > 0) {
+      board.message(fmt::format("measuring the packing-noise band on {} ({} packings)", engine, noise_replicates));
+      reference.measure_noise(out.diagnosis->baseline.values, noise_replicates);
+    }
+    board.message(fmt::format("confirming the baseline and the two leading candidates on {}", engine));
+    out.confirmation = confirm_diagnosis(*out.diagnosis, model, reference, measured, settings.segments, 2,
+                                         evaluator.engine().name(), engine);
     board.message(out.confirmation->summary);
   }
   out.predictions = model.predictions();
