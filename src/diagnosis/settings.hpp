@@ -36,9 +36,10 @@ struct CandidateStageSettings {
   // with their Jacobian at the start (forward differences of DiagnosisSettings::jacobian_step,
   // the effect absent), so that an effect is not judged against a baseline tuned without it.
   bool scan_steps_baseline = false;
-  // Effects the data are already corrected for (Effect::corrected_in), each with the reason the
-  // report gives.
-  std::map<std::string, std::string> corrected_in_data;
+  // Effects that are no candidate for this job, each with the reason the report gives: the
+  // data are corrected for them (Effect::corrected_in), or the job's tests cannot run them
+  // (Effect::cannot_run).
+  std::map<std::string, std::string> not_candidates;
 };
 
 // After the single candidates, the baseline model at each candidate's baseline parameters

@@ -8,6 +8,7 @@
 #include <regex>
 
 #include "study/engine_diagnosis.hpp"
+#include "diagnosis/effects/registry.hpp"
 #include "core/eepa.hpp"
 #include "core/error.hpp"
 #include "core/packing.hpp"
@@ -437,4 +438,20 @@ TEST(EngineSelfCheck, ALabSharingTheModelsSeedFillsEveryTestFromIt) {
     EXPECT_EQ(packing_seed_of(dir / "thick.csv"), std::to_string(lab_seed));
     EXPECT_EQ(packing_seed_of(dir / "thin.csv"), std::to_string(lab_seed == 2 ? 2 : lab_seed + 1));
   }
+}
+
+TEST(EngineEffects, ShapeIsNoCandidateForALevelledBedAndSaysWhy) {
+  // Clumps fill by mass; a job whose tests are levelled (no sample mass) cannot run them, and
+  // the diagnosis skips the candidate with this reason instead of stopping at its first fill.
+  TestCase levelled;
+  levelled.name = "specimen_1";
+  levelled.scenario = base_scenario();
+  levelled.scenario.sample_mass_kg = 0;
+  const Effect& shape = diagnosis::find_effect("particle_shape");
+  EXPECT_EQ(shape.cannot_run({levelled}),
+            "clumps fill by mass, and test 'specimen_1' has no sample_mass_kg (a levelled bed would cut them apart)");
+  TestCase weighed = levelled;
+  weighed.scenario.sample_mass_kg = 0.26;
+  EXPECT_EQ(shape.cannot_run({weighed}), "");
+  EXPECT_EQ(diagnosis::find_effect("wall_friction").cannot_run({levelled}), "");
 }

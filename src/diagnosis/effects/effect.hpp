@@ -69,6 +69,8 @@ class Effect {
   // Why the job's measurements are already corrected for this effect (so it is no
   // candidate), or empty. Default: never.
   virtual std::string corrected_in(const std::vector<TestCase>& /*tests*/) const { return {}; }
+  // Why the effect cannot be tried on these tests (empty: it can), e.g. clumps on a levelled bed.
+  virtual std::string cannot_run(const std::vector<TestCase>& /*tests*/) const { return {}; }
 
   // Can this effect move `feature` in the direction `needed`? Two-sided effects (absent
   // value inside the bounds) move their features either way.

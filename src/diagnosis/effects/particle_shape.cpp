@@ -27,6 +27,12 @@ class ParticleShape final : public Effect {
       throw ConfigError("particle_shape: clumps need the fill mass of every test (sample_mass_kg)");
   }
   std::vector<EngineCapability> required_capabilities() const override { return {EngineCapability::multisphere_clumps}; }
+  std::string cannot_run(const std::vector<TestCase>& tests) const override {
+    for (const TestCase& t : tests)
+      if (t.scenario.sample_mass_kg <= 0)
+        return "clumps fill by mass, and test '" + t.name + "' has no sample_mass_kg (a levelled bed would cut them apart)";
+    return {};
+  }
 };
 
 }  // namespace
