@@ -16,11 +16,7 @@ struct Scores {
   double gap = 0, excess = 0;
 };
 
-Scores score(const DiagnosisModel& model, const TestSet& measured, const std::vector<std::string>& effects,
-             const ParamValues& values, const SegmentSettings& segments) {
-  const auto r = residuals_at(model, measured, effects, values, segments);
-  return {rms_gap(r, kAllResiduals), excess_gap(r)};
-}
+Scores score(const std::vector<ResidualEntry>& r) { return {rms_gap(r, kAllResiduals), excess_gap(r)}; }
 
 // Why the reference cannot run a candidate (empty: it can).
 std::string unsupported(const DiagnosisModel& reference, const Candidate& c) {
@@ -37,12 +33,13 @@ Confirmation confirm_diagnosis(const DiagnosisResult& d, const DiagnosisModel& e
   Confirmation out;
   out.explored_on = explored_label.empty() ? explored.name() : explored_label;
   out.confirmed_on = reference_label.empty() ? reference.name() : reference_label;
-  const auto add = [&](const std::string& label, const std::vector<std::string>& effects, const ParamValues& values) {
+  // The explored scores from the residuals the diagnosis kept; the reference predicts anew.
+  const auto add = [&](const std::string& label, const FitResult& fit) {
     ConfirmedFit f;
     f.label = label;
-    f.effects = effects;
-    const Scores e = score(explored, measured, effects, values, segments);
-    const Scores c = score(reference, measured, effects, values, segments);
+    f.effects = fit.effects;
+    const Scores e = score(fit.residuals);
+    const Scores c = score(residuals_at(reference, measured, fit.effects, fit.values, segments));
     out.predictions += 1;
     f.gap_explored = e.gap;
     f.excess_explored = e.excess;
@@ -54,7 +51,7 @@ Confirmation confirm_diagnosis(const DiagnosisResult& d, const DiagnosisModel& e
     }
     out.fits.push_back(f);
   };
-  add("baseline", {}, d.baseline.values);
+  add("baseline", d.baseline);
   std::size_t taken = 0;
   for (const Candidate& c : d.candidates) {
     if (taken == leaders) break;
@@ -64,7 +61,7 @@ Confirmation confirm_diagnosis(const DiagnosisResult& d, const DiagnosisModel& e
       out.not_confirmed.push_back(fmt::format("{}: {}", c.label, why));
       continue;
     }
-    add(c.label, c.effects, c.fit.values);
+    add(c.label, c.fit);
   }
   const Candidate* best = d.best_candidate();
   std::string best_line;

@@ -30,8 +30,9 @@ struct Confirmation {
   std::string summary;  // one paragraph, for the report and the console
 };
 
-// At most `leaders` fitted candidates, best first (d.candidates' order). The labels name the
-// two models in the report (empty: their name()).
+// At most `leaders` fitted candidates, best first (d.candidates' order). The explored scores are
+// those of the residuals d kept; the reference predicts each fit once. The labels name the two
+// models in the report (empty: their name()).
 Confirmation confirm_diagnosis(const DiagnosisResult& d, const DiagnosisModel& explored, const DiagnosisModel& reference,
                                const TestSet& measured, const SegmentSettings& segments, std::size_t leaders = 2,
                                const std::string& explored_label = {}, const std::string& reference_label = {});

@@ -72,12 +72,12 @@ void ProgressBoard::evaluation_done(int index, double objective, const std::stri
        << std::flush;
 }
 
-void ProgressBoard::batch_progress(std::size_t done, std::size_t total, double elapsed_s) {
+void ProgressBoard::batch_progress(std::size_t done, std::size_t total, double batch_elapsed_s) {
   std::lock_guard guard(mutex_);
   std::string left;
   if (done > 0 && done < total)
-    left = fmt::format(", ~{} left", clock(elapsed_s / static_cast<double>(done) * static_cast<double>(total - done)));
-  out_ << fmt::format("[{}] batch: {} of {} simulations done{}\n", clock(this->elapsed_s()), done, total, left) << std::flush;
+    left = fmt::format(", ~{} left", clock(batch_elapsed_s / static_cast<double>(done) * static_cast<double>(total - done)));
+  out_ << fmt::format("[{}] batch: {} of {} simulations done{}\n", clock(elapsed_s()), done, total, left) << std::flush;
 }
 
 void ProgressBoard::message(const std::string& text) {

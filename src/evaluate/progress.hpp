@@ -19,8 +19,8 @@ class ProgressBoard {
   void simulation_done(const std::string& key, const std::string& summary);
   void evaluation_done(int index, double objective, const std::string& parameters, bool is_best);
   // A batch of `total` simulations (a noise probe, a parallel prediction): `done` finished
-  // after `elapsed_s` seconds of the batch; prints the count and the time left at that pace.
-  void batch_progress(std::size_t done, std::size_t total, double elapsed_s);
+  // after `batch_elapsed_s` seconds of the batch; prints the count and the time left at that pace.
+  void batch_progress(std::size_t done, std::size_t total, double batch_elapsed_s);
   void message(const std::string& text);
   double elapsed_s() const;
 

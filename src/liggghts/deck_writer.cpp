@@ -7,6 +7,7 @@
 
 #include <fmt/format.h>
 
+#include "core/contact_law.hpp"
 #include "core/eepa.hpp"
 #include "core/error.hpp"
 
@@ -60,25 +61,14 @@ std::string preamble(const Scenario& s, double box_top_m, bool create_box) {
   return out;
 }
 
-// The contact law of a stage: elastic Hertz-Mindlin (the fill's), or the compression's with
-// the scenario's plasticity or cohesion.
-struct ContactLaw {
-  double plasticity_ratio = 0;              // > 0: EEPA (`edinburgh`)
-  double cohesion_energy_density_j_m3 = 0;  // > 0: `cohesion sjkr`
-};
-
-ContactLaw compression_law(const Scenario& s) {
-  if (s.contact_plasticity_ratio > 0 && s.cohesion_energy_density_j_m3 > 0)
-    throw ConfigError("contact plasticity and cohesion together are not supported: edinburgh carries its own adhesion");
-  if (s.cohesion_energy_density_j_m3 < 0)
-    throw ConfigError(fmt::format("cohesion_energy_density_j_m3 {} must not be negative", s.cohesion_energy_density_j_m3));
-  return {s.contact_plasticity_ratio, s.cohesion_energy_density_j_m3};
-}
+}  // namespace
 
 std::string contact_model(const ContactLaw& law) {
   return fmt::format("model {} tangential history{} rolling_friction cdt", law.plasticity_ratio > 0 ? "edinburgh" : "hertz",
                      law.cohesion_energy_density_j_m3 > 0 ? " cohesion sjkr" : "");
 }
+
+namespace {
 
 // The wall-wall entry (22) of a pair matrix never acts; it repeats the particle-wall value.
 std::string pair_matrix(double pp, double pw) { return fmt::format("2 {} {} {} {}", n(pp), n(pw), n(pw), n(pw)); }
@@ -103,9 +93,7 @@ std::string material_block(const MaterialSet& m, double timestep, const ContactL
     if (plasticity_ratio >= 1) throw ConfigError(fmt::format("contact_plasticity_ratio {} must be below 1", plasticity_ratio));
     out += eepa_property_lines(1 / (1 - plasticity_ratio));
   }
-  if (law.cohesion_energy_density_j_m3 > 0)
-    out += fmt::format("fix mcoh all property/global cohesionEnergyDensity peratomtypepair {}\n",
-                       pair_matrix(law.cohesion_energy_density_j_m3, law.cohesion_energy_density_j_m3));
+  if (law.cohesion_energy_density_j_m3 > 0) out += cohesion_property_line(law.cohesion_energy_density_j_m3);
   out += fmt::format("pair_style gran {}\n", contact_model(law));
   out += "pair_coeff * *\n";
   out += fmt::format("timestep {}\n", n(timestep));
@@ -180,6 +168,11 @@ std::string piston_stl(double radius_m) {
 }
 
 }  // namespace
+
+std::string cohesion_property_line(double energy_density_j_m3) {
+  return fmt::format("fix mcoh all property/global cohesionEnergyDensity peratomtypepair {}\n",
+                     pair_matrix(energy_density_j_m3, energy_density_j_m3));
+}
 
 std::string eepa_property_lines(double k2_over_k1) {
   std::string out;

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "core/packing.hpp"
+#include "core/contact_law.hpp"
 #include "core/scenario.hpp"
 
 namespace graincal::liggghts {
@@ -49,6 +50,11 @@ std::string vtk_dump_commands(long every_steps);
 // stiffness k2 = k2_over_k1 k1 on every pair, no adhesion and exponents 1.5
 // (core/eepa.hpp).
 std::string eepa_property_lines(double k2_over_k1);
+// The SJKR line (`cohesionEnergyDensity` on every pair).
+std::string cohesion_property_line(double energy_density_j_m3);
+// The sub-models of pair_style gran and fix wall/gran for a law, in the order LIGGGHTS takes
+// them: "model hertz|edinburgh tangential history [cohesion sjkr] rolling_friction cdt".
+std::string contact_model(const ContactLaw& law);
 
 // The Hertz-Mindlin contact material of a deck, types 1 = grain and 2 = wall: the
 // `fix property/global` lines youngsModulus and poissonsRatio (per type), coefficientRestitution,

@@ -107,14 +107,9 @@ ImpactDeck write_impact_deck(const ImpactCase& c) {
   d += fmt::format("fix m4 all property/global coefficientFriction peratomtypepair {}\n", pair(c.pair.static_friction));
   d += fmt::format("fix m5 all property/global coefficientRollingFriction peratomtypepair {}\n",
                    pair(c.pair.rolling_friction));
-  // LIGGGHTS takes the sub-models in this order: model, tangential, cohesion, rolling_friction.
-  const std::string model = fmt::format("model {} tangential history{} rolling_friction cdt",
-                                        c.plasticity_ratio > 0 ? "edinburgh" : "hertz",
-                                        c.cohesion_energy_density_j_m3 > 0 ? " cohesion sjkr" : "");
+  const std::string model = contact_model({c.plasticity_ratio, c.cohesion_energy_density_j_m3});
   if (c.plasticity_ratio > 0) d += eepa_property_lines(1 / (1 - c.plasticity_ratio));
-  if (c.cohesion_energy_density_j_m3 > 0)
-    d += fmt::format("fix mcoh all property/global cohesionEnergyDensity peratomtypepair {}\n",
-                     pair(c.cohesion_energy_density_j_m3));
+  if (c.cohesion_energy_density_j_m3 > 0) d += cohesion_property_line(c.cohesion_energy_density_j_m3);
   d += fmt::format("pair_style gran {}\npair_coeff * *\n", model);
   d += fmt::format("timestep {}\n", n(deck.timestep_s));
   d += fmt::format("create_atoms 1 single 0.0 0.0 {} units box\n", n(z1));

@@ -9,6 +9,7 @@
 
 #include <fmt/format.h>
 
+#include "core/contact_law.hpp"
 #include "core/eepa.hpp"
 #include "core/error.hpp"
 #include "core/packing.hpp"
@@ -30,22 +31,18 @@ constexpr double insertion_volume_fraction = 0.25;
 // 15 % more is inserted so that the levelling step has something to cut.
 constexpr double fill_solid_fraction = 0.6 * 1.15;
 
-// plasticity_ratio > 0: the EEPA law on every pair and wall, with the restitution and rolling
-// friction converted at reference_overlap_m, as the LIGGGHTS compression deck writes them.
-// cohesion_j_m3 > 0: SJKR cohesion on every pair and wall (not with plasticity, as in the deck).
-void set_materials(Simulation& sim, const MaterialSet& m, double plasticity_ratio = 0, double reference_overlap_m = 0,
-                   double cohesion_j_m3 = 0) {
-  if (plasticity_ratio > 0 && cohesion_j_m3 > 0)
-    throw ConfigError("contact plasticity and cohesion together are not supported: edinburgh carries its own adhesion");
-  if (cohesion_j_m3 < 0) throw ConfigError(fmt::format("cohesion_energy_density_j_m3 {} must not be negative", cohesion_j_m3));
+// law: the EEPA law on every pair and wall, with the restitution and rolling friction converted
+// at reference_overlap_m, or SJKR cohesion on every pair and wall, as the LIGGGHTS compression
+// deck writes them (core/contact_law.hpp validated it).
+void set_materials(Simulation& sim, const MaterialSet& m, const ContactLaw& law = {}, double reference_overlap_m = 0) {
   const auto pair = [&](const ElasticMaterial& other, const PairProperties& properties) {
-    if (plasticity_ratio == 0) {
+    if (law.plasticity_ratio == 0) {
       PairCoefficients c = mix_pair(m.particle, other, properties);
-      c.cohesion_energy_density_j_m3 = cohesion_j_m3;
+      c.cohesion_energy_density_j_m3 = law.cohesion_energy_density_j_m3;
       return c;
     }
     const PairProperties converted = edinburgh_pair_properties(properties, reference_overlap_m);
-    return with_eepa(mix_pair(m.particle, other, converted), plasticity_ratio, converted.restitution);
+    return with_eepa(mix_pair(m.particle, other, converted), law.plasticity_ratio, converted.restitution);
   };
   sim.particle_particle = pair(m.particle, m.particle_particle);
   const PairCoefficients wall = pair(m.wall, m.particle_wall);
@@ -103,8 +100,7 @@ class OedometerRun {
 
   // Switches to the scenario's material and runs exactly `time_s` (no early stop).
   void use_material() {
-    set_materials(sim_, s_.material, s_.contact_plasticity_ratio, kEepaReferenceOverlapRatio * s_.sizes.mean_radius_m(),
-                  s_.cohesion_energy_density_j_m3);
+    set_materials(sim_, s_.material, compression_law(s_), kEepaReferenceOverlapRatio * s_.sizes.mean_radius_m());
     sim_.dt_s = timestep_s(s_);
     result_.timestep_s = sim_.dt_s;
     result_.rayleigh_time_s = sim_.dt_s / s_.numerics.timestep_rayleigh_fraction;

@@ -50,14 +50,15 @@ void index_list(const Particles& p, const NeighborList& nl, PairForceScratch& s)
     v->resize(m);
 }
 
+// The contact laws a loop is instantiated for: Hertz, Hertz with SJKR cohesion, EEPA (with its
+// per-pair history).
+enum class Law { hertz, hertz_sjkr, eepa };
+
 // The contact law of entries [begin, end), touching or not (whether two grains touch is a coin
 // flip to the branch predictor, so every entry is computed and the open ones masked out): the
 // loop the compiler vectorises. The AVX2 clone (with gathers) is chosen at run time where the
 // CPU has it; FMA contraction is off for this file, so every clone gives the same bits.
 // Returns the largest overlap / min radius.
-// The contact laws a loop is instantiated for: Hertz, Hertz with SJKR cohesion, EEPA (with its
-// per-pair history).
-enum class Law { hertz, hertz_sjkr, eepa };
 
 template <Law L>
 [[gnu::always_inline]] inline double contact_loop_body(const PairCoefficients& c, double dt_s, const Particles& p,
