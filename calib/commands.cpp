@@ -3,6 +3,7 @@
 #include <iostream>
 
 #include "core/error.hpp"
+#include "core/run_folder.hpp"
 #include "evaluate/engines.hpp"
 #include "runner/interrupt.hpp"
 
@@ -19,6 +20,9 @@ void run_command(const std::function<void()>& body, int other_error_code) {
   } catch (const ConfigError& e) {
     std::cerr << "error: " << e.what() << "\n";
     set_exit_code(2);
+  } catch (const RunFolderError& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    set_exit_code(kExitRunFolder);
   } catch (const std::exception& e) {
     if (other_error_code == 0) throw;
     std::cerr << "error: " << e.what() << "\n";

@@ -14,8 +14,12 @@ void register_all(CLI::App& app);
 // The exit code set by the subcommand that ran.
 int exit_code();
 void set_exit_code(int code);
-// Runs a subcommand's body. A configuration error prints "error: ..." and exits 2; any other
-// exception does the same with other_error_code, or propagates when that is 0.
+// A run folder that cannot take files (full, read-only) ends a command with this code
+// (sysexits' EX_TEMPFAIL: the same command again, once the disk is fixed, goes on).
+inline constexpr int kExitRunFolder = 75;
+// Runs a subcommand's body. A configuration error prints "error: ..." and exits 2, a run
+// folder that cannot take files exits kExitRunFolder; any other exception does the same with
+// other_error_code, or propagates when that is 0.
 void run_command(const std::function<void()>& body, int other_error_code = 0);
 
 // The options of the commands that run a job's simulations (fit, diagnose, sensitivity).

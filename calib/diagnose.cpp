@@ -58,7 +58,7 @@ void register_diagnose(CLI::App& app) {
       CalibrationJob job = load_job_file(options->job_file);
       const auto engine = engine_for_job(job, options->run);
       ProgressBoard board(std::cerr);
-      Evaluator evaluator(*engine, job.run_dir, simulations_at_once(job), &board);
+      Evaluator evaluator(*engine, job.run_dir, simulations_at_once(job), &board, job.executor.retries);
 
       diagnosis::DiagnoseJobOptions o;
       o.evaluations = options->evaluations;
@@ -85,7 +85,8 @@ void register_diagnose(CLI::App& app) {
         JobRunOptions reference_run = options->run;
         reference_run.engine = options->confirm_engine;
         confirm_engine = engine_for_job(reference_job, reference_run);
-        confirm_evaluator = std::make_unique<Evaluator>(*confirm_engine, job.run_dir, simulations_at_once(job), &board);
+        confirm_evaluator = std::make_unique<Evaluator>(*confirm_engine, job.run_dir, simulations_at_once(job), &board,
+                                                              job.executor.retries);
         o.confirm_evaluator = confirm_evaluator.get();
       }
       const auto r = diagnosis::diagnose_job(job, o, evaluator, board, out);

@@ -30,7 +30,7 @@ void register_fit(CLI::App& app) {
       // The engine is part of the run folder: the two engines never share cache entries anyway.
       const auto engine = engine_for_job(job, options->run);
       ProgressBoard board(std::cerr);
-      Evaluator evaluator(*engine, job.run_dir, simulations_at_once(job), &board);
+      Evaluator evaluator(*engine, job.run_dir, simulations_at_once(job), &board, job.executor.retries);
       const CalibrationResult result = calibrate(job, evaluator, board);
       const std::filesystem::path out = options->out_dir.empty() ? job.run_dir / "result" : std::filesystem::path(options->out_dir);
       write_calibration_outputs(job, result, out);

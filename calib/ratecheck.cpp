@@ -49,7 +49,7 @@ void register_ratecheck(CLI::App& app) {
       settings.tolerance = options->tolerance;
       const auto engine = make_engine(job.engine, job.mpi_ranks, job.run_dir);
       ProgressBoard board(std::cerr);
-      Evaluator evaluator(*engine, job.run_dir, job.parallel_runs, &board);
+      Evaluator evaluator(*engine, job.run_dir, job.parallel_runs, &board, job.executor.retries);
       const RateCheckResult result =
           check_rates(job, evaluator, settings, [](const std::string& line) { std::cerr << line << "\n"; });
       const auto file = job.run_dir / "rate_check.json";

@@ -57,7 +57,7 @@ void register_sensitivity(CLI::App& app) {
       if (!job.sensitivity) throw ConfigError(options->job_file + ": no [sensitivity] section");
       const auto engine = engine_for_job(job, options->run);
       ProgressBoard board(std::cerr);
-      Evaluator evaluator(*engine, job.run_dir, simulations_at_once(job), &board);
+      Evaluator evaluator(*engine, job.run_dir, simulations_at_once(job), &board, job.executor.retries);
       const SensitivityReport report = run_sensitivity(job, evaluator, board);
       const std::filesystem::path out =
           options->out_dir.empty() ? job.run_dir / "sensitivity" : std::filesystem::path(options->out_dir);

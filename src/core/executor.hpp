@@ -21,6 +21,9 @@ struct ExecutorSettings {
   enum class Kind { local, slurm };
   Kind kind = Kind::local;
   int max_queued = 0;  // slurm: runs submitted at once (the evaluator's N); 0: parallel_runs
+  // A run killed by a signal or stopped at its time limit is tried this many more times
+  // before it counts as failed (evaluate/evaluator.hpp).
+  int retries = 1;
   SlurmOptions slurm;
 };
 

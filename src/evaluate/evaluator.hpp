@@ -20,14 +20,21 @@ struct SimulationOutcome {
   bool from_cache = false;
 };
 
+inline constexpr int kDefaultRunRetries = 1;
+
 class Evaluator {
  public:
-  Evaluator(const Engine& engine, std::filesystem::path run_dir, int parallel_runs, ProgressBoard* board = nullptr);
+  // A run that crashed or timed out is tried `retries` more times before it counts as failed.
+  // A run folder that cannot take files (core/run_folder.hpp) throws RunFolderError out of
+  // run_all once the runs under way have ended.
+  Evaluator(const Engine& engine, std::filesystem::path run_dir, int parallel_runs, ProgressBoard* board = nullptr,
+            int retries = kDefaultRunRetries);
   std::vector<SimulationOutcome> run_all(const std::vector<Scenario>& scenarios);
   std::string key_of(const Scenario& scenario) const;
   std::filesystem::path folder_of(const std::string& key) const { return run_dir_ / "sims" / key; }
   int simulations_run() const { return simulations_run_; }
   int cache_hits() const { return cache_hits_; }
+  int retries_made() const { return retries_made_; }
   const Engine& engine() const { return engine_; }
 
  private:
@@ -36,7 +43,8 @@ class Evaluator {
   std::filesystem::path run_dir_;
   int parallel_runs_;
   ProgressBoard* board_;
-  std::atomic<int> simulations_run_{0}, cache_hits_{0};
+  int retries_;
+  std::atomic<int> simulations_run_{0}, cache_hits_{0}, retries_made_{0};
   // One lock per cache key: a batch may hold the same scenario twice (a clamped difference
   // step, a repeated point); the second waits and reads the cache instead of running the
   // same deck in the same folder at once (which once garbled a series file).

@@ -47,7 +47,7 @@ const Keys kObjectiveKeys = {"grid_points", "loading_weight", "unloading_weight"
 const Keys kOptimizerKeys = {"algorithm", "max_evaluations", "relative_x_tolerance", "relative_f_tolerance",
                              "initial_step", "random_seed", "jacobian_step"};
 const Keys kDiagnosisKeys = {"evaluations", "baseline_evaluations", "noise_replicates", "selfcheck"};
-const Keys kExecutorKeys = {"kind", "max_queued", "partition", "account", "time_limit_s", "tasks_per_run",
+const Keys kExecutorKeys = {"kind", "retries", "max_queued", "partition", "account", "time_limit_s", "tasks_per_run",
                             "cpus_per_task", "extra_args", "poll_interval_s"};
 const Keys kSelfCheckKeys = {"effects", "include_null", "lab_packing_seed", "measure_wall_forces", "planted"};
 const Keys kMaterialKeys = {"name", "source", "particle", "wall", "particle_particle", "particle_wall"};
@@ -351,9 +351,10 @@ ExecutorSettings read_executor(const Section& s, int mpi_ranks, int parallel_run
   const auto parsed = executor_kind_from_string(kind);
   if (!parsed) s.error_at(s.node_of("kind"), "kind", fmt::format("'{}' is not 'local' or 'slurm'", kind));
   e.kind = *parsed;
+  e.retries = static_cast<int>(s.integer("retries", 0, 10, e.retries));
   if (e.kind == ExecutorSettings::Kind::local) {
     for (const auto& key : kExecutorKeys)
-      if (key != "kind" && s.has(key)) s.error_at(s.node_of(key), key, "does not apply to kind 'local'");
+      if (key != "kind" && key != "retries" && s.has(key)) s.error_at(s.node_of(key), key, "does not apply to kind 'local'");
     return e;
   }
   e.max_queued = static_cast<int>(s.integer("max_queued", 1, 10000, parallel_runs));

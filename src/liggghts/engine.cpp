@@ -13,6 +13,7 @@
 
 #include "core/text_file.hpp"
 #include "core/hash.hpp"
+#include "core/run_folder.hpp"
 #include "core/scenario_json.hpp"
 #include "liggghts/deck_writer.hpp"
 #include "liggghts/output_parser.hpp"
@@ -31,7 +32,7 @@ constexpr const char* kResultFormat = "graincal-result-2";
 
 void write_files(const fs::path& dir, const DeckFiles& files) {
   fs::create_directories(dir);
-  for (const auto& [name, text] : files) std::ofstream(dir / name, std::ios::binary) << text;
+  for (const auto& [name, text] : files) write_file_atomically(dir / name, text);
 }
 
 // One lock per packing hash: parallel evaluations that need the same fill wait for it.
@@ -141,7 +142,7 @@ Expected<fs::path> LiggghtsEngine::fill(const Scenario& scenario, const Progress
   };
   const ProcessOutcome outcome = launcher_->run(spec, tick, options_.cancel);
   if (auto failure = check_run(outcome, dir, "GRAINCAL_FILL_DONE", limit)) return tl::unexpected(*failure);
-  std::ofstream(dir / "done") << "ok\n";
+  write_file_atomically(dir / "done", "ok\n");
   return dir;
 }
 
@@ -178,7 +179,7 @@ Expected<SimulationResult> LiggghtsEngine::run_deck(const Scenario& s, const Dec
   // The same deck as a killed session's job, still queued or running: leave its files be.
   if (!launcher_->holds_earlier_run(work_dir, spec.output_path)) {
     write_files(work_dir, deck);
-    std::ofstream(work_dir / "scenario.json") << to_json(s).dump(2) << "\n";
+    write_file_atomically(work_dir / "scenario.json", to_json(s).dump(2) + "\n");
   }
   const auto tick = [&](double elapsed) {
     if (!progress) return;

@@ -15,6 +15,7 @@
 
 #include <fmt/format.h>
 
+#include "core/run_folder.hpp"
 #include "core/text_file.hpp"
 
 namespace graincal {
@@ -73,12 +74,6 @@ std::string trimmed(const std::string& text) {
   const auto begin = text.find_first_not_of(" \t\r\n");
   if (begin == std::string::npos) return "";
   return text.substr(begin, text.find_last_not_of(" \t\r\n") - begin + 1);
-}
-
-void write_atomically(const fs::path& path, const std::string& text) {
-  const fs::path tmp = path.string() + ".tmp";
-  std::ofstream(tmp, std::ios::binary) << text;
-  fs::rename(tmp, path);
 }
 
 SlurmJobStatus query(const std::string& id, const fs::path& work_dir = {}) {
@@ -219,7 +214,7 @@ tl::expected<std::string, std::string> submit_slurm_job(const ProcessSpec& spec,
   std::error_code ignored;
   fs::remove(work_dir / kSlurmExitCodeFile, ignored);
   fs::remove(work_dir / kSlurmJobIdFile, ignored);
-  write_atomically(script, slurm_batch_script(spec));
+  write_file_atomically(script, slurm_batch_script(spec));
   // Counted until the new job is registered, so that a Ctrl-C meanwhile still cancels it.
   ++sbatch_running;
   struct Done {
@@ -237,7 +232,7 @@ tl::expected<std::string, std::string> submit_slurm_job(const ProcessSpec& spec,
   ++submissions;
   const std::string id = m[2].str();
   register_job(id);  // run_slurm's InFlight lets go of it
-  write_atomically(work_dir / kSlurmJobIdFile, id + "\n");
+  write_file_atomically(work_dir / kSlurmJobIdFile, id + "\n");
   return id;
 }
 

@@ -11,6 +11,7 @@
 #include <fmt/ranges.h>
 
 #include "analysis/identifiability.hpp"
+#include "core/run_folder.hpp"
 #include "core/scenario_json.hpp"
 #include "numerics/optimize.hpp"
 
@@ -241,9 +242,9 @@ CalibrationResult calibrate(const CalibrationJob& job, Evaluator& evaluator, Pro
   const ParameterSpace& space = problem.space();
   CalibrationResult result;
   fs::create_directories(job.run_dir);
-  std::ofstream journal(job.run_dir / "journal.jsonl", std::ios::app);
-  journal << nlohmann::json{{"event", "start"}, {"job", job.name}, {"time", static_cast<long>(std::time(nullptr))}}.dump()
-          << "\n";
+  const fs::path journal = job.run_dir / "journal.jsonl";
+  append_line(journal,
+              nlohmann::json{{"event", "start"}, {"job", job.name}, {"time", static_cast<long>(std::time(nullptr))}}.dump());
   board.set_plan(job.optimizer.max_evaluations);
   board.message(fmt::format("fitting {} parameter(s) to {} test(s), {} packing seed(s) each, {} simulations at once{}",
                             space.size(), job.tests.size(), job.packing_seeds.size(), simulations_at_once(job),
@@ -259,7 +260,7 @@ CalibrationResult calibrate(const CalibrationJob& job, Evaluator& evaluator, Pro
       best = e.objective;
       result.best = e;
     }
-    journal << evaluation_json(e, index).dump() << "\n" << std::flush;
+    append_line(journal, evaluation_json(e, index).dump());
     for (const auto& f : e.failures) board.message("run failed, calibration goes on: " + f);
     board.evaluation_done(index, e.nrmse, describe(space, e.physical), is_best);
     result.history.push_back(std::move(e));
@@ -288,7 +289,8 @@ CalibrationResult calibrate(const CalibrationJob& job, Evaluator& evaluator, Pro
   board.message(fmt::format("uncertainty: {} Jacobian evaluations around the optimum", 2 * space.size()));
   LocalIdentifiability local = local_identifiability(problem, result.best);
   for (auto& e : local.evaluations) {
-    journal << evaluation_json(e, ++index).dump() << "\n";
+    append_line(journal, evaluation_json(e, ++index).dump());
+    for (const auto& f : e.failures) board.message("run failed, calibration goes on: " + f);
     result.history.push_back(std::move(e));
   }
   result.identifiability = local.json;
@@ -333,7 +335,7 @@ CalibrationResult calibrate(const CalibrationJob& job, Evaluator& evaluator, Pro
   result.simulations_run = evaluator.simulations_run();
   result.cache_hits = evaluator.cache_hits();
   result.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  journal << nlohmann::json{{"event", "finished"}, {"best_index", result.optimization.evaluations}}.dump() << "\n";
+  append_line(journal, nlohmann::json{{"event", "finished"}, {"best_index", result.optimization.evaluations}}.dump());
   return result;
 }
 

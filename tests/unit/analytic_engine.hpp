@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cmath>
 #include <functional>
+#include <optional>
 #include <thread>
 
 #include "core/engine.hpp"
@@ -16,6 +17,8 @@ namespace graincal::fakes {
 class AnalyticEngine final : public Engine {
  public:
   std::function<bool(const Scenario&)> fails_when;  // optional
+  // optional: the failure of the n-th run (1-based), if it fails
+  std::function<std::optional<Failure>(int run)> failure_of_run;
   mutable std::atomic<int> runs{0};
   std::chrono::milliseconds run_time{0};  // a run takes this long (to provoke races)
 
@@ -24,8 +27,10 @@ class AnalyticEngine final : public Engine {
   std::string fingerprint(const Scenario& s) const override { return "analytic-1\n" + to_json(s).dump(); }
 
   Expected<SimulationResult> run(const Scenario& s, const std::filesystem::path&, const ProgressFn&) const override {
-    ++runs;
+    const int run_number = ++runs;
     std::this_thread::sleep_for(run_time);
+    if (failure_of_run)
+      if (auto failure = failure_of_run(run_number)) return tl::unexpected(*failure);
     if (fails_when && fails_when(s)) return fail(Failure::Kind::lost_atoms, "ERROR: Lost atoms (analytic stand-in)");
     const double g = s.material.particle.shear_modulus_pa, mu = s.material.particle_particle.static_friction;
     const auto hertz = [&](double f) { return 0.05 * std::pow(f / g, 2.0 / 3.0) * (1 + 0.8 * (0.6 - mu)); };

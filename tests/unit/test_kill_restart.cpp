@@ -1,7 +1,7 @@
 // A calibration killed with SIGKILL at random moments and restarted each time ends with the
 // result of one uninterrupted run, and its run folder holds no more simulations than that
 // run's: no finished simulation is lost or run twice. The CLI runs a CI-scale fit on the native
-// kernel (deterministic, about a second a simulation), so that the kills land in the fill, in
+// kernel (deterministic, a fraction of a second a simulation), so that the kills land in the fill, in
 // compressions, between evaluations and in the uncertainty step alike.
 #include <gtest/gtest.h>
 
@@ -20,96 +20,24 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
+#include "common/calib_fit_process.hpp"
 #include "core/text_file.hpp"
 
 namespace fs = std::filesystem;
+using namespace graincal::test_fit;
 
 namespace {
 
 const fs::path kData = GRAINCAL_TEST_DATA;
 
-// The CI-scale oedometer (tests/data/ci_scale) on the native kernel, G and mu_s free.
+// The CI-scale oedometer on the native kernel, G and mu_s free.
 void write_job(const fs::path& dir) {
   fs::create_directories(dir);
-  std::ofstream(dir / "job.toml") << fmt::format(R"(name = "kill-restart"
-engine = "native"
-parallel_runs = 2
-run_dir = "runs"
-material = "{}"
-
-[apparatus]
-diameter_m = 0.040
-height_m = 0.080
-fill_height_m = 0.040
-
-[protocol]
-preload_force_n = 5.0
-preload_speed_m_s = 4.16667e-4
-target_force_n = 100.0
-loading_speed_m_s = 8.33333e-3
-unloading_speed_m_s = 8.33333e-3
-end_force_n = 2.0
-
-[particles]
-distribution = "discrete"
-radius_m = [0.0035, 0.0040, 0.0045]
-mass_fraction = [0.3, 0.4, 0.3]
-
-[numerics]
-packing_seeds = [2, 3]
-piston_speedup = 2.4
-preload_speedup = 20.0
-output_interval_s = 2.5e-4
-wall_time_limit_s = 300
-
-[numerics.fill]
-insertion_time_s = 0.1
-settle_time_s = 0.3
-kinetic_energy_settled_j_per_particle = 1e-8
-
-[[test]]
-name = "d40"
-measurement = "{}"
-
-[[free]]
-name = "shear_modulus_pa"
-lower = 2e6
-upper = 60e6
-scale = "log"
-start = 22e6
-
-[[free]]
-name = "static_friction"
-lower = 0.1
-upper = 1.0
-start = 0.3
-
-[optimizer]
-algorithm = "lm"
-max_evaluations = 6
-)",
-                                                 (fs::absolute(kData) / "../../data/materials/sunflower.toml").string(),
-                                                 (dir / "lab.csv").string());
+  std::ofstream(dir / "job.toml") << ci_scale_job_toml(
+      {"kill-restart", "native", "runs", (dir / "lab.csv").string()});
 }
 
-pid_t start_fit(const fs::path& dir) {
-  const pid_t pid = fork();
-  if (pid == 0) {
-    const int log = ::open((dir / "fit.log").c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
-    dup2(log, 1);
-    dup2(log, 2);
-    chdir(dir.c_str());
-    execl(GRAINCAL_CALIB_EXE, "calib", "fit", "job.toml", nullptr);
-    _exit(127);
-  }
-  return pid;
-}
-
-int wait_for(pid_t pid) {
-  int status = 0;
-  waitpid(pid, &status, 0);
-  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-}
+pid_t start_fit(const fs::path& dir) { return start_calib_fit(dir); }
 
 std::size_t simulation_folders(const fs::path& run_dir) {
   std::size_t n = 0;
@@ -120,15 +48,8 @@ std::size_t simulation_folders(const fs::path& run_dir) {
 }
 
 // "simulation <key> done" lines of a fit log: one per simulation a process finished running
-// (cache hits print none).
-std::size_t finished_simulations(const std::string& log) {
-  std::size_t n = 0;
-  for (std::size_t at = log.find("simulation "); at != std::string::npos; at = log.find("simulation ", at + 1)) {
-    const std::size_t line_end = log.find('\n', at);
-    if (log.substr(at, line_end - at).find(" done:") != std::string::npos) ++n;
-  }
-  return n;
-}
+// (cache hits print none; no run fails here).
+std::size_t finished_simulations(const std::string& log) { return finished_count(log); }
 
 nlohmann::json result_of(const fs::path& dir) {
   return nlohmann::json::parse(graincal::read_text_file(dir / "runs" / "result" / "result.json"));
@@ -155,18 +76,10 @@ TEST(KillRestart, RandomSigkillsThenRestartsEndWithTheUninterruptedResult) {
   ASSERT_EQ(wait_for(start_fit(straight)), 0) << graincal::read_text_file(straight / "fit.log");
   const double straight_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
-  // Four kills, each after 5-20 % of an uninterrupted run's time (a restart that finds most of
-  // the work done would otherwise finish before its kill), each restart going on from the
-  // folder the last one left.
+  // Four kills at random moments (calib_fit_process.hpp), each restart going on from the folder
+  // the last one left.
   std::mt19937 rng(20261218);
-  std::uniform_real_distribution<double> moment(0.05, 0.2);
-  int kills = 0;
-  for (int attempt = 0; attempt < 4; ++attempt) {
-    const pid_t pid = start_fit(killed);
-    std::this_thread::sleep_for(std::chrono::duration<double>(moment(rng) * straight_s));
-    if (kill(pid, SIGKILL) == 0) ++kills;
-    wait_for(pid);
-  }
+  const int kills = kill_at_random_moments(killed, {}, rng, straight_s, 4);
   const std::size_t finished_before_last = finished_simulations(graincal::read_text_file(killed / "fit.log"));
   ASSERT_EQ(wait_for(start_fit(killed)), 0) << graincal::read_text_file(killed / "fit.log");
   EXPECT_GE(kills, 3);

@@ -222,6 +222,8 @@ TEST(SlurmConfig, ExecutorTableIsRead) {
   CalibrationJob local = load_job_file(kData + "/config/good_job.toml");
   EXPECT_EQ(local.executor.kind, ExecutorSettings::Kind::local);
   EXPECT_EQ(simulations_at_once(local), 2);  // parallel_runs
+  EXPECT_EQ(local.executor.retries, 1);
+  EXPECT_EQ(load_job_file(job_with_executor("retries", "retries = 0")).executor.retries, 0);  // under kind 'local' too
   set_executor_kind(local, "slurm");       // calib --executor slurm
   EXPECT_EQ(local.executor.kind, ExecutorSettings::Kind::slurm);
   EXPECT_EQ(simulations_at_once(local), 2);  // no max_queued: parallel_runs
@@ -242,6 +244,7 @@ TEST(SlurmConfig, BadExecutorFieldsNameFileLineAndField) {
             ":6: field 'executor.extra_args': '--wrap=id' is not an sbatch option graincal passes on (--qos=NAME, "
             "--constraint=NAME, --reservation=NAME, --mem-per-cpu=N[K|M|G], --mem=N[K|M|G], --exclusive, --nice=N)");
   EXPECT_EQ(executor_error("kind = \"slurm\"\nmax_queued = 0"), ":6: field 'executor.max_queued': must be in [1, 10000], got 0");
+  EXPECT_EQ(executor_error("retries = 11"), ":5: field 'executor.retries': must be in [0, 10], got 11");
   EXPECT_EQ(executor_error("kind = \"local\"\npartition = \"batch\""),
             ":6: field 'executor.partition': does not apply to kind 'local'");
   EXPECT_EQ(executor_error("kind = \"slurm\"\nqueue = \"batch\""), ":6: field 'executor.queue': unknown field");
