@@ -35,7 +35,7 @@ Expected<SimulationResult> NativeEngine::run(const Scenario& scenario, const std
     progress(q);
   };
   try {
-    SimulationResult r = run_oedometer(scenario, work_dir, adapt, kernel_);
+    SimulationResult r = run_oedometer(scenario, work_dir, adapt, kernel_, &fills_);
     for (double f : r.series.piston_force_n)
       if (!std::isfinite(f)) return fail(Failure::Kind::nan, "NaN in the native kernel's piston force");
     r.engine = name();

@@ -1,6 +1,7 @@
 #pragma once
 // The native Hertz-Mindlin kernel behind the common Engine interface.
 #include "core/engine.hpp"
+#include "native/fill_cache.hpp"
 #include "native/oedometer.hpp"
 
 namespace graincal::native {
@@ -19,8 +20,12 @@ class NativeEngine final : public Engine {
   Expected<SimulationResult> run(const Scenario& scenario, const std::filesystem::path& work_dir,
                                  const graincal::ProgressFn& progress) const override;
 
+  // Fills held for the runs of this engine (the process's fit, diagnosis or sensitivity run).
+  FillCache& fills() const { return fills_; }
+
  private:
   KernelOptions kernel_;  // not in the fingerprint: it changes no result
+  mutable FillCache fills_;
 };
 
 }  // namespace graincal::native

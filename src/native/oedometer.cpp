@@ -13,6 +13,7 @@
 #include "core/eepa.hpp"
 #include "core/error.hpp"
 #include "core/packing.hpp"
+#include "native/fill_cache.hpp"
 #include "native/simulation.hpp"
 #include "native/vtk_output.hpp"
 
@@ -175,6 +176,19 @@ class OedometerRun {
 
   Simulation& sim() { return sim_; }
 
+  FillState fill_state() const { return {sim_, result_, next_output_s_, steps_, particle_steps_}; }
+  void start_from(const FillState& fill) {
+    const int threads = sim_.threads;
+    const bool plain = sim_.plain_pair_loop;
+    sim_ = fill.sim;
+    sim_.threads = threads;  // the kernel options of this run (the same bits for any)
+    sim_.plain_pair_loop = plain;
+    result_ = fill.result;
+    next_output_s_ = fill.next_output_s;
+    steps_ = fill.steps;
+    particle_steps_ = fill.particle_steps;
+  }
+
  private:
   double piston_force() const { return -sim_.loads().piston_n.z; }
 
@@ -312,14 +326,19 @@ std::vector<Sphere> insert_random_packing(const Scenario& s) {
 }
 
 SimulationResult run_oedometer(const Scenario& s, const std::filesystem::path& work_dir,
-                               const ProgressFn& on_progress, const KernelOptions& kernel) {
+                               const ProgressFn& on_progress, const KernelOptions& kernel, FillCache* fills) {
   OedometerRun run(s, work_dir, on_progress, kernel);
-  run.load(insert_random_packing(s));
-  const FillSettings& fill = s.numerics.fill;
-  // The whole column is inserted at once; it falls during insertion_time and settles after.
-  run.settle(fill.insertion_time_s, fill.insertion_time_s + fill.settle_time_s);
-  run.level();
-  run.settle(0.1 * fill.settle_time_s, fill.settle_time_s);
+  const auto fill = [&] {
+    run.load(insert_random_packing(s));
+    const FillSettings& settings = s.numerics.fill;
+    // The whole column is inserted at once; it falls during insertion_time and settles after.
+    run.settle(settings.insertion_time_s, settings.insertion_time_s + settings.settle_time_s);
+    run.level();
+    run.settle(0.1 * settings.settle_time_s, settings.settle_time_s);
+    return run.fill_state();
+  };
+  if (fills) run.start_from(*fills->get(fill_key(s), fill));
+  else fill();
   run.record_fill();
   run.compress();
   return run.finish();

@@ -38,10 +38,14 @@ struct KernelOptions {
   bool plain_pair_loop = false;  // the plain pair loop instead of the batched passes (baseline)
 };
 
+class FillCache;
+
 // work_dir: VTK frames go to work_dir/vtk (particles_NNNN.vtp, geometry_NNNN.vtp,
-// particles.pvd) at each stage change; empty path: no files.
+// particles.pvd) at each stage change; empty path: no files. With `fills`, a fill another run
+// made with the same inputs is reused (native/fill_cache.hpp: the same bits either way).
 SimulationResult run_oedometer(const Scenario& s, const std::filesystem::path& work_dir,
-                               const ProgressFn& on_progress = {}, const KernelOptions& kernel = {});
+                               const ProgressFn& on_progress = {}, const KernelOptions& kernel = {},
+                               FillCache* fills = nullptr);
 
 // How run_oedometer_from_packing prepares a given packing before the piston comes in.
 enum class PackingSettle {
