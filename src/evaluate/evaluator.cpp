@@ -44,6 +44,10 @@ std::mutex& Evaluator::key_lock(const std::string& key) {
   return key_locks_[key];
 }
 
+void Evaluator::stop_if_unwritable(const fs::path& dir) const {
+  if (auto problem = run_folder_problem(dir)) throw RunFolderError(run_folder_stop_message(run_dir_, *problem));
+}
+
 SimulationOutcome Evaluator::run_one(const Scenario& scenario) {
   SimulationOutcome outcome{key_of(scenario), fail(Failure::Kind::io, "not run"), false};
   const fs::path dir = folder_of(outcome.key);
@@ -68,7 +72,7 @@ SimulationOutcome Evaluator::run_one(const Scenario& scenario) {
     }
   }
   // A folder that cannot take a run's files stops the job before the run, not after it.
-  if (auto problem = run_folder_problem(dir)) throw RunFolderError(run_folder_stop_message(run_dir_, *problem));
+  stop_if_unwritable(dir);
   try {
     fs::create_directories(dir);
   } catch (const fs::filesystem_error& e) {
@@ -90,7 +94,7 @@ SimulationOutcome Evaluator::run_one(const Scenario& scenario) {
     }
     // A run that failed, or read its files, on a disk that filled or turned read-only meanwhile
     // tells nothing about its deck: stop rather than score (or cache) it.
-    if (auto problem = run_folder_problem(dir)) throw RunFolderError(run_folder_stop_message(run_dir_, *problem));
+    stop_if_unwritable(dir);
     if (outcome.result || threw || attempt >= retries_ || !worth_retrying(outcome.result.error().kind)) break;
     if (board_)
       board_->message(fmt::format("simulation {} failed ({}: {}); trying it again ({} of {})", outcome.key.substr(0, 12),

@@ -39,6 +39,7 @@ class Evaluator {
 
  private:
   SimulationOutcome run_one(const Scenario& scenario);
+  void stop_if_unwritable(const std::filesystem::path& dir) const;  // throws RunFolderError
   const Engine& engine_;
   std::filesystem::path run_dir_;
   int parallel_runs_;
