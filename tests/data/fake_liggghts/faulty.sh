@@ -53,6 +53,8 @@ wait $!
 kill -KILL $pid 2>/dev/null
 wait $pid 2>/dev/null
 echo "end $sum $kind" >> "$log"
+# The killed run may have left half a line: LIGGGHTS's own messages start on a line of their own.
+echo
 case $kind in
   crash) trap - TERM INT; kill -SEGV $$ ;;
   hang) sleep 3600 & wait $! ;;
