@@ -100,7 +100,6 @@ SimulationOutcome Evaluator::run_one(const Scenario& scenario) {
       board_->message(fmt::format("simulation {} failed ({}: {}); trying it again ({} of {})", outcome.key.substr(0, 12),
                                   to_string(outcome.result.error().kind), outcome.result.error().message,
                                   attempt + 1, retries_));
-    ++retries_made_;
   }
   ++simulations_run_;
   if (outcome.result) {

@@ -34,7 +34,6 @@ class Evaluator {
   std::filesystem::path folder_of(const std::string& key) const { return run_dir_ / "sims" / key; }
   int simulations_run() const { return simulations_run_; }
   int cache_hits() const { return cache_hits_; }
-  int retries_made() const { return retries_made_; }
   const Engine& engine() const { return engine_; }
 
  private:
@@ -45,7 +44,7 @@ class Evaluator {
   int parallel_runs_;
   ProgressBoard* board_;
   int retries_;
-  std::atomic<int> simulations_run_{0}, cache_hits_{0}, retries_made_{0};
+  std::atomic<int> simulations_run_{0}, cache_hits_{0};
   // One lock per cache key: a batch may hold the same scenario twice (a clamped difference
   // step, a repeated point); the second waits and reads the cache instead of running the
   // same deck in the same folder at once (which once garbled a series file).

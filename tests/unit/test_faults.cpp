@@ -20,10 +20,8 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
-#include <map>
 #include <random>
 #include <regex>
-#include <sstream>
 #include <thread>
 
 #include <fmt/format.h>
