@@ -77,6 +77,11 @@ RateCheckRow compare(const std::vector<GridCurve>& base, const std::vector<GridC
 
 }  // namespace
 
+double approach_speedup_for(double approach_speedup, double job_preload_speedup, double preload_speedup) {
+  if (approach_speedup <= 0) return 0;
+  return std::max(1.0, approach_speedup * job_preload_speedup / preload_speedup);
+}
+
 RateCheckResult check_rates(const CalibrationJob& job, Evaluator& evaluator, const RateCheckSettings& settings,
                             const std::function<void(const std::string&)>& say) {
   if (settings.test >= job.tests.size())
@@ -101,6 +106,7 @@ RateCheckResult check_rates(const CalibrationJob& job, Evaluator& evaluator, con
   while (result.seeds.size() < seeds) result.seeds.push_back(++next);
   const double base_preload = test.scenario.numerics.preload_speedup;
   const double base_loading = test.scenario.numerics.piston_speedup;
+  const double base_approach = test.scenario.numerics.approach_speedup;
 
   // Runs the test's packings at the given speed-ups (one batch: the evaluator runs it in parallel).
   const auto run = [&](double preload_speedup, double piston_speedup) {
@@ -111,6 +117,7 @@ RateCheckResult check_rates(const CalibrationJob& job, Evaluator& evaluator, con
           [&](Scenario& s) {
             s.numerics.preload_speedup = preload_speedup;
             s.numerics.piston_speedup = piston_speedup;
+            s.numerics.approach_speedup = approach_speedup_for(base_approach, base_preload, preload_speedup);
           },
           seed, 0));
     std::vector<GridCurve> curves;
@@ -192,6 +199,8 @@ RateCheckResult check_rates(const CalibrationJob& job, Evaluator& evaluator, con
         result.recommended_preload_speedup = base_preload;
     }
   }
+  result.recommended_approach_speedup =
+      approach_speedup_for(base_approach, base_preload, result.recommended_preload_speedup);
   double recommended_steps = result.baseline.mean_steps;
   for (const auto& r : result.rows)
     if (r.passes && r.preload_speedup == result.recommended_preload_speedup &&
@@ -223,7 +232,10 @@ nlohmann::json RateCheckResult::to_json() const {
           {"peak_travel_band_m", peak_travel_band_m},
           {"baseline", row_json(baseline)},
           {"candidates", rows_json},
-          {"recommended", {{"preload_speedup", recommended_preload_speedup}, {"piston_speedup", recommended_piston_speedup}}},
+          {"recommended",
+           {{"preload_speedup", recommended_preload_speedup},
+            {"piston_speedup", recommended_piston_speedup},
+            {"approach_speedup", recommended_approach_speedup}}},
           {"steps_saved_fraction", steps_saved_fraction},
           {"simulations_run", simulations_run},
           {"cache_hits", cache_hits}};
@@ -243,9 +255,12 @@ std::string format_rate_check(const RateCheckResult& r) {
   for (const auto& row : r.rows)
     line(row, (row.passes ? "passes" : row.failures.empty() ? "moves the curve" : "failed: " + row.failures.front()) +
                   (row.confirmation ? " (both together)" : ""));
-  out += fmt::format(
-      "recommended [numerics]: preload_speedup = {:g}, piston_speedup = {:g} ({:.0f} % fewer steps a run)\n",
-      r.recommended_preload_speedup, r.recommended_piston_speedup, 100 * r.steps_saved_fraction);
+  out += fmt::format("recommended [numerics]: preload_speedup = {:g}, piston_speedup = {:g}{} ({:.0f} % fewer steps a run)\n",
+                     r.recommended_preload_speedup, r.recommended_piston_speedup,
+                     r.recommended_approach_speedup > 0
+                         ? fmt::format(", approach_speedup = {:.3g} (the approach at the job's speed)", r.recommended_approach_speedup)
+                         : "",
+                     100 * r.steps_saved_fraction);
   out += fmt::format("{} simulations run, {} from the cache\n", r.simulations_run, r.cache_hits);
   return out;
 }

@@ -48,10 +48,17 @@ struct RateCheckResult {
   RateCheckRow baseline;
   std::vector<RateCheckRow> rows;  // the candidates, then the confirmation run if any
   double recommended_preload_speedup = 0, recommended_piston_speedup = 0;
+  double recommended_approach_speedup = 0;  // 0: the job has no fast approach
   double steps_saved_fraction = 0;  // 1 - steps(recommended) / steps(baseline)
   int simulations_run = 0, cache_hits = 0;
   nlohmann::json to_json() const;
 };
+
+// approach_speedup multiplies the simulated preload speed, so a faster preload would carry the
+// approach with it (x256 with calib init's 6.25 approaches at 0.27 m/s, which moved the
+// full-size fit: docs/decisions/0010). The check and its advice keep the approach at the job's
+// speed, or at the preload's where that is faster: 0 stays 0 (no fast approach).
+double approach_speedup_for(double approach_speedup, double job_preload_speedup, double preload_speedup);
 
 // Runs the check at the [[free]] parameters' start values (the job's material otherwise).
 // Throws ConfigError for settings it cannot use (fewer than two seeds, a test index out of range,

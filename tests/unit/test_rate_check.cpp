@@ -59,9 +59,20 @@ TEST(RateCheck, PassesWhatStaysInTheBandAndRejectsARammedBed) {
   EXPECT_TRUE(both.passes) << both.shift_rms_m / r.band_rms_m;
   EXPECT_EQ(r.recommended_preload_speedup, 160);
   EXPECT_DOUBLE_EQ(r.recommended_piston_speedup, 2.4 * 8);
+  EXPECT_EQ(r.recommended_approach_speedup, 0.0);  // the job approaches at the preload speed
   // Faster stages take fewer steps, and the saving reported is the confirmed run's.
   EXPECT_LT(both.mean_steps, preload8.mean_steps);
   EXPECT_NEAR(r.steps_saved_fraction, 1 - both.mean_steps / r.baseline.mean_steps, 1e-12);
+}
+
+TEST(RateCheck, KeepsTheApproachAtTheJobsSpeedWhenThePreloadGetsFaster) {
+  // calib init's full-size job: preload x32, approach 6.25 (the loading speed, x200 of the
+  // preload speed). A preload 8 times faster keeps the approach at x200: 0.78 of the new
+  // preload speed, so the approach runs at the preload's (1); twice faster: 3.125.
+  EXPECT_DOUBLE_EQ(approach_speedup_for(6.25, 32, 256), 1.0);
+  EXPECT_DOUBLE_EQ(approach_speedup_for(6.25, 32, 64), 3.125);
+  EXPECT_DOUBLE_EQ(approach_speedup_for(6.25, 32, 32), 6.25);
+  EXPECT_EQ(approach_speedup_for(0, 32, 256), 0.0);  // no fast approach stays none
 }
 
 TEST(RateCheck, RefusesSettingsItCannotUse) {
