@@ -56,8 +56,9 @@ struct RateCheckResult {
 
 // approach_speedup multiplies the simulated preload speed, so a faster preload would carry the
 // approach with it (x256 with calib init's 6.25 approaches at 0.27 m/s, which moved the
-// full-size fit: docs/decisions/0010). The check and its advice keep the approach at the job's
-// speed, or at the preload's where that is faster: 0 stays 0 (no fast approach).
+// full-size curves at the truth: docs/decisions/0010). The check and its advice keep the
+// approach at the job's speed, or at the preload's where that is faster; 0 (no fast approach)
+// stays 0.
 double approach_speedup_for(double approach_speedup, double job_preload_speedup, double preload_speedup);
 
 // Runs the check at the [[free]] parameters' start values (the job's material otherwise).
