@@ -532,9 +532,9 @@ CalibrationJob load_job_file(const fs::path& path) {
   if (auto o = root.sub("optimizer")) {
     o->only(kOptimizerKeys);
     job.optimizer.algorithm = o->text("algorithm", "lm");
-    const std::set<std::string> algorithms{"lm", "bobyqa", "neldermead", "sbplx", "cobyla", "crs2", "isres", "direct"};
+    const std::set<std::string> algorithms{"lm", "regression", "bobyqa", "neldermead", "sbplx", "cobyla", "crs2", "isres", "direct"};
     if (!algorithms.count(job.optimizer.algorithm))
-      o->error_at(nullptr, "algorithm", fmt::format("'{}' is not one of lm, bobyqa, neldermead, sbplx, cobyla, crs2, isres, direct",
+      o->error_at(nullptr, "algorithm", fmt::format("'{}' is not one of lm, regression, bobyqa, neldermead, sbplx, cobyla, crs2, isres, direct",
                                                     job.optimizer.algorithm));
     job.optimizer.max_evaluations = static_cast<int>(o->in_range("max_evaluations", 1, 100000, 40));
     job.optimizer.relative_x_tolerance = o->positive("relative_x_tolerance", 1e-3);

@@ -11,8 +11,8 @@ namespace graincal {
 namespace {
 
 nlopt::algorithm algorithm_from_name(const std::string& name) {
-  // "lm" needs residual vectors (numerics/optimize.hpp); a scalar objective uses BOBYQA.
-  if (name == "bobyqa" || name == "lm") return nlopt::LN_BOBYQA;
+  // "lm" and "regression" need residual vectors (numerics/optimize.hpp); a scalar objective uses BOBYQA.
+  if (name == "bobyqa" || name == "lm" || name == "regression") return nlopt::LN_BOBYQA;
   if (name == "neldermead") return nlopt::LN_NELDERMEAD;
   if (name == "sbplx") return nlopt::LN_SBPLX;
   if (name == "cobyla") return nlopt::LN_COBYLA;

@@ -9,8 +9,9 @@
 namespace graincal {
 
 struct OptimizerSettings {
-  // lm (graincal's noise-robust least squares, the default) | bobyqa | neldermead | sbplx |
-  // cobyla (NLopt local) | crs2 | isres | direct (NLopt global)
+  // lm (graincal's noise-robust least squares, the default) | regression (least squares by
+  // regression over every nearby run, for runs that each draw a new packing) | bobyqa |
+  // neldermead | sbplx | cobyla (NLopt local) | crs2 | isres | direct (NLopt global)
   std::string algorithm = "lm";
   int max_evaluations = 40;
   double relative_x_tolerance = 1e-3;  // on the unit box

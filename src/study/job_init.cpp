@@ -177,6 +177,9 @@ JobInit init_job(const JobInitOptions& o) {
   if (const double approach = piston_speedup * test_speed / (preload_speedup * preload_speed); approach > 1)
     t += fmt::format("approach_speedup = {:.3g}           # until the first contact: the loading speed\n", approach);
   t += "wall_time_limit_s = 3600\n";
+  // The lab's grains filled the cylinder with their own parameters; a bed filled by each
+  // candidate is a new packing per run, which the regression search averages (below).
+  t += "\n[numerics.fill]\nfill_with_reference_material = false   # each candidate pours its own bed, as the lab's grains did\n";
   for (std::size_t k = 0; k < headers.size(); ++k) {
     const LabHeader& h = headers[k];
     t += fmt::format("\n[[test]]\nname = {}\nmeasurement = {}\n", quoted(file_safe_name(o.measurements[k].stem().string())),
@@ -192,7 +195,9 @@ JobInit init_job(const JobInitOptions& o) {
   t += fmt::format("[[free]]\nname = \"shear_modulus_pa\"\nlower = {}\nupper = {}\nscale = \"log\"\nstart = {}\n",
                    mpa(shear_modulus / 5), mpa(shear_modulus * 5), mpa(shear_modulus));
   t += fmt::format("\n[[free]]\nname = \"static_friction\"\nlower = 0.1\nupper = 1.0\nstart = {:g}\n", friction);
-  t += "\n[optimizer]\nalgorithm = \"lm\"\nmax_evaluations = 16\n";
+  // docs/decisions/0011: on the full-size lot, G within 5 % on three lots of lab seeds in 11 min.
+  t += "\n[optimizer]\n# Every run is a new packing: the regression search fits a model to every run near its centre\n"
+       "# instead of differencing two runs.\nalgorithm = \"regression\"\nmax_evaluations = 28\n";
   init.job_text = t;
   return init;
 }

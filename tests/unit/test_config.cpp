@@ -83,7 +83,7 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{"job_log_lower.toml", ":27: field 'free[0].lower': a log-scaled parameter needs lower > 0"},
         BadCase{"job_start_outside.toml", ":35: field 'free[1].start': must lie within [lower, upper]"},
         BadCase{"job_algorithm.toml",
-                ":37: field 'optimizer.algorithm': 'simplex' is not one of lm, bobyqa, neldermead, sbplx, cobyla, "
+                ":37: field 'optimizer.algorithm': 'simplex' is not one of lm, regression, bobyqa, neldermead, sbplx, cobyla, "
                 "crs2, isres, direct"},
         BadCase{"job_no_test.toml", ":1: field 'test': at least one [[test]] with a measurement is needed"},
         BadCase{"job_fill_too_high.toml", ":7: field 'apparatus.fill_height_m': 0.09 m exceeds the cylinder height 0.08 m"},

@@ -40,23 +40,30 @@ struct Quiet {
 
 }  // namespace
 
-TEST(FitPipeline, LeastSquaresRecoversAnalyticTruthFromAFactorTwoAway) {
-  const fs::path dir = fs::temp_directory_path() / "graincal-test-recovery";
-  fs::remove_all(dir);
-  const CalibrationJob job = analytic_job(dir, 11e6, 0.5);
-  fakes::AnalyticEngine engine;
-  Quiet q;
-  Evaluator evaluator(engine, dir, 2, &q.board);
-  const CalibrationResult r = calibrate(job, evaluator, q.board);
-  // Noise-free model and data: recovery is limited by the stopping rule and by binning the
-  // 600-row curves onto the force grid, which leaves an nrmse of about 1e-3.
-  EXPECT_NEAR(r.parameters[0].value / 11e6, 1.0, 0.01);
-  EXPECT_NEAR(r.parameters[1].value, 0.5, 0.01);
-  EXPECT_LT(r.best.nrmse, 5e-3);
-  EXPECT_TRUE(r.parameters[0].identifiable);
-  EXPECT_LE(r.parameters[0].lower_95, r.parameters[0].value);
-  EXPECT_GE(r.parameters[0].upper_95, r.parameters[0].value);
-  EXPECT_TRUE(r.warnings.empty());  // the truth lies inside the bounds: no estimate at a bound
+TEST(FitPipeline, LeastSquaresAndRegressionRecoverAnalyticTruthFromAFactorTwoAway) {
+  for (const std::string algorithm : {"lm", "regression"}) {
+    SCOPED_TRACE(algorithm);
+    const fs::path dir = fs::temp_directory_path() / ("graincal-test-recovery-" + algorithm);
+    fs::remove_all(dir);
+    CalibrationJob job = analytic_job(dir, 11e6, 0.5);
+    job.optimizer.algorithm = algorithm;
+    fakes::AnalyticEngine engine;
+    Quiet q;
+    Evaluator evaluator(engine, dir, 2, &q.board);
+    const CalibrationResult r = calibrate(job, evaluator, q.board);
+    // Noise-free model and data: recovery is limited by the stopping rule and by binning the
+    // 600-row curves onto the force grid, which leaves an nrmse of about 1e-3; the regression's
+    // linear model over its last box (+-0.08 of the unit box) adds the curve's curvature, whose
+    // bias is below 1 % in G (numerics/regression_search.hpp).
+    EXPECT_NEAR(r.parameters[0].value / 11e6, 1.0, 0.01);
+    EXPECT_NEAR(r.parameters[1].value, 0.5, 0.01);
+    EXPECT_LT(r.best.nrmse, 5e-3);
+    EXPECT_TRUE(r.optimization.polished);  // the estimate is the regression's minimiser, run last
+    EXPECT_TRUE(r.parameters[0].identifiable);
+    EXPECT_LE(r.parameters[0].lower_95, r.parameters[0].value);
+    EXPECT_GE(r.parameters[0].upper_95, r.parameters[0].value);
+    EXPECT_TRUE(r.warnings.empty());  // the truth lies inside the bounds: no estimate at a bound
+  }
 }
 
 TEST(FitPipeline, SecondRunResumesFromTheCacheWithoutRerunningAnySimulation) {
