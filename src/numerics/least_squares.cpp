@@ -8,12 +8,6 @@
 namespace graincal {
 namespace {
 
-double sum_of_squares(const std::vector<double>& r) {
-  double s = 0;
-  for (double v : r) s += v * v;
-  return s;
-}
-
 // The final estimate: a Gauss-Newton step on a linear model r(x) = r0 + J (x - xb) fitted by
 // least squares to every evaluation near the best point. Any single run carries the
 // contact-network noise; the regression averages it over all nearby runs.

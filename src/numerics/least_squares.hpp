@@ -25,6 +25,13 @@ struct LeastSquaresSettings {
   bool polish = true;  // finish with a regression Gauss-Newton step over nearby runs
 };
 
+// The objective both residual searches minimise.
+inline double sum_of_squares(const std::vector<double>& residuals) {
+  double s = 0;
+  for (double v : residuals) s += v * v;
+  return s;
+}
+
 OptimizationResult minimize_least_squares(const BatchResiduals& residuals, const std::vector<double>& start_unit_x,
                                           const LeastSquaresSettings& settings);
 

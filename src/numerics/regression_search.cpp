@@ -12,12 +12,6 @@ namespace {
 
 using Point = std::vector<double>;
 
-double sum_of_squares(const std::vector<double>& r) {
-  double s = 0;
-  for (double v : r) s += v * v;
-  return s;
-}
-
 double max_distance(const Point& a, const Point& b) {
   double d = 0;
   for (std::size_t p = 0; p < a.size(); ++p) d = std::max(d, std::abs(a[p] - b[p]));
