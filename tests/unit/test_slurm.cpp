@@ -596,11 +596,13 @@ TEST(Slurm, MpiRanksRunInsideTheJobsAllocation) {
 }
 
 // A restart while the job still waits in the queue (held here) waits for it too, and the
-// time in the queue does not count against the run's limit (1 s here, 3 s held).
+// time in the queue does not count against the run's limit (5 s here, 6 s held). The limit
+// leaves room for Slurm's own start and end on a busy machine: at 1 s a job that only echoes
+// stayed RUNNING past it once in a CI run (Slurm's run time has a 1 s resolution).
 TEST(Slurm, ARestartWaitsForAQueuedJobAndItsQueueTimeIsNotItsRunTime) {
   REQUIRE_SLURM();
   const fs::path dir = fresh_dir("queued");
-  const ProcessSpec spec = shell_spec(dir, "echo ran", /*limit_s=*/1);
+  const ProcessSpec spec = shell_spec(dir, "echo ran", /*limit_s=*/5);
   // As submit_slurm_job does, but held from the start (--hold is no option graincal passes on).
   std::ofstream(dir / kSlurmScript) << slurm_batch_script(spec);
   const fs::path out = dir / "sbatch.txt";
@@ -613,14 +615,14 @@ TEST(Slurm, ARestartWaitsForAQueuedJobAndItsQueueTimeIsNotItsRunTime) {
   ASSERT_EQ(job_state(id), "PENDING");
   const int before = slurm_submissions();
   std::thread release([&] {
-    std::this_thread::sleep_for(std::chrono::seconds(3));
+    std::this_thread::sleep_for(std::chrono::seconds(6));
     std::system(("scontrol release " + id).c_str());
   });
   const ProcessOutcome o = make_launcher(slurm_executor())->run(spec, {}, nullptr);
   release.join();
   EXPECT_FALSE(o.timed_out);
   EXPECT_EQ(o.exit_code, 0);
-  EXPECT_GT(o.wall_time_s, 3.0);
+  EXPECT_GT(o.wall_time_s, 6.0);
   EXPECT_EQ(read_text_file(dir / "screen.txt"), "ran\n");
   EXPECT_EQ(slurm_submissions(), before);
 }
