@@ -45,19 +45,11 @@ void polish(OptimizationResult& result, const std::vector<std::pair<std::vector<
     points = near();
   }
   if (points.size() < k + 2 || settings.max_evaluations - static_cast<int>(result.history.size()) < 1) return;
-  const auto m = static_cast<Eigen::Index>(points.size());
-  Eigen::MatrixXd design(m, static_cast<Eigen::Index>(k) + 1);
-  for (Eigen::Index i = 0; i < m; ++i) {
-    design(i, 0) = 1;
-    for (std::size_t p = 0; p < k; ++p) design(i, static_cast<Eigen::Index>(p) + 1) = points[i]->first[p] - xb[p];
-  }
-  const auto n = static_cast<Eigen::Index>(points.front()->second.size());
-  Eigen::MatrixXd targets(m, n);
-  for (Eigen::Index i = 0; i < m; ++i)
-    for (Eigen::Index j = 0; j < n; ++j) targets(i, j) = points[i]->second[j];
-  const Eigen::MatrixXd coef = design.colPivHouseholderQr().solve(targets);  // (k+1) x n
-  const Eigen::VectorXd r0 = coef.row(0).transpose();
-  const Eigen::MatrixXd J = coef.bottomRows(static_cast<Eigen::Index>(k)).transpose();  // n x k
+  std::vector<std::pair<std::vector<double>, std::vector<double>>> runs;
+  for (const auto* e : points) runs.push_back(*e);
+  const LinearResidualModel model = fit_linear_residual_model(runs, xb);
+  const Eigen::VectorXd& r0 = model.r0;
+  const Eigen::MatrixXd& J = model.J;
   const Eigen::VectorXd delta = (J.transpose() * J).ldlt().solve(-J.transpose() * r0);
   auto x = xb;
   for (std::size_t p = 0; p < k; ++p)
@@ -71,6 +63,23 @@ void polish(OptimizationResult& result, const std::vector<std::pair<std::vector<
 }
 
 }  // namespace
+
+LinearResidualModel fit_linear_residual_model(const std::vector<std::pair<std::vector<double>, std::vector<double>>>& runs,
+                                              const std::vector<double>& centre) {
+  const auto m = static_cast<Eigen::Index>(runs.size());
+  const auto k = static_cast<Eigen::Index>(centre.size());
+  const auto n = static_cast<Eigen::Index>(runs.front().second.size());
+  Eigen::MatrixXd design(m, k + 1);
+  Eigen::MatrixXd targets(m, n);
+  for (Eigen::Index i = 0; i < m; ++i) {
+    const auto& [x, r] = runs[static_cast<std::size_t>(i)];
+    design(i, 0) = 1;
+    for (Eigen::Index p = 0; p < k; ++p) design(i, p + 1) = x[static_cast<std::size_t>(p)] - centre[static_cast<std::size_t>(p)];
+    for (Eigen::Index j = 0; j < n; ++j) targets(i, j) = r[static_cast<std::size_t>(j)];
+  }
+  const Eigen::MatrixXd coef = design.colPivHouseholderQr().solve(targets);  // (k+1) x n
+  return {coef.row(0).transpose(), coef.bottomRows(k).transpose()};
+}
 
 OptimizationResult minimize_least_squares(const BatchResiduals& residuals, const std::vector<double>& start_unit_x,
                                           const LeastSquaresSettings& settings) {

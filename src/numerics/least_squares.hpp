@@ -7,7 +7,10 @@
 // fit once its trust region shrinks; least squares on the whole residual vector with large
 // difference steps averages it out (docs/decisions/0003-least-squares-and-the-cache-on-dem-noise.md).
 #include <functional>
+#include <utility>
 #include <vector>
+
+#include <Eigen/Dense>
 
 #include "numerics/optimizer.hpp"
 
@@ -31,6 +34,15 @@ inline double sum_of_squares(const std::vector<double>& residuals) {
   for (double v : residuals) s += v * v;
   return s;
 }
+
+// A linear model of the residual vector, r(x) = r0 + J (x - centre), fitted by least squares
+// to runs (unit-box point, residuals): the regression both searches average DEM noise with.
+struct LinearResidualModel {
+  Eigen::VectorXd r0;  // at the centre
+  Eigen::MatrixXd J;   // residuals x parameters
+};
+LinearResidualModel fit_linear_residual_model(const std::vector<std::pair<std::vector<double>, std::vector<double>>>& runs,
+                                              const std::vector<double>& centre);
 
 OptimizationResult minimize_least_squares(const BatchResiduals& residuals, const std::vector<double>& start_unit_x,
                                           const LeastSquaresSettings& settings);

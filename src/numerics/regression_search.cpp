@@ -18,33 +18,10 @@ double max_distance(const Point& a, const Point& b) {
   return d;
 }
 
-struct LinearModel {
-  Eigen::VectorXd r0;  // at the centre
-  Eigen::MatrixXd J;   // n x k
-};
-
-// r(x) = r0 + J (x - centre), least squares over `runs`.
-LinearModel fit_linear(const std::vector<std::pair<Point, std::vector<double>>>& runs, const Point& centre) {
-  const auto m = static_cast<Eigen::Index>(runs.size());
-  const auto k = static_cast<Eigen::Index>(centre.size());
-  const auto n = static_cast<Eigen::Index>(runs.front().second.size());
-  Eigen::MatrixXd design(m, k + 1);
-  Eigen::MatrixXd targets(m, n);
-  for (Eigen::Index i = 0; i < m; ++i) {
-    design(i, 0) = 1;
-    for (Eigen::Index p = 0; p < k; ++p)
-      design(i, p + 1) = runs[static_cast<std::size_t>(i)].first[static_cast<std::size_t>(p)] -
-                         centre[static_cast<std::size_t>(p)];
-    for (Eigen::Index j = 0; j < n; ++j) targets(i, j) = runs[static_cast<std::size_t>(i)].second[static_cast<std::size_t>(j)];
-  }
-  const Eigen::MatrixXd coef = design.colPivHouseholderQr().solve(targets);  // (k+1) x n
-  return {coef.row(0).transpose(), coef.bottomRows(k).transpose()};
-}
-
 // The minimiser of |r0 + J d|^2 over lower <= d <= upper: solve for the free coordinates,
 // pin those that leave their bounds, repeat (an active set; at most k passes). A tiny ridge
 // keeps a direction the data do not see from running to the box's face.
-Eigen::VectorXd constrained_step(const LinearModel& model, const Eigen::VectorXd& lower, const Eigen::VectorXd& upper) {
+Eigen::VectorXd constrained_step(const LinearResidualModel& model, const Eigen::VectorXd& lower, const Eigen::VectorXd& upper) {
   const Eigen::Index k = model.J.cols();
   Eigen::VectorXd d = Eigen::VectorXd::Zero(k);
   std::vector<bool> pinned(static_cast<std::size_t>(k), false);
@@ -142,7 +119,7 @@ OptimizationResult minimize_by_regression(const BatchResiduals& residuals, const
       }
       inside.assign(sorted.begin(), sorted.begin() + static_cast<std::ptrdiff_t>(k + 2));
     }
-    const LinearModel model = fit_linear(inside, centre);
+    const LinearResidualModel model = fit_linear_residual_model(inside, centre);
     Eigen::VectorXd lower(static_cast<Eigen::Index>(k)), upper(static_cast<Eigen::Index>(k));
     for (std::size_t p = 0; p < k; ++p) {
       lower(static_cast<Eigen::Index>(p)) = std::max(-w, -centre[p]);
