@@ -24,7 +24,7 @@ void register_diagnose(CLI::App& app) {
     JobRunOptions run;
     std::optional<int> evaluations, baseline_evaluations, noise_replicates;
     bool selfcheck = false, no_null = false;
-    std::vector<std::string> effects;
+    std::vector<std::string> effects, withheld;
     std::string confirm_engine;
   };
   auto options = std::make_shared<Options>();
@@ -48,6 +48,10 @@ void register_diagnose(CLI::App& app) {
   cmd->add_option("--effects", options->effects, "self-check only these effects (default: [diagnosis.selfcheck] effects)")
       ->delimiter(',');
   cmd->add_flag("--no-null", options->no_null, "self-check without the null case");
+  cmd->add_option("--withhold", options->withheld,
+                  "self-check cases that plant these effects and withhold them from the candidates (leave one effect "
+                  "out: the verdict must be an unexplained gap; default: [diagnosis.selfcheck] withheld)")
+      ->delimiter(',');
   cmd->add_option("--confirm-engine", options->confirm_engine,
                   "re-score the baseline and the two leading candidates on this engine (liggghts or native) after "
                   "the diagnosis: a fast engine explores, the reference confirms")
@@ -67,14 +71,16 @@ void register_diagnose(CLI::App& app) {
       o.selfcheck = options->selfcheck;
       if (!options->effects.empty()) o.selfcheck_effects = options->effects;
       if (options->no_null) o.include_null = false;
+      if (!options->withheld.empty()) o.withheld = options->withheld;
       o.baseline_file = options->baseline_file;
       o.write_baseline_fit = [](const CalibrationResult& fit, const CalibrationJob& fitted) {
         write_calibration_outputs(fitted, fit, fitted.run_dir / "result");
       };
       o.write_case_report = [](const diagnosis::DiagnosisResult& d, const fs::path& dir) { diagnosis::write_report(d, dir); };
-      o.command = fmt::format("calib diagnose --selfcheck {} --engine {}{}{}", options->job_file, job.engine,
+      o.command = fmt::format("calib diagnose --selfcheck {} --engine {}{}{}{}", options->job_file, job.engine,
                               options->evaluations ? fmt::format(" --evaluations {}", *options->evaluations) : "",
-                              options->effects.empty() ? "" : fmt::format(" --effects {}", fmt::join(options->effects, ",")));
+                              options->effects.empty() ? "" : fmt::format(" --effects {}", fmt::join(options->effects, ",")),
+                              options->withheld.empty() ? "" : fmt::format(" --withhold {}", fmt::join(options->withheld, ",")));
       const fs::path out = !options->out_dir.empty() ? fs::path(options->out_dir)
                                                      : job.run_dir / (options->selfcheck ? "selfcheck" : "diagnosis");
       std::unique_ptr<Engine> confirm_engine;

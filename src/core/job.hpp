@@ -87,9 +87,15 @@ struct DiagnosisJobSettings {
   int evaluations = 8;            // predictions per candidate fit (each runs tests x seeds simulations)
   int baseline_evaluations = 12;  // the baseline fit's budget when the run folder has no result.json
   int noise_replicates = 12;      // replicates of the packing-noise band (0: each prediction's own)
+  // When two models explain the data equally, simulate the variant tests (a second diameter,
+  // a second bed height) among the extra tests that could decide (DecisiveTestSettings).
+  bool variant_tests = true;
   struct SelfCheck {
     std::vector<std::string> effects;  // planted cases (empty: every effect the engine supports)
     bool include_null = true;
+    // Leave one effect out: each planted and withheld from the candidates (the verdict must be
+    // an unexplained gap, never another effect as the full explanation).
+    std::vector<std::string> withheld;
     // Packing seed of the synthetic lab (+ test index), or, equal to the job's only packing
     // seed, the model's own fill for every test.
     std::uint32_t lab_packing_seed = 9001;

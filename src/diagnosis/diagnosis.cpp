@@ -51,12 +51,17 @@ DiagnosisResult diagnose(const DiagnosisModel& model, const TestSet& measured, c
       {"second descent of the leaders", polish_leaders}, {"pairs", fit_pairs},
       {"information criteria", rank_by_information_criteria}, {"packing lottery", play_packing_lottery},
       {"held-out fits", check_holdout},        {"verdict", reach_verdict}};
-  const std::size_t count = stages.size() + 1;
+  const std::size_t count = stages.size() + 2;
   if (settings.observer) settings.observer->stage_started("baseline", 1, count);
   fit_baseline(state, baseline_start);
   for (std::size_t i = 0; i < stages.size() && !state.finished; ++i) {
     if (settings.observer) settings.observer->stage_started(stages[i].first, i + 2, count);
     stages[i].second(state);
+  }
+  // Only where candidates were fitted can two models explain the data equally.
+  if (settings.decisive.enabled && !state.result.candidates.empty()) {
+    if (settings.observer) settings.observer->stage_started("which test would decide", count, count);
+    suggest_decisive_test(state);
   }
   return std::move(state.result);
 }

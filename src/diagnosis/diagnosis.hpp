@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "diagnosis/decisive.hpp"
 #include "diagnosis/model.hpp"
 #include "diagnosis/residuals.hpp"
 #include "diagnosis/settings.hpp"
@@ -76,12 +77,18 @@ struct DiagnosisResult {
   std::vector<Candidate> candidates;  // fitted ones ranked by AICc, then those skipped
   std::optional<std::size_t> best;    // index of the best (lowest AICc) candidate that explains
   WhereAnalysis after;                // residuals of the best candidate
+  // The best candidate leaves a structured gap beyond the noise band (`after`): it explains
+  // only part of the gap, and the verdict says where the rest lies.
+  bool partial = false;
   std::string where_text;
   std::string verdict;
   // The candidate whose baseline parameters replaced the baseline fit (see
   // ProjectionStageSettings), and the baseline fit's own objective.
   std::string baseline_projected_from;
   double baseline_fit_objective = 0;
+  // Which extra test would tell the two best models apart, when they explain the data
+  // equally (DecisiveTestSettings); empty when none tie or the stage is off.
+  std::optional<DecisiveTest> decisive;
   bool null_verdict() const { return !before.structured_gap; }
   const Candidate* best_candidate() const { return best ? &candidates[*best] : nullptr; }
 };

@@ -9,6 +9,11 @@ bool supports(const DiagnosisModel& model, const Effect& effect) { return effect
 
 bool DiagnosisModel::refills(const std::string& effect_name) const { return find_effect(effect_name).changes_packing; }
 
+TestSet DiagnosisModel::predict_variant(const TestVariant& variant, const ParamValues& /*values*/,
+                                        const std::vector<std::string>& /*active_effects*/) const {
+  throw ConfigError("model '" + name() + "' cannot predict the variant test '" + variant.name + "'");
+}
+
 namespace {
 
 // Splits effects into the model's and the exact transforms; an effect that is neither is an error.
@@ -35,13 +40,32 @@ void prefetch_with_effects(const DiagnosisModel& model, const std::vector<ParamV
   model.prefetch(values, model_effects(model, effect_names, nullptr));
 }
 
-TestSet predict_with_effects(const DiagnosisModel& model, const ParamValues& values,
-                             const std::vector<std::string>& effect_names) {
+namespace {
+
+// `predict` (the model's own prediction for its effects), then the exact effects' transforms.
+template <class Predict>
+TestSet with_exact_effects(const DiagnosisModel& model, const ParamValues& values,
+                           const std::vector<std::string>& effect_names, const Predict& predict) {
   std::vector<const Effect*> exact;
-  TestSet tests = model.predict(values, model_effects(model, effect_names, &exact));
+  TestSet tests = predict(model_effects(model, effect_names, &exact));
   for (const Effect* effect : exact)
     for (auto& test : tests) effect->transform(test, values);
   return tests;
+}
+
+}  // namespace
+
+TestSet predict_with_effects(const DiagnosisModel& model, const ParamValues& values,
+                             const std::vector<std::string>& effect_names) {
+  return with_exact_effects(model, values, effect_names,
+                            [&](const std::vector<std::string>& own) { return model.predict(values, own); });
+}
+
+TestSet predict_variant_with_effects(const DiagnosisModel& model, const TestVariant& variant, const ParamValues& values,
+                                     const std::vector<std::string>& effect_names) {
+  return with_exact_effects(model, values, effect_names, [&](const std::vector<std::string>& own) {
+    return model.predict_variant(variant, values, own);
+  });
 }
 
 }  // namespace graincal::diagnosis

@@ -10,6 +10,16 @@
 
 namespace graincal::diagnosis {
 
+// A test the lab has not run, as a model can predict it: the job's first test in a cylinder
+// of diameter_factor times the diameter, with a bed of bed_height_factor times the height;
+// the forces scale with the piston area (the same stresses) and a weighed sample's mass with
+// the bed's volume. (A lot's specimens share one set-up: the first stands for them all.)
+struct TestVariant {
+  std::string name;         // what a lab would call it, e.g. "second diameter (200 mm)"
+  double diameter_factor = 1;
+  double bed_height_factor = 1;
+};
+
 class DiagnosisModel {
  public:
   virtual ~DiagnosisModel() = default;
@@ -34,6 +44,11 @@ class DiagnosisModel {
   // Whether every value of the effect's parameter means a new fill. Default:
   // Effect::changes_packing.
   virtual bool refills(const std::string& effect_name) const;
+  // The variant tests this model can predict (the decisive-test stage). Default: none.
+  virtual std::vector<TestVariant> test_variants() const { return {}; }
+  // A variant's predicted tests, as predict() gives the job's. Default: throws ConfigError.
+  virtual TestSet predict_variant(const TestVariant& variant, const ParamValues& values,
+                                  const std::vector<std::string>& active_effects) const;
 };
 
 // Whether the diagnosis can try the effect with this model (exact, or implemented).
@@ -43,6 +58,9 @@ bool supports(const DiagnosisModel& model, const Effect& effect);
 // (Effect::exact) transform its output.
 TestSet predict_with_effects(const DiagnosisModel& model, const ParamValues& values,
                              const std::vector<std::string>& effect_names);
+// The same for a variant test (DiagnosisModel::predict_variant).
+TestSet predict_variant_with_effects(const DiagnosisModel& model, const TestVariant& variant, const ParamValues& values,
+                                     const std::vector<std::string>& effect_names);
 // model.prefetch for the model-implemented effects among effect_names.
 void prefetch_with_effects(const DiagnosisModel& model, const std::vector<ParamValues>& values,
                            const std::vector<std::string>& effect_names);

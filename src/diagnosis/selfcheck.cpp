@@ -7,6 +7,7 @@
 
 #include <fmt/format.h>
 
+#include "core/error.hpp"
 #include "diagnosis/effects/registry.hpp"
 
 namespace graincal::diagnosis {
@@ -44,6 +45,30 @@ std::vector<std::string> planted_cases(const DiagnosisModel& model, const std::v
   return planted;
 }
 
+std::vector<PlannedCase> self_check_plan(const DiagnosisModel& model, const std::vector<std::string>& effects,
+                                         bool include_null, const std::vector<std::string>& withheld) {
+  std::vector<PlannedCase> plan;
+  // Withheld cases alone (and the null case) unless ordinary ones are named too.
+  const bool ordinary = withheld.empty() || !effects.empty();
+  for (const auto& name : planted_cases(model, effects, include_null))
+    if (ordinary || name == "none") plan.push_back({name, false});
+  for (const auto& name : withheld) {
+    if (name == "none") throw ConfigError("self-check: 'none' cannot be withheld (it plants nothing)");
+    find_effect(name);  // throws for an unknown effect
+    plan.push_back({name, true});
+  }
+  return plan;
+}
+
+std::string case_label(const std::string& planted, bool withheld) { return withheld ? planted + " withheld" : planted; }
+
+DiagnosisSettings case_settings(const DiagnosisSettings& base, const PlannedCase& c) {
+  DiagnosisSettings s = base;
+  if (c.withheld)
+    s.candidates.not_candidates[c.planted] = "withheld by the self-check (leave one effect out: it is planted in the lab)";
+  return s;
+}
+
 unsigned case_noise_seed(unsigned base, const std::string& planted) {
   if (planted == "none") return base;
   const auto& effects = effect_registry();
@@ -62,7 +87,9 @@ void score_case(SelfCheckCase& c, const DiagnosisResult& d, const ParamSpec* spe
   const Candidate* best = d.best_candidate();
   // "unexplained gap": flagged, but no candidate explains it (on the null case still a flag).
   c.diagnosed = best ? best->label : d.null_verdict() ? "none" : "unexplained gap";
-  c.correct = c.diagnosed == c.planted;
+  c.partial = best && d.partial;
+  // Withheld: no other effect as the full explanation (a partial one states what is left).
+  c.correct = c.withheld ? c.diagnosed == "unexplained gap" || c.partial : c.diagnosed == c.planted;
   c.verdict = d.verdict;
   if (!best) return;
   c.gap_reduction = best->reduction;
@@ -87,12 +114,13 @@ void score_truth(SelfCheckCase& c, const DiagnosisResult& d, const DiagnosisMode
 }
 
 SelfCheckResult run_self_check(const DiagnosisModel& model, const SelfCheckSettings& settings) {
-  const std::vector<std::string> planted = planted_cases(model, settings.effects, settings.include_null);
-
+  const std::vector<PlannedCase> plan =
+      self_check_plan(model, settings.effects, settings.include_null, settings.withheld);
   SelfCheckResult result;
-  for (std::size_t i = 0; i < planted.size(); ++i) {
+  for (const PlannedCase& planned : plan) {
     SelfCheckCase c;
-    c.planted = planted[i];
+    c.planted = planned.planted;
+    c.withheld = planned.withheld;
     ParamValues truth = settings.truth;
     std::vector<std::string> effects;
     const ParamSpec* spec = nullptr;
@@ -105,7 +133,7 @@ SelfCheckResult run_self_check(const DiagnosisModel& model, const SelfCheckSetti
       c.true_value = spec->example;
     }
     const TestSet measured = synthetic_measurement(model, truth, effects, case_noise_seed(settings.noise_seed, c.planted));
-    const DiagnosisResult d = diagnose(model, measured, model.nominal(), settings.diagnosis);
+    const DiagnosisResult d = diagnose(model, measured, model.nominal(), case_settings(settings.diagnosis, planned));
     score_case(c, d, spec);
     score_truth(c, d, model, measured, truth, effects);
     result.cases.push_back(std::move(c));
@@ -121,10 +149,12 @@ std::string SelfCheckResult::confusion_table() const {
   std::vector<std::string> rows, columns;
   std::map<std::pair<std::string, std::string>, int> counts;
   for (const auto& c : cases) {
-    if (std::find(rows.begin(), rows.end(), c.planted) == rows.end()) rows.push_back(c.planted);
-    counts[{c.planted, c.diagnosed}]++;
+    const std::string row = case_label(c.planted, c.withheld);
+    if (std::find(rows.begin(), rows.end(), row) == rows.end()) rows.push_back(row);
+    counts[{row, c.diagnosed}]++;
   }
-  columns = rows;
+  for (const auto& c : cases)
+    if (!c.withheld && std::find(columns.begin(), columns.end(), c.planted) == columns.end()) columns.push_back(c.planted);
   for (const auto& c : cases)
     if (std::find(columns.begin(), columns.end(), c.diagnosed) == columns.end()) columns.push_back(c.diagnosed);
   std::string out = "| planted \\ diagnosed |";
@@ -151,7 +181,8 @@ std::string SelfCheckResult::summary_table() const {
   for (const auto& c : cases)
     out += fmt::format("| {} | {} | {} | {:.0f} % | {:.0f} % | {:.0f} % | {} | {:.4g} | {:.4g} | {:.2g} | {} | {:.4g} / {:.4g} / {:.4g} | "
                        "{:.0f} % |\n",
-                       c.planted, c.diagnosed, c.correct ? "yes" : "NO", 100 * c.gap_reduction, 100 * c.excess_reduction,
+                       case_label(c.planted, c.withheld), c.partial ? c.diagnosed + " (partial)" : c.diagnosed,
+                       c.correct ? "yes" : "NO", 100 * c.gap_reduction, 100 * c.excess_reduction,
                        100 * c.heldout_reduction, c.parameter.empty() ? "-" : c.parameter, c.true_value, c.fitted_value,
                        c.sigma, c.parameter.empty() ? "-" : (c.recovered ? "yes" : "no"), c.baseline_objective,
                        c.planted_fit_objective, c.truth_objective, 100 * c.truth_reduction);

@@ -2,7 +2,10 @@
 // Self-check on withheld effects: for each effect, plant it (at its realistic example value)
 // in synthetic "measured" data from the model, add packing noise, diagnose with the effect
 // withheld from the baseline, and score the ranking, the gap reduction and the recovery of
-// the planted parameter. A null case (nothing planted) must not be flagged.
+// the planted parameter. A null case (nothing planted) must not be flagged. A withheld case
+// (leave one effect out) plants an effect and removes it from the candidates: the verdict must
+// then be an unexplained gap (a candidate named only as a partial explanation, with the share
+// it closes), never another effect as the full explanation.
 #include <limits>
 #include <string>
 #include <vector>
@@ -17,11 +20,14 @@ struct SelfCheckSettings {
   std::vector<std::string> effects;  // empty: every registered effect the model supports
   bool include_null = true;
   unsigned noise_seed = 7;           // std::mt19937 seed of the null case (case_noise_seed)
+  std::vector<std::string> withheld;  // effects planted and withheld from the candidates
 };
 
 struct SelfCheckCase {
   std::string planted;    // effect name, or "none"
+  bool withheld = false;  // the planted effect was no candidate: correct is "unexplained gap"
   std::string diagnosed;  // best candidate's label, "none" (nothing flagged) or "unexplained gap"
+  bool partial = false;   // the best candidate leaves a structured gap (DiagnosisResult::partial)
   bool correct = false;
   double gap_reduction = 0;
   double heldout_reduction = 0;
@@ -58,6 +64,20 @@ TestSet synthetic_measurement(const DiagnosisModel& model, const ParamValues& va
 // effect the model supports when `effects` is empty.
 std::vector<std::string> planted_cases(const DiagnosisModel& model, const std::vector<std::string>& effects,
                                        bool include_null);
+
+// A case to run: its planted effect ("none") and whether it is withheld from the candidates.
+struct PlannedCase {
+  std::string planted;
+  bool withheld = false;
+};
+// planted_cases(), then each of `withheld` planted and withheld; with `withheld` and no
+// `effects`, only the null case (if included) and the withheld ones.
+std::vector<PlannedCase> self_check_plan(const DiagnosisModel& model, const std::vector<std::string>& effects,
+                                         bool include_null, const std::vector<std::string>& withheld);
+// The case's name in tables and folders: the planted effect, "<effect> withheld" for a withheld one.
+std::string case_label(const std::string& planted, bool withheld);
+// The diagnosis settings of a case: `base`, and for a withheld case its planted effect no candidate.
+DiagnosisSettings case_settings(const DiagnosisSettings& base, const PlannedCase& c);
 
 // The noise seed of a planted case: `base` for the null case, base + 1 + the effect's place in
 // the registry otherwise, so that a case's synthetic data do not depend on which other cases

@@ -69,6 +69,12 @@ struct SupportSettings {
   // A supported candidate "explains" the gap when it also closes at least this fraction of
   // the gap in excess of the packing noise; below it, it only helps.
   double explain_threshold = 0.5;
+  // The best candidate explains only part of the gap when at least this many features stay
+  // flagged beyond the band after it. One is the false alarm any noise draw risks at the
+  // family's level (on the analytic fake one of 18 planted-effect fits, noise seed 21, left
+  // its unloading tail flagged at band p 0.01, as the truth itself would); the stand-ins for a
+  // withheld effect there left nine.
+  std::size_t partial_min_flagged = 2;
 };
 
 // A candidate that refills the bed (DiagnosisModel::refills) is supported only if its
@@ -90,6 +96,20 @@ struct HoldoutStageSettings {
   bool vetoes = true;
 };
 
+// When two models (the baseline and the fitted candidates that keep their packing-lottery
+// standing) explain the data equally, the extra measurement that would tell them apart
+// (diagnosis/decisive.hpp).
+struct DecisiveTestSettings {
+  bool enabled = true;
+  // Two models explain the data equally when their AICc differ by at most this (Burnham &
+  // Anderson 2002, sec. 2.6: models within 2 of the best have substantial support).
+  double aicc_tie = 2.0;
+  // An extra test decides when the two models' predictions differ by at least this many of
+  // its noise bands (one lab specimen; 2: the two-sided 95 % level, 1.96, rounded up).
+  double min_separation = 2.0;
+  bool simulate_variants = true;  // also predict the model's variant tests (a second diameter, a second bed height)
+};
+
 struct DiagnosisSettings {
   SegmentSettings segments;
   // Tight tolerances: the fit must reach the noise floor, or misfit left by the optimizer
@@ -105,6 +125,7 @@ struct DiagnosisSettings {
   SupportSettings support;
   LotteryStageSettings lottery;
   HoldoutStageSettings holdout;
+  DecisiveTestSettings decisive;
   // Told of every step (diagnosis/observer.hpp); null: silent.
   DiagnosisObserver* observer = nullptr;
 };

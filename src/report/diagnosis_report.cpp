@@ -148,6 +148,7 @@ nlohmann::json to_json(const DiagnosisResult& d) {
                    {"verdict", d.verdict},
                    {"where", d.where_text},
                    {"null_verdict", d.null_verdict()},
+                   {"partial", d.partial},
                    {"baseline", {{"values", values_json(d.baseline.values)}, {"objective", number(d.baseline.objective)},
                                  {"aicc", number(d.baseline_aicc)}, {"bic", number(d.baseline_bic)},
                                  {"fit_objective", number(d.baseline_fit_objective)},
@@ -175,6 +176,18 @@ nlohmann::json to_json(const DiagnosisResult& d) {
     }
     j["candidates"].push_back(cj);
   }
+  if (d.decisive) {
+    const DecisiveTest& t = *d.decisive;
+    nlohmann::json predictions = nlohmann::json::array();
+    for (const auto& p : t.predictions)
+      predictions.push_back({{"test", p.test}, {"reading", p.reading}, {"unit", p.unit}, {"on_test", p.on_test},
+                             {"not_available", p.not_available}, {"value_a", number(p.value_a)},
+                             {"value_b", number(p.value_b)}, {"band", number(p.band)},
+                             {"separation", number(p.separation)}});
+    j["decisive_test"] = {{"a", t.a.label}, {"b", t.b.label}, {"text", t.text},
+                          {"decides", t.best ? nlohmann::json(t.predictions[*t.best].test) : nlohmann::json(nullptr)},
+                          {"predictions", predictions}};
+  }
   if (const Candidate* best = d.best_candidate()) {
     j["best"] = best->label;
     j["after"] = where_json(d.after);
@@ -183,6 +196,27 @@ nlohmann::json to_json(const DiagnosisResult& d) {
       j["extra_parameters"].push_back({{"name", p.name}, {"unit", p.unit}, {"value", number(p.value)}, {"sigma", number(p.sigma)}});
   }
   return j;
+}
+
+std::string decisive_markdown(const DiagnosisResult& d) {
+  if (!d.decisive) return "";
+  const DecisiveTest& t = *d.decisive;
+  std::string md = fmt::format(
+      "## Which test would decide\n\n{}.\n\nEach extra test as the model predicts it at both models' fitted "
+      "parameters, against one specimen's noise band:\n\n| test | reads | {} | {} | band | bands apart |\n"
+      "|---|---|---|---|---|---|\n",
+      t.text, t.a.label, t.b.label);
+  for (const auto& p : t.predictions) {
+    if (!p.not_available.empty()) {
+      md += fmt::format("| {} | {} | - | - | - | not predicted: {} |\n", p.test, p.reading.empty() ? "-" : p.reading,
+                        p.not_available);
+      continue;
+    }
+    const auto value = [&](double v) { return p.unit.empty() ? fmt::format("{:.4g}", v) : fmt::format("{:.4g} {}", v, p.unit); };
+    md += fmt::format("| {} | {} | {} | {} | {} | {:.1f} |\n", p.test, p.reading, value(p.value_a), value(p.value_b),
+                      value(p.band), p.separation);
+  }
+  return md + "\n";
 }
 
 std::string candidate_table_markdown(const DiagnosisResult& d) {
@@ -206,6 +240,7 @@ std::string candidate_table_markdown(const DiagnosisResult& d) {
 std::string report_markdown(const DiagnosisResult& d, const ReportSettings& settings, const ReportFiles& files) {
   const Candidate* best = d.best_candidate();
   std::string md = fmt::format("# {}\n\nModel: {}\n\n## Verdict\n\n{}\n\n", settings.title, d.model_name, d.verdict);
+  md += decisive_markdown(d);
   md += fmt::format(
       "## Where\n\nBaseline gap: RMS {:.3g} of the normalised residuals (curves: {:.2f} % of the peak displacement; "
       "observables: {:.2f} % relative). A feature is flagged when its chi-square against the seed-scatter band has "
@@ -357,7 +392,8 @@ std::string write_diagnose_job_outputs(const CalibrationJob& job, const Diagnose
                  {"cache_hits", counts.cache_hits}, {"wall_time_s", counts.wall_time_s},
                  {"baseline_source", r.baseline_source}};
   std::ofstream(files.json) << j.dump(2) << "\n";
-  return d.verdict + "\n\n" + candidate_table_markdown(d) + budget_md + confirm_md +
+  return d.verdict + "\n\n" + (d.decisive ? "Which test would decide: " + d.decisive->text + "\n\n" : "") +
+         candidate_table_markdown(d) + budget_md + confirm_md +
          fmt::format("report in {}\n", files.markdown.string());
 }
 

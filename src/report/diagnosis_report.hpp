@@ -27,6 +27,9 @@ nlohmann::json to_json(const DiagnosisResult& d);
 // The ranked candidate table (Markdown): one row per fitted candidate in rank order,
 // then the candidates not fitted with the reason.
 std::string candidate_table_markdown(const DiagnosisResult& d);
+// The decisive-test section (empty when no two models tie): the suggestion and every extra
+// test's predictions.
+std::string decisive_markdown(const DiagnosisResult& d);
 
 std::string report_markdown(const DiagnosisResult& d, const ReportSettings& settings, const ReportFiles& files);
 

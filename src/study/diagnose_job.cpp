@@ -40,6 +40,7 @@ DiagnoseJobResult diagnose_job(const CalibrationJob& job, const DiagnoseJobOptio
     out.evaluations = min_evaluations;
   }
   DiagnosisSettings settings = dem_diagnosis_profile(out.evaluations);
+  settings.decisive.simulate_variants = table.variant_tests;
   ProgressLines progress_lines([&board](const std::string& line) { board.message(line); });
   settings.observer = &progress_lines;
   // An effect the measurements are corrected for (a blank test's frame travel), or that the
@@ -63,8 +64,11 @@ DiagnoseJobResult diagnose_job(const CalibrationJob& job, const DiagnoseJobOptio
   if (options.selfcheck) {
     EngineSelfCheckSettings sc;
     sc.diagnosis = settings;
+    // A case judges the verdict; simulating a second cylinder for it would only add cost.
+    sc.diagnosis.decisive.simulate_variants = false;
     sc.effects = options.selfcheck_effects.value_or(table.selfcheck.effects);
     sc.include_null = options.include_null.value_or(table.selfcheck.include_null);
+    sc.withheld = options.withheld.value_or(table.selfcheck.withheld);
     sc.synthetic_seed = table.selfcheck.lab_packing_seed;
     sc.measure_wall_forces = table.selfcheck.measure_wall_forces;
     sc.planted_values = ParamValues(table.selfcheck.planted.begin(), table.selfcheck.planted.end());

@@ -23,6 +23,7 @@ struct DiagnoseJobOptions {
   bool selfcheck = false;
   std::optional<std::vector<std::string>> selfcheck_effects;  // over [diagnosis.selfcheck]
   std::optional<bool> include_null;
+  std::optional<std::vector<std::string>> withheld;  // over [diagnosis.selfcheck] withheld
   std::filesystem::path baseline_file;  // the fit's result.json (default <run_dir>/result/result.json)
   std::optional<ParamValues> baseline;  // given baseline values instead (a self-check's truth)
   std::string command;                  // the command line, for the self-check's synthetic CSVs

@@ -27,7 +27,7 @@ ParamValues read_baseline(const fs::path& result_json) {
 SelfCheckResult run_engine_self_check(const CalibrationJob& job, Evaluator& evaluator, const ParamValues& truth,
                                       const EngineSelfCheckSettings& settings, const fs::path& out_dir) {
   const EngineDiagnosisModel probe(job, evaluator);
-  const std::vector<std::string> planted = planted_cases(probe, settings.effects, settings.include_null);
+  const std::vector<PlannedCase> plan = self_check_plan(probe, settings.effects, settings.include_null, settings.withheld);
 
   // The lab shares the model's packing seed: its noise is the chaos between perturbed runs,
   // and every test's lab bed is that seed's fill (seeded synthetic_seed + test index, the
@@ -35,9 +35,10 @@ SelfCheckResult run_engine_self_check(const CalibrationJob& job, Evaluator& eval
   const bool shares_model_packing =
       job.packing_seeds.size() == 1 && settings.synthetic_seed == job.packing_seeds.front();
   SelfCheckResult result;
-  for (std::size_t i = 0; i < planted.size(); ++i) {
+  for (const PlannedCase& planned : plan) {
     SelfCheckCase c;
-    c.planted = planted[i];
+    c.planted = planned.planted;
+    c.withheld = planned.withheld;
     ParamValues values = truth;
     std::vector<std::string> engine_effects;
     const Effect* exact_effect = nullptr;  // carried by the lab's recording, not its simulation
@@ -54,7 +55,7 @@ SelfCheckResult run_engine_self_check(const CalibrationJob& job, Evaluator& eval
     }
     // The synthetic lab: one fill per test on a seed the fit never uses, recorded as an
     // Instron would (laboratory clock, compliance in the travel, load and position noise).
-    const fs::path case_dir = out_dir / c.planted;
+    const fs::path case_dir = out_dir / (planned.withheld ? c.planted + "_withheld" : c.planted);
     fs::create_directories(case_dir);
     CalibrationJob lab = job;
     const auto scen = probe.scenarios(values, engine_effects);
@@ -114,7 +115,7 @@ SelfCheckResult run_engine_self_check(const CalibrationJob& job, Evaluator& eval
     }
     EngineDiagnosisModel model(lab, evaluator);
     const TestSet measured = measured_test_set(lab);
-    DiagnosisSettings ds = settings.diagnosis;
+    DiagnosisSettings ds = case_settings(settings.diagnosis, planned);
     ds.baseline.refit = true;
     ParamValues start;
     for (const auto& p : model.baseline_parameters()) start[p.name] = truth.count(p.name) ? truth.at(p.name) : p.absent;

@@ -25,6 +25,7 @@ struct EngineSelfCheckSettings {
   DiagnosisSettings diagnosis = dem_diagnosis_profile(8);
   std::vector<std::string> effects;  // empty: every effect the model supports
   bool include_null = true;
+  std::vector<std::string> withheld;  // effects planted and withheld from the candidates (SelfCheckSettings)
   // Packing seed of the synthetic lab (+ test index), or, equal to the job's only packing seed,
   // the model's own fill for every test (the lab then differs by chaos alone).
   std::uint32_t synthetic_seed = 9001;

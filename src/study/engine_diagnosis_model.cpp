@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
+#include <optional>
 
 #include <fmt/format.h>
 
@@ -56,6 +57,47 @@ void add_simulation_observables(TestCurves& t, const SimulationResult& r, const 
   if (std::isfinite(k)) t.observables[observable::lateral_stress_ratio] = k;
   if (std::isfinite(base)) t.observables[observable::base_piston_ratio] = base;
   if (t.bed_height_m > 0) t.observables[observable::bulk_density] = r.particle_mass_kg / (t.piston_area_m2 * t.bed_height_m);
+}
+
+// Raises each band of `c` (grid points and observables) to at least the same band of `floor`.
+void raise_bands_to(TestCurves& c, const TestCurves& floor) {
+  for (auto [branch, lower] : {std::pair{&c.loading, &floor.loading}, std::pair{&c.unloading, &floor.unloading}})
+    for (std::size_t i = 0; i < branch->scatter_m.size() && i < lower->scatter_m.size(); ++i)
+      branch->scatter_m[i] = std::max(branch->scatter_m[i], lower->scatter_m[i]);
+  for (const auto& [obs, band] : floor.observable_scatter)
+    if (auto it = c.observable_scatter.find(obs); it != c.observable_scatter.end()) it->second = std::max(it->second, band);
+}
+
+// One replicate's curves on the diagnosis grids with its wall and base readings; empty when
+// it never reached a grid force (it then counts as failed).
+std::optional<TestCurves> replicate_test_curves(const std::string& name, const SimulationResult& r, const Scenario& s,
+                                                const EngineModelSettings& settings) {
+  try {
+    const double h = r.bed_height_after_fill_m > 0 ? r.bed_height_after_fill_m : s.apparatus.fill_height_m;
+    TestCurves c = curves_of(name, simulated_curve(r, s.compliance_m_per_n), s, h, settings);
+    add_simulation_observables(c, r, s);
+    return c;
+  } catch (const ConfigError&) {
+    return std::nullopt;
+  }
+}
+
+// The job's first test as `v` changes it (DiagnosisModel::test_variants).
+CalibrationJob variant_job(const CalibrationJob& job, const TestVariant& v) {
+  CalibrationJob out = job;
+  out.tests.resize(std::min<std::size_t>(1, out.tests.size()));
+  const double area = v.diameter_factor * v.diameter_factor;
+  for (auto& t : out.tests) {
+    Scenario& s = t.scenario;
+    s.apparatus.diameter_m *= v.diameter_factor;
+    s.apparatus.fill_height_m *= v.bed_height_factor;
+    for (double* force : {&s.protocol.preload_force_n, &s.protocol.target_force_n, &s.protocol.end_force_n})
+      *force *= area;
+    if (s.sample_mass_kg > 0) s.sample_mass_kg *= area * v.bed_height_factor;
+    // A run's cost grows with its grain count.
+    s.numerics.wall_time_limit_s *= std::max(1.0, area * v.bed_height_factor);
+  }
+  return out;
 }
 
 // Raises every entry to at least `fraction` of the entries' RMS: no grid point gets a
@@ -200,14 +242,7 @@ std::vector<std::vector<TestCurves>> EngineDiagnosisModel::replicate_curves(
   for (std::size_t t = 0; t < job.tests.size(); ++t) {
     const Scenario& s = scen[t].front();
     for (const auto& r : e.replicates[t]) {
-      try {
-        const double h = r.bed_height_after_fill_m > 0 ? r.bed_height_after_fill_m : s.apparatus.fill_height_m;
-        TestCurves c = curves_of(job.tests[t].name, simulated_curve(r, s.compliance_m_per_n), s, h, settings_);
-        add_simulation_observables(c, r, s);
-        out[t].push_back(std::move(c));
-      } catch (const ConfigError&) {
-        // a replicate that never reached a grid force counts as failed
-      }
+      if (auto c = replicate_test_curves(job.tests[t].name, r, s, settings_)) out[t].push_back(std::move(*c));
     }
   }
   return out;
@@ -326,74 +361,118 @@ bool EngineDiagnosisModel::refills(const std::string& effect_name) const {
                      [&](const TestCase& t) { return effect.refills(t.scenario.numerics.fill); });
 }
 
+TestCurves EngineDiagnosisModel::mean_of_replicates(const std::string& name, const Scenario& s,
+                                                    const std::vector<TestCurves>& reps) const {
+  TestCurves mean;
+  mean.name = name;
+  mean.piston_area_m2 = std::numbers::pi * s.apparatus.diameter_m * s.apparatus.diameter_m / 4;
+  mean.zero_force_n = s.protocol.preload_force_n;
+  mean.loading.force_n = diagnosis_loading_grid(s.protocol, settings_.loading_points);
+  mean.unloading.force_n = diagnosis_unloading_grid(s.protocol, settings_.unloading_points);
+  if (reps.empty()) {
+    // Every replicate failed: predict a bed compressed to nothing (strain 1), a misfit far
+    // worse than any simulated curve's, as FitProblem's failure penalty does for the fit.
+    ++failed_;
+    mean.bed_height_m = s.apparatus.fill_height_m;
+    mean.loading.displacement_m.assign(mean.loading.size(), mean.bed_height_m);
+    mean.unloading.displacement_m.assign(mean.unloading.size(), mean.bed_height_m);
+    mean.loading.scatter_m.assign(mean.loading.size(), 0.015 * mean.bed_height_m);
+    mean.unloading.scatter_m.assign(mean.unloading.size(), 0.015 * mean.bed_height_m);
+    derive_curve_observables(mean);
+    return mean;
+  }
+  double h = 0;
+  for (const auto& r : reps) h += r.bed_height_m / static_cast<double>(reps.size());
+  mean.bed_height_m = h;
+  std::vector<const BranchCurve*> load, unload;
+  for (const auto& r : reps) {
+    load.push_back(&r.loading);
+    unload.push_back(&r.unloading);
+  }
+  const double peak = std::abs(reps.front().loading.displacement_m.back());
+  const double single = settings_.single_seed_band_fraction * peak;
+  average_branch(mean.loading, load, single, settings_.band_floor_of_pooled);
+  average_branch(mean.unloading, unload, single, settings_.band_floor_of_pooled);
+  derive_curve_observables(mean);
+  // Simulation-only observables are averaged; every observable's band is its seed scatter.
+  for (const auto& [obs, unused] : reps.front().observables) {
+    double sum = 0, ss = 0;
+    std::size_t count = 0;
+    for (const auto& r : reps)
+      if (auto it = r.observables.find(obs); it != r.observables.end()) {
+        sum += it->second;
+        ++count;
+      }
+    if (!count) continue;
+    const double m = sum / static_cast<double>(count);
+    for (const auto& r : reps)
+      if (auto it = r.observables.find(obs); it != r.observables.end()) ss += (it->second - m) * (it->second - m);
+    if (!mean.observables.count(obs)) mean.observables[obs] = m;
+    // One seed: the residual strain (and the hysteresis it sets) scatters by ~15 % between
+    // fills of one bed, the rest by ~1.5 % (three LIGGGHTS fills of the 100 mm bed).
+    const bool residual_like = obs == observable::residual_strain || obs == observable::hysteresis_area;
+    // Two or three replicates can agree by chance (a sample sd below a tenth of the true
+    // one has odds of ~8 % for two): then the single-seed fraction is the floor.
+    const double single_band = settings_.single_seed_band_fraction * std::abs(mean.observables[obs]);
+    mean.observable_scatter[obs] = count >= 2 ? std::max(std::sqrt(ss / static_cast<double>(count - 1)),
+                                                         count < 4 ? single_band : 0.0)
+                                              : (residual_like ? 10.0 : 1.0) * single_band;
+    (void)unused;
+  }
+  return mean;
+}
+
 TestSet EngineDiagnosisModel::predict(const ParamValues& values, const std::vector<std::string>& effects) const {
   ++predictions_;
   const auto all = replicate_curves(job_, values, effects);
   const auto scen = scenarios(values, effects);
-
   TestSet out;
   for (std::size_t t = 0; t < job_.tests.size(); ++t) {
-    const Scenario& s = scen[t].front();
-    const std::vector<TestCurves>& reps = all[t];
-    TestCurves mean;
-    mean.name = job_.tests[t].name;
-    mean.piston_area_m2 = std::numbers::pi * s.apparatus.diameter_m * s.apparatus.diameter_m / 4;
-    mean.zero_force_n = s.protocol.preload_force_n;
-    mean.loading.force_n = diagnosis_loading_grid(s.protocol, settings_.loading_points);
-    mean.unloading.force_n = diagnosis_unloading_grid(s.protocol, settings_.unloading_points);
-    if (reps.empty()) {
-      // Every replicate failed: predict a bed compressed to nothing (strain 1), a misfit far
-      // worse than any simulated curve's, as FitProblem's failure penalty does for the fit.
-      ++failed_;
-      mean.bed_height_m = s.apparatus.fill_height_m;
-      mean.loading.displacement_m.assign(mean.loading.size(), mean.bed_height_m);
-      mean.unloading.displacement_m.assign(mean.unloading.size(), mean.bed_height_m);
-      mean.loading.scatter_m.assign(mean.loading.size(), 0.015 * mean.bed_height_m);
-      mean.unloading.scatter_m.assign(mean.unloading.size(), 0.015 * mean.bed_height_m);
-      derive_curve_observables(mean);
-      out.push_back(std::move(mean));
-      continue;
+    out.push_back(mean_of_replicates(job_.tests[t].name, scen[t].front(), all[t]));
+    if (!all[t].empty()) apply_noise_model(out.back(), t);
+  }
+  return out;
+}
+
+std::vector<TestVariant> EngineDiagnosisModel::test_variants() const {
+  if (job_.tests.empty()) return {};
+  // Labs run 100 and 200 mm cylinders (the sunflower study both): the other of the two.
+  const double d = job_.tests.front().scenario.apparatus.diameter_m;
+  const double factor = d < 0.15 ? 2.0 : 0.5;
+  const double h = job_.tests.front().scenario.apparatus.fill_height_m;
+  return {{.name = fmt::format("second diameter ({:.0f} mm cylinder, the same bed height and stresses)", factor * d * 1e3),
+           .diameter_factor = factor},
+          {.name = fmt::format("second bed height ({:.0f} mm bed in the same cylinder)", 0.5 * h * 1e3),
+           .bed_height_factor = 0.5}};
+}
+
+TestSet EngineDiagnosisModel::predict_variant(const TestVariant& variant, const ParamValues& values,
+                                              const std::vector<std::string>& effects) const {
+  const CalibrationJob job = variant_job(job_, variant);
+  const ParameterSpace space(job.free);
+  const ScenarioAdjust add_effects = [&](Scenario& s) { apply_effects(s, values, effects); };
+  const std::vector<Scenario> batch = replicate_scenarios(job, space, physical_values(job, values), add_effects);
+  const auto outcomes = evaluator_.run_all(batch);
+  TestSet out;
+  std::size_t k = 0;
+  for (std::size_t t = 0; t < job.tests.size(); ++t) {
+    const std::size_t runs =
+        job.packing_seeds.size() * static_cast<std::size_t>(job.tests[t].scenario.numerics.perturbation_replicates);
+    if (runs == 0) throw ConfigError("a variant test needs at least one packing seed");
+    std::vector<TestCurves> reps;
+    const Scenario& s = batch[k];
+    for (std::size_t i = 0; i < runs; ++i, ++k) {
+      if (!outcomes[k].result) continue;
+      if (auto c = replicate_test_curves(job.tests[t].name, *outcomes[k].result, s, settings_)) reps.push_back(std::move(*c));
     }
-    double h = 0;
-    for (const auto& r : reps) h += r.bed_height_m / static_cast<double>(reps.size());
-    mean.bed_height_m = h;
-    std::vector<const BranchCurve*> load, unload;
-    for (const auto& r : reps) {
-      load.push_back(&r.loading);
-      unload.push_back(&r.unloading);
-    }
-    const double peak = std::abs(reps.front().loading.displacement_m.back());
-    const double single = settings_.single_seed_band_fraction * peak;
-    average_branch(mean.loading, load, single, settings_.band_floor_of_pooled);
-    average_branch(mean.unloading, unload, single, settings_.band_floor_of_pooled);
-    derive_curve_observables(mean);
-    // Simulation-only observables are averaged; every observable's band is its seed scatter.
-    for (const auto& [obs, unused] : reps.front().observables) {
-      double sum = 0, ss = 0;
-      std::size_t count = 0;
-      for (const auto& r : reps)
-        if (auto it = r.observables.find(obs); it != r.observables.end()) {
-          sum += it->second;
-          ++count;
-        }
-      if (!count) continue;
-      const double m = sum / static_cast<double>(count);
-      for (const auto& r : reps)
-        if (auto it = r.observables.find(obs); it != r.observables.end()) ss += (it->second - m) * (it->second - m);
-      if (!mean.observables.count(obs)) mean.observables[obs] = m;
-      // One seed: the residual strain (and the hysteresis it sets) scatters by ~15 % between
-      // fills of one bed, the rest by ~1.5 % (three LIGGGHTS fills of the 100 mm bed).
-      const bool residual_like = obs == observable::residual_strain || obs == observable::hysteresis_area;
-      // Two or three replicates can agree by chance (a sample sd below a tenth of the true
-      // one has odds of ~8 % for two): then the single-seed fraction is the floor.
-      const double single_band = settings_.single_seed_band_fraction * std::abs(mean.observables[obs]);
-      mean.observable_scatter[obs] = count >= 2 ? std::max(std::sqrt(ss / static_cast<double>(count - 1)),
-                                                           count < 4 ? single_band : 0.0)
-                                                : (residual_like ? 10.0 : 1.0) * single_band;
-      (void)unused;
-    }
-    apply_noise_model(mean, t);
-    out.push_back(std::move(mean));
+    if (reps.empty())
+      throw ConfigError(fmt::format("every simulation of test {} in the {} failed", job.tests[t].name, variant.name));
+    out.push_back(mean_of_replicates(job.tests[t].name, s, reps));
+    // The variant's own few replicates, but never a band below the measured noise of the
+    // job's test (as a fraction of the peak travel and of each observable).
+    TestCurves floor = out.back();
+    apply_noise_model(floor, t);
+    raise_bands_to(out.back(), floor);
   }
   return out;
 }

@@ -79,6 +79,12 @@ class EngineDiagnosisModel final : public DiagnosisModel {
   std::vector<TestSet> packing_lottery(const ParamValues& values) const override;
   // Whether the effect refills the bed of any of the job's tests (Effect::refills).
   bool refills(const std::string& effect_name) const override;
+  // The other of the 100 and 200 mm cylinders at the same bed height, and half the bed in
+  // the same cylinder. Their bands are their own replicates' scatter, floored at the
+  // measured noise of the job's test (measure_noise).
+  std::vector<TestVariant> test_variants() const override;
+  TestSet predict_variant(const TestVariant& variant, const ParamValues& values,
+                          const std::vector<std::string>& active_effects) const override;
 
  private:
   struct NoiseModel {
@@ -88,6 +94,9 @@ class EngineDiagnosisModel final : public DiagnosisModel {
     double lag1_correlation = 0;                               // along a branch
   };
   void apply_noise_model(TestCurves& curves, std::size_t test) const;
+  // The replicates' mean on the diagnosis grids with their scatter as the band (a bed
+  // compressed to nothing, counted as failed, when there are none).
+  TestCurves mean_of_replicates(const std::string& name, const Scenario& s, const std::vector<TestCurves>& reps) const;
   // The job's free parameters at `values` (the start where a value is missing), rounded.
   static std::vector<double> physical_values(const CalibrationJob& job, const ParamValues& values);
   std::vector<std::vector<TestCurves>> replicate_curves(const CalibrationJob& job, const ParamValues& values,

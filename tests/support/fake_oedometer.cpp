@@ -133,4 +133,22 @@ TestSet FakeOedometer::predict(const ParamValues& v, const std::vector<std::stri
   return out;
 }
 
+std::vector<TestVariant> FakeOedometer::test_variants() const {
+  return {{"second diameter (2x)", 2.0, 1.0}, {"second bed height (half)", 1.0, 0.5}};
+}
+
+TestSet FakeOedometer::predict_variant(const TestVariant& variant, const ParamValues& values,
+                                       const std::vector<std::string>& active_effects) const {
+  std::vector<FakeTestSpec> specs{tests_.front()};  // the first test, as the engine model does
+  const double area = variant.diameter_factor * variant.diameter_factor;
+  for (auto& spec : specs) {
+    spec.diameter_m *= variant.diameter_factor;
+    spec.bed_height_m *= variant.bed_height_factor;
+    spec.preload_force_n *= area;
+    spec.target_force_n *= area;
+    spec.end_force_n *= area;
+  }
+  return FakeOedometer(specs, loading_points_, unloading_points_, scatter_fraction_).predict(values, active_effects);
+}
+
 }  // namespace graincal::diagnosis

@@ -45,6 +45,10 @@ class FakeOedometer : public DiagnosisModel {
   ParamValues nominal() const override;
   bool implements(const std::string& effect_name) const override;
   TestSet predict(const ParamValues& values, const std::vector<std::string>& active_effects) const override;
+  // Twice the diameter, and half the bed: the same formulas on scaled test specs.
+  std::vector<TestVariant> test_variants() const override;
+  TestSet predict_variant(const TestVariant& variant, const ParamValues& values,
+                          const std::vector<std::string>& active_effects) const override;
 
   // Three tests at CI scale: two diameters, two target forces.
   static std::vector<FakeTestSpec> default_tests();

@@ -46,6 +46,7 @@ TEST(Config, GoodJobLoadsWithSiValuesAndDefaults) {
   EXPECT_EQ(job.free[0].targets, std::vector<std::string>{"particle.shear_modulus_pa"});
   EXPECT_NEAR(job.free[0].start, std::sqrt(2e6 * 60e6), 1e-3);  // geometric middle of a log range
   EXPECT_EQ(job.optimizer.algorithm, "lm");
+  EXPECT_TRUE(job.diagnosis.variant_tests);  // the decisive-test stage simulates variants unless told not to
   // Mass fractions are normalised.
   EXPECT_DOUBLE_EQ(job.tests[0].scenario.sizes.mass_fraction[0], 0.5);
 }
@@ -85,6 +86,7 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{"job_algorithm.toml",
                 ":37: field 'optimizer.algorithm': 'simplex' is not one of lm, regression, bobyqa, neldermead, sbplx, cobyla, "
                 "crs2, isres, direct"},
+        BadCase{"job_variant_tests_type.toml", ":37: field 'diagnosis.variant_tests': expected true or false"},
         BadCase{"job_no_test.toml", ":1: field 'test': at least one [[test]] with a measurement is needed"},
         BadCase{"job_fill_too_high.toml", ":7: field 'apparatus.fill_height_m': 0.09 m exceeds the cylinder height 0.08 m"},
         BadCase{"job_target_below_preload.toml", ":12: field 'protocol.target_force_n': must exceed preload_force_n"},

@@ -42,11 +42,12 @@ TEST(DiagnosisProgress, EveryStageAndEveryScoredPredictionIsReported) {
   s.observer = &recorder;
   const DiagnosisResult d = diagnose(fake, measured, FakeOedometer::reference_truth(), s);
   ASSERT_FALSE(d.null_verdict());
-  // All nine stages ran, in order, the baseline first.
-  ASSERT_EQ(recorder.stages.size(), 9u);
-  EXPECT_EQ(recorder.stages.front(), "1/9 baseline");
-  EXPECT_EQ(recorder.stages[1], "2/9 candidates");
-  EXPECT_EQ(recorder.stages.back(), "9/9 verdict");
+  // All ten stages ran, in order, the baseline first, the decisive test after the verdict.
+  ASSERT_EQ(recorder.stages.size(), 10u);
+  EXPECT_EQ(recorder.stages.front(), "1/10 baseline");
+  EXPECT_EQ(recorder.stages[1], "2/10 candidates");
+  EXPECT_EQ(recorder.stages[8], "9/10 verdict");
+  EXPECT_EQ(recorder.stages.back(), "10/10 which test would decide");
   // Each fit's predictions count up from 1 and carry the running best of that fit.
   ASSERT_FALSE(recorder.predictions.empty());
   EXPECT_EQ(recorder.predictions.front().fit, "baseline");

@@ -6,6 +6,7 @@
 
 #include <fmt/format.h>
 
+#include "core/error.hpp"
 #include "diagnosis/selfcheck.hpp"
 #include "support/fake_oedometer.hpp"
 
@@ -97,4 +98,60 @@ TEST(DiagnosisSelfCheck, ALogScaleParameterIsJudgedOnItsLogRange) {
   lambda.upper = 0.7;
   EXPECT_TRUE(parameter_recovered(lambda, 0.362, 0.012, 0.35));
   EXPECT_FALSE(parameter_recovered(lambda, 0.45, 0.012, 0.35));  // 0.1 > max(0.024, 0.035)
+}
+
+// Leave one effect out: each effect planted and withheld from the candidates. The verdict
+// must be an unexplained gap (the closest candidate named only as a partial explanation, with
+// the share it closes), never another effect as the full explanation.
+TEST(DiagnosisSelfCheck, AWithheldEffectLeavesAnUnexplainedGapNeverAnotherEffectAsTheFullExplanation) {
+  const FakeOedometer model(FakeOedometer::default_tests());
+  SelfCheckSettings settings;
+  settings.truth = FakeOedometer::reference_truth();
+  settings.include_null = false;
+  settings.effects = {"wall_friction"};  // one ordinary case beside the withheld ones
+  settings.withheld = {"contact_plasticity", "wall_friction", "particle_shape", "polydispersity", "machine_compliance",
+                       "packing_density"};
+  const SelfCheckResult r = run_self_check(model, settings);
+  std::cout << r.confusion_table() << "\n" << r.summary_table();
+  ASSERT_EQ(r.cases.size(), 7u);
+  EXPECT_FALSE(r.cases.front().withheld);
+  EXPECT_TRUE(r.cases.front().correct) << r.cases.front().verdict;
+  for (std::size_t i = 1; i < r.cases.size(); ++i) {
+    const SelfCheckCase& c = r.cases[i];
+    EXPECT_TRUE(c.withheld);
+    EXPECT_TRUE(c.correct) << c.planted << " withheld, diagnosed as " << c.diagnosed << ": " << c.verdict;
+    if (c.partial)  // the stand-in is named as part of it, with where the rest lies
+      EXPECT_NE(c.verdict.find(c.diagnosed + " explains part of it"), std::string::npos) << c.verdict;
+    else
+      EXPECT_NE(c.verdict.find("no candidate effect explains it"), std::string::npos) << c.verdict;
+  }
+}
+
+TEST(DiagnosisSelfCheck, WithheldCasesRunAloneUnlessOrdinaryOnesAreNamed) {
+  const FakeOedometer model(FakeOedometer::default_tests());
+  const auto labels = [](const std::vector<PlannedCase>& plan) {
+    std::vector<std::string> out;
+    for (const auto& c : plan) out.push_back(case_label(c.planted, c.withheld));
+    return out;
+  };
+  EXPECT_EQ(labels(self_check_plan(model, {}, true, {"wall_friction"})),
+            (std::vector<std::string>{"none", "wall_friction withheld"}));
+  EXPECT_EQ(labels(self_check_plan(model, {"contact_plasticity"}, false, {"wall_friction"})),
+            (std::vector<std::string>{"contact_plasticity", "wall_friction withheld"}));
+  EXPECT_EQ(self_check_plan(model, {}, true, {}).size(), 7u);  // null + the fake's six effects
+  const auto error = [&](const std::vector<std::string>& withheld) {
+    try {
+      self_check_plan(model, {}, false, withheld);
+    } catch (const ConfigError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_EQ(error({"none"}), "self-check: 'none' cannot be withheld (it plants nothing)");
+  EXPECT_EQ(error({"gravity"}), "unknown effect 'gravity'");
+  // The withheld effect is no candidate of its case, with the reason the report gives.
+  const DiagnosisSettings s = case_settings(DiagnosisSettings{}, {"wall_friction", true});
+  EXPECT_EQ(s.candidates.not_candidates.at("wall_friction"),
+            "withheld by the self-check (leave one effect out: it is planted in the lab)");
+  EXPECT_TRUE(case_settings(DiagnosisSettings{}, {"wall_friction", false}).candidates.not_candidates.empty());
 }

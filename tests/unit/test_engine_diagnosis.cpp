@@ -407,6 +407,49 @@ TEST(EngineDiagnosisModel, TheNoiseProbeGivesEveryPredictionItsMeasuredBand) {
   EXPECT_EQ(model2.packing_lottery(at).size(), 6u);
 }
 
+// The decisive-test stage's variants: the other of the 100/200 mm cylinders (here twice the
+// 40 mm one) at the same bed height and stresses, and half the bed; the spring engine's travel
+// does not depend on the force, so the peak strain stays at 2x and doubles on half the bed.
+TEST(EngineDiagnosisModel, VariantTestsScaleTheCylinderTheForcesAndTheBed) {
+  CalibrationJob job = spring_job("variants");
+  ChaoticSpringEngine engine;
+  Evaluator evaluator(engine, job.run_dir, job.parallel_runs);
+  EngineDiagnosisModel model(job, evaluator);
+  const auto variants = model.test_variants();
+  ASSERT_EQ(variants.size(), 2u);
+  EXPECT_EQ(variants[0].name, "second diameter (80 mm cylinder, the same bed height and stresses)");
+  EXPECT_EQ(variants[0].diameter_factor, 2.0);
+  EXPECT_EQ(variants[1].name, "second bed height (20 mm bed in the same cylinder)");
+  EXPECT_EQ(variants[1].bed_height_factor, 0.5);
+
+  const ParamValues at = {{"shear_modulus_pa", 11e6}, {"static_friction", 0.6}};
+  const TestSet own = model.predict(at, {});
+  const int runs_before = evaluator.simulations_run();
+  const TestSet wide = model.predict_variant(variants[0], at, {});
+  EXPECT_EQ(evaluator.simulations_run() - runs_before, 2);  // one seed x two perturbations, new runs
+  ASSERT_EQ(wide.size(), 1u);
+  EXPECT_EQ(wide[0].loading.force_n.back(), 4 * own[0].loading.force_n.back());  // 800 N: the same stress
+  EXPECT_EQ(wide[0].zero_force_n, 4 * own[0].zero_force_n);
+  EXPECT_NEAR(wide[0].piston_area_m2, 4 * own[0].piston_area_m2, 1e-15);
+  EXPECT_EQ(wide[0].bed_height_m, own[0].bed_height_m);
+  // 1e-6: the peak strain is read off the force grid by interpolation of the sampled curve.
+  EXPECT_NEAR(wide[0].observables.at(observable::peak_strain), own[0].observables.at(observable::peak_strain), 1e-6);
+  const TestSet shallow = model.predict_variant(variants[1], at, {});
+  EXPECT_EQ(shallow[0].bed_height_m, 0.5 * own[0].bed_height_m);
+  EXPECT_NEAR(shallow[0].observables.at(observable::peak_strain), 2 * own[0].observables.at(observable::peak_strain),
+              1e-6);
+  // Once the noise is measured, no variant's band is below the job's test's relative band.
+  model.measure_noise(at, 6, EngineDiagnosisModel::NoiseSource::perturbations);
+  const TestSet measured_band = model.predict(at, {});
+  const TestSet wide_banded = model.predict_variant(variants[0], at, {});
+  const auto fraction = [](const TestCurves& c, const char* obs) {
+    return c.observable_scatter.at(obs) / std::abs(c.observables.at(obs));
+  };
+  EXPECT_GE(fraction(wide_banded[0], observable::peak_strain), fraction(measured_band[0], observable::peak_strain) - 1e-12);
+  EXPECT_GE(wide_banded[0].loading.scatter_m.back() / std::abs(wide_banded[0].loading.displacement_m.back()),
+            measured_band[0].loading.scatter_m.back() / std::abs(measured_band[0].loading.displacement_m.back()) - 1e-12);
+}
+
 // A self-check whose lab shares the model's only packing seed draws every test's lab bed from
 // that seed (the second test of a two-height job was seeded + 1, a bed the model never
 // filled, and its gap was packing noise, not chaos); another lab seed is offset per test.

@@ -74,6 +74,12 @@ void play_packing_lottery(DiagnosisState& state);
 void check_holdout(DiagnosisState& state);
 // Stage 9: which candidate explains the gap, its parameters and the verdict.
 void reach_verdict(DiagnosisState& state);
+// Stage 10, after the verdict: when the two best models explain the data equally, the extra
+// test that would tell them apart (DecisiveTestSettings).
+void suggest_decisive_test(DiagnosisState& state);
+
+// "<subject> lies mainly in <region> (..); furthest off: .." for a flagged gap, else "".
+std::string describe_where(const WhereAnalysis& where, const std::string& subject);
 
 // The null verdict's text.
 extern const char* const kNullVerdict;

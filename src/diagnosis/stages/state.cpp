@@ -30,9 +30,11 @@ const char* region_of(const std::string& feature) {
   return "the wall/base force balance";
 }
 
+}  // namespace
+
 // The region carrying most of the flagged misfit measured against the noise, sum (r/band)^2,
 // curve points and observables together, and the observables furthest outside the band.
-std::string describe_where(const WhereAnalysis& w) {
+std::string describe_where(const WhereAnalysis& w, const std::string& subject) {
   std::map<std::string, double> region_z2;
   double total_z2 = 0;
   std::vector<const FeatureStats*> observables;
@@ -48,15 +50,13 @@ std::string describe_where(const WhereAnalysis& w) {
             [](const FeatureStats* a, const FeatureStats* b) { return std::abs(a->z_mean) > std::abs(b->z_mean); });
   const auto top = std::max_element(region_z2.begin(), region_z2.end(),
                                     [](const auto& a, const auto& b) { return a.second < b.second; });
-  std::string text = fmt::format("the gap lies mainly in {} ({:.0f} % of the misfit measured against the packing noise)",
-                                 top->first, total_z2 > 0 ? 100 * top->second / total_z2 : 0.0);
+  std::string text = fmt::format("{} lies mainly in {} ({:.0f} % of the misfit measured against the packing noise)",
+                                 subject, top->first, total_z2 > 0 ? 100 * top->second / total_z2 : 0.0);
   for (std::size_t i = 0; i < std::min<std::size_t>(3, observables.size()); ++i)
     text += fmt::format("{}{} {:+.1f} bands", i ? ", " : "; furthest off: ", observables[i]->feature,
                         observables[i]->z_mean);
   return text;
 }
-
-}  // namespace
 
 DiagnosisState::DiagnosisState(const DiagnosisModel& m, const TestSet& t, const DiagnosisSettings& s)
     : model(m), measured(t), settings(s), started(std::chrono::steady_clock::now()) {
@@ -67,7 +67,7 @@ DiagnosisState::DiagnosisState(const DiagnosisModel& m, const TestSet& t, const 
 void DiagnosisState::locate_baseline_gap() {
   result.before = locate_gap(result.baseline.residuals, settings.segments);
   result.gap_before = rms_gap(result.baseline.residuals, kAllResiduals);
-  result.where_text = describe_where(result.before);
+  result.where_text = describe_where(result.before, "the gap");
 }
 
 void DiagnosisState::score(Candidate& c) const {

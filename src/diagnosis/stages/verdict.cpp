@@ -1,5 +1,6 @@
 // Stage 9: the best supported candidate that closes enough of the gap beyond the noise
 // explains it; its extra parameters with their uncertainty, and the verdict in words.
+#include <algorithm>
 #include <cmath>
 
 #include <fmt/format.h>
@@ -36,9 +37,16 @@ void reach_verdict(DiagnosisState& state) {
   d.after = locate_gap(best.fit.residuals, state.settings.segments);
   for (auto& p : parameter_uncertainty(state.model, state.measured, best.fit, d.n_eff, state.settings))
     if (!d.baseline.values.count(p.name)) best.extra_parameters.push_back(p);
+  // A full explanation leaves the noise: a gap still flagged after it makes it a partial one
+  // (leave one effect out: on the analytic fake the closest stand-ins closed 73-83 % of the
+  // gap beyond the noise and left it flagged in nine features; docs/decisions/0012).
+  const auto flagged = std::count_if(d.after.pooled.begin(), d.after.pooled.end(),
+                                     [](const FeatureStats& f) { return f.flagged(); });
+  d.partial = static_cast<std::size_t>(flagged) >= state.settings.support.partial_min_flagged;
   const bool single = best.effects.size() == 1;
-  const std::string which = single ? best.label + " explains it"
-                                   : best.effects[0] + " together with " + best.effects[1] + " explain it";
+  const std::string part = d.partial ? " part of it" : " it";
+  const std::string which = single ? best.label + " explains" + part
+                                   : best.effects[0] + " together with " + best.effects[1] + " explain" + part;
   d.verdict = fmt::format("{}; {}; adding {} shrinks the total gap by {:.0f} %",
                           d.where_text.empty() ? "there is a structured gap" : d.where_text, which, single ? "it" : "them",
                           100 * best.reduction);
@@ -48,6 +56,9 @@ void reach_verdict(DiagnosisState& state) {
                      : fmt::format(", but the held-out gap grows by {:.0f} % (fitted without the held-out data it "
                                    "predicts them worse than the baseline)",
                                    -100 * best.heldout_reduction);
+  if (d.partial)
+    d.verdict += fmt::format("; it closes {:.0f} % of the gap beyond packing noise and leaves a structured gap: {}",
+                             100 * best.excess_reduction, describe_where(d.after, "what is left"));
 }
 
 }  // namespace graincal::diagnosis
