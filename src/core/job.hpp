@@ -41,8 +41,8 @@ struct TestCase {
   double measured_lateral_pressure_ratio = 0;
   // Base load cell over piston force over the same loading rows; 0: not measured.
   double measured_base_to_piston_ratio = 0;
-  // Bulk density of the filled sample; 0: sample_mass_kg / (pi D^2 / 4 fill_height_m) where
-  // the test gives its mass, else not measured.
+  // Bulk density of the filled sample: a levelled bed's weighed mass / (pi D^2 / 4 fill_height_m);
+  // 0: the same with sample_mass_kg where the test is filled by mass, else not measured.
   double measured_bulk_density_kg_m3 = 0;
   // The machine's travel fitted to a blank test and already subtracted from `measured`
   // (the simulated piston sits on a rigid frame then, and compliance_m_per_n stays 0).
@@ -101,6 +101,9 @@ struct DiagnosisJobSettings {
     std::uint32_t lab_packing_seed = 9001;
     // The lab also reads K on an instrumented side wall and the base/piston force ratio.
     bool measure_wall_forces = false;
+    // Each case's diagnosis starts from a `calib fit` of its synthetic lab (from the job's
+    // [[free]] start values), as a user's does; false: from the truth (cheaper, less honest).
+    bool start_from_fit = true;
     std::map<std::string, double> planted;  // effect parameter -> planted value (else its example)
   } selfcheck;
 };

@@ -57,4 +57,9 @@ double fill_timestep_s(const Scenario& scenario) {
          rayleigh_time_s(scenario.fill_material.particle, scenario.sizes.min_contact_radius_m());
 }
 
+double release_speed_m_s(const FillSettings& fill) {
+  constexpr double gravity_m_s2 = 9.81;  // both engines' gravity
+  return std::sqrt(2 * gravity_m_s2 * fill.pour_drop_height_m);
+}
+
 }  // namespace graincal

@@ -79,6 +79,9 @@ struct FillSettings {
   double insertion_time_s = 0.3;  // particles are inserted over this time
   double settle_time_s = 0.3;     // settling after insertion and again after levelling
   double kinetic_energy_settled_j_per_particle = 1e-9;  // settle ends earlier below this
+  // The lab's pour from above the rim (a funnel or a scoop): every grain is released already
+  // falling at sqrt(2 g h), the speed of a free fall from this height. 0: released at rest.
+  double pour_drop_height_m = 0;
   // true: fill with the reference material (fixed values) so that every parameter set
   // compresses the same packing for a given seed; false: fill with the candidate parameters.
   bool fill_with_reference_material = true;
@@ -140,6 +143,8 @@ double rayleigh_time_s(const ElasticMaterial& particle, double radius_m);
 // The compression runs at the fraction of the material's Rayleigh time; the fill at that of
 // the fill material, so that a shared fill does not depend on the candidate parameters.
 double timestep_s(const Scenario& scenario);
+// The downward speed of a grain at its release: sqrt(2 g h) for the fill's pour drop height.
+double release_speed_m_s(const FillSettings& fill);
 double fill_timestep_s(const Scenario& scenario);
 
 }  // namespace graincal

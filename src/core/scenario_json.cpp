@@ -57,6 +57,7 @@ nlohmann::json to_json(const Scenario& s) {
   if (s.cohesion_energy_density_j_m3 != 0) j["cohesion_energy_density_j_m3"] = s.cohesion_energy_density_j_m3;
   if (s.sizes.clumps()) j["sizes"]["clump_aspect_ratio"] = s.sizes.clump_aspect_ratio;
   if (s.numerics.approach_speedup != 0) j["numerics"]["approach_speedup"] = s.numerics.approach_speedup;
+  if (f.pour_drop_height_m != 0) j["numerics"]["fill"]["pour_drop_height_m"] = f.pour_drop_height_m;
   return j;
 }
 

@@ -176,16 +176,18 @@ std::string SelfCheckResult::confusion_table() const {
 std::string SelfCheckResult::summary_table() const {
   std::string out =
       "| planted | diagnosed | correct | gap reduction | excess-gap reduction | held-out reduction | parameter | true | "
-      "fitted | sigma | recovered | objective: baseline / planted refit / truth | reduction at the truth |\n"
-      "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+      "fitted | sigma | recovered | objective: baseline / planted refit / truth | reduction at the truth | "
+      "started from |\n"
+      "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const auto& c : cases)
     out += fmt::format("| {} | {} | {} | {:.0f} % | {:.0f} % | {:.0f} % | {} | {:.4g} | {:.4g} | {:.2g} | {} | {:.4g} / {:.4g} / {:.4g} | "
-                       "{:.0f} % |\n",
+                       "{:.0f} % | {} |\n",
                        case_label(c.planted, c.withheld), c.partial ? c.diagnosed + " (partial)" : c.diagnosed,
                        c.correct ? "yes" : "NO", 100 * c.gap_reduction, 100 * c.excess_reduction,
                        100 * c.heldout_reduction, c.parameter.empty() ? "-" : c.parameter, c.true_value, c.fitted_value,
                        c.sigma, c.parameter.empty() ? "-" : (c.recovered ? "yes" : "no"), c.baseline_objective,
-                       c.planted_fit_objective, c.truth_objective, 100 * c.truth_reduction);
+                       c.planted_fit_objective, c.truth_objective, 100 * c.truth_reduction,
+                       c.started_from.empty() ? "the truth" : c.started_from);
   return out;
 }
 

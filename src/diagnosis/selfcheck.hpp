@@ -45,6 +45,8 @@ struct SelfCheckCase {
   double truth_objective = std::numeric_limits<double>::quiet_NaN();
   double truth_reduction = std::numeric_limits<double>::quiet_NaN();
   double excess_reduction = 0;  // the best candidate's, on the gap beyond the noise band
+  // Where the diagnosis started: empty for the truth, else the lab's own fit ("G=..., mu_s=...").
+  std::string started_from;
 };
 
 struct SelfCheckResult {

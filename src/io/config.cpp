@@ -16,6 +16,7 @@
 #include "io/toml_section.hpp"
 #include "io/units.hpp"
 #include "core/executor.hpp"
+#include "core/wall_pressure.hpp"
 
 namespace graincal {
 namespace fs = std::filesystem;
@@ -38,9 +39,9 @@ const Keys kNumericsKeys = {"timestep_rayleigh_fraction", "packing_seeds", "pert
                             "preload_speedup", "approach_speedup", "output_interval_s", "wall_time_limit_s", "vtk_output", "vtk_interval_s",
                             "fill"};
 const Keys kFillKeys = {"insertion_height_m", "insertion_time_s", "settle_time_s", "kinetic_energy_settled_j_per_particle",
-                        "fill_with_reference_material"};
+                        "fill_with_reference_material", "pour_drop_height_m"};
 const Keys kTestKeys = {"name", "measurement", "blank_test", "diameter_m", "fill_height_m", "sample_mass_kg", "target_force_n",
-                        "lateral_pressure_ratio", "base_to_piston_ratio"};
+                        "lateral_pressure_ratio", "base_to_piston_ratio", "weighed_mass_kg"};
 const Keys kFreeKeys = {"name", "targets", "lower", "upper", "start", "scale"};
 const Keys kObjectiveKeys = {"grid_points", "loading_weight", "unloading_weight", "loading_start_fraction",
                              "lateral_pressure_ratio_weight", "base_to_piston_ratio_weight"};
@@ -49,7 +50,8 @@ const Keys kOptimizerKeys = {"algorithm", "max_evaluations", "relative_x_toleran
 const Keys kDiagnosisKeys = {"evaluations", "baseline_evaluations", "noise_replicates", "variant_tests", "selfcheck"};
 const Keys kExecutorKeys = {"kind", "retries", "max_queued", "partition", "account", "time_limit_s", "tasks_per_run",
                             "cpus_per_task", "extra_args", "poll_interval_s"};
-const Keys kSelfCheckKeys = {"effects", "include_null", "withheld", "lab_packing_seed", "measure_wall_forces", "planted"};
+const Keys kSelfCheckKeys = {"effects", "include_null", "withheld", "lab_packing_seed", "measure_wall_forces", "start_from_fit",
+                             "planted"};
 const Keys kMaterialKeys = {"name", "source", "particle", "wall", "particle_particle", "particle_wall"};
 const Keys kElasticKeys = {"name", "shear_modulus_pa", "poisson_ratio", "density_kg_m3"};
 const Keys kPairKeys = {"restitution", "static_friction", "rolling_friction"};
@@ -193,6 +195,7 @@ Numerics read_numerics(const Section& s, std::vector<std::uint32_t>* seeds) {
     n.fill.kinetic_energy_settled_j_per_particle =
         f->positive("kinetic_energy_settled_j_per_particle", n.fill.kinetic_energy_settled_j_per_particle);
     n.fill.fill_with_reference_material = f->boolean("fill_with_reference_material", true);
+    n.fill.pour_drop_height_m = f->in_range("pour_drop_height_m", 0.0, 5.0, 0.0);
   }
   return n;
 }
@@ -338,6 +341,7 @@ DiagnosisJobSettings read_diagnosis(const Section& s) {
     d.selfcheck.withheld = c->texts("withheld");
     d.selfcheck.lab_packing_seed = static_cast<std::uint32_t>(c->integer("lab_packing_seed", 1, 1000000, 9001));
     d.selfcheck.measure_wall_forces = c->boolean("measure_wall_forces", false);
+    d.selfcheck.start_from_fit = c->boolean("start_from_fit", true);
     if (auto planted = c->sub("planted"))
       for (const auto& key : planted->keys()) d.selfcheck.planted[key] = planted->number(key);
   }
@@ -479,6 +483,15 @@ CalibrationJob load_job_file(const fs::path& path) {
     test.scenario.sample_mass_kg = t.number("sample_mass_kg", 0.0);
     if (t.has("lateral_pressure_ratio")) test.measured_lateral_pressure_ratio = t.in_range("lateral_pressure_ratio", 0.01, 2.0);
     if (t.has("base_to_piston_ratio")) test.measured_base_to_piston_ratio = t.in_range("base_to_piston_ratio", 0.01, 1.0);
+    // A bed levelled at the fill height and weighed: its bulk density, which the fill must match.
+    if (t.has("weighed_mass_kg")) {
+      if (test.scenario.sample_mass_kg > 0)
+        t.error_at(t.node_of("weighed_mass_kg"), "weighed_mass_kg",
+                   "is the mass of a levelled bed; this test is filled by its sample_mass_kg, which gives the bulk density "
+                   "already");
+      test.measured_bulk_density_kg_m3 =
+          t.positive("weighed_mass_kg") / (cross_section_area_m2(test.scenario.apparatus) * test.scenario.apparatus.fill_height_m);
+    }
     if (measured) {
       const InstronData data = read_instron_csv(test.measurement_path);
       test.measured = data.curve;

@@ -264,6 +264,12 @@ FillGeometry fill_geometry(const Scenario& s) {
   return g;
 }
 
+// The grains' vertical velocity at insertion: downwards at the pour's release speed ("0.0" at rest).
+std::string release_velocity_z(const FillSettings& fill) {
+  const double speed = release_speed_m_s(fill);
+  return speed > 0 ? n(-speed) : "0.0";
+}
+
 // The fill: insert, fall, settle; levelled to the fill height unless the fill mass is known.
 // Clumps (3-sphere rigid bodies, fix multisphere) are inserted by mass only: levelling would
 // cut bodies apart.
@@ -296,8 +302,8 @@ std::string fill_commands(const Scenario& s) {
                                      : fmt::format("volumefraction_region {}", n(g.insertion_fraction));
   d += fmt::format(
       "fix ins all insert/pack seed {} distributiontemplate pdd maxattempt 2000 insert_every once overlapcheck yes "
-      "all_in yes vel constant 0.0 0.0 0.0 region insreg {}\n",
-      prime_seed(s.packing_seed, 60), amount);
+      "all_in yes vel constant 0.0 0.0 {} region insreg {}\n",
+      prime_seed(s.packing_seed, 60), release_velocity_z(s.numerics.fill), amount);
   // PUBLIC LIGGGHTS runs fix multisphere serially only (its shipped example says so).
   d += clumps ? "fix integr all multisphere\n" : "fix integr all nve/sphere\n";
   d += computes_block();

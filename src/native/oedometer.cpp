@@ -85,6 +85,10 @@ class OedometerRun {
       sim_.particles.add({p.x_m, p.y_m, p.z_m}, p.radius_m, s_.fill_material.particle.density_kg_m3);
     sim_.compute_forces();
   }
+  // The freshly inserted column is released falling at the pour's speed.
+  void release(double speed_m_s) {
+    for (std::size_t i = 0; i < sim_.particles.size(); ++i) sim_.particles.vz[i] = -speed_m_s;
+  }
 
   // Settles under gravity for at least min_time_s and at most max_time_s; stops earlier once
   // the kinetic energy per particle is below the settings' threshold.
@@ -331,6 +335,7 @@ SimulationResult run_oedometer(const Scenario& s, const std::filesystem::path& w
   const auto fill = [&] {
     run.load(insert_random_packing(s));
     const FillSettings& settings = s.numerics.fill;
+    run.release(release_speed_m_s(settings));
     // The whole column is inserted at once; it falls during insertion_time and settles after.
     run.settle(settings.insertion_time_s, settings.insertion_time_s + settings.settle_time_s);
     run.level();

@@ -75,6 +75,15 @@ DiagnoseJobResult diagnose_job(const CalibrationJob& job, const DiagnoseJobOptio
     sc.noise_probe_replicates = noise_replicates;
     sc.command = options.command;
     sc.write_case_report = options.write_case_report;
+    if (table.selfcheck.start_from_fit)
+      sc.fit_lab = [&](const CalibrationJob& lab) {
+        board.message(fmt::format("fitting the synthetic lab as `calib fit` would ({} evaluations) in {}",
+                                  lab.optimizer.max_evaluations, lab.run_dir.string()));
+        const CalibrationResult fit = calibrate(lab, evaluator, board);
+        ParamValues fitted;
+        for (std::size_t k = 0; k < lab.free.size(); ++k) fitted[lab.free[k].name] = fit.best.physical[k];
+        return fitted;
+      };
     out.selfcheck = run_engine_self_check(job, evaluator, baseline, sc, selfcheck_dir);
     return out;
   }

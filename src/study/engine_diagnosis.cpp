@@ -4,6 +4,7 @@
 #include <limits>
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <nlohmann/json.hpp>
 
 #include "diagnosis/effects/registry.hpp"
@@ -103,6 +104,10 @@ SelfCheckResult run_engine_self_check(const CalibrationJob& job, Evaluator& eval
         // The lab weighs what it filled (whole grains, not the nominal mass).
         lab.tests[t].measured_bulk_density_kg_m3 =
             outcome.result->particle_mass_kg / (cross_section_area_m2(s.apparatus) * outcome.result->bed_height_after_fill_m);
+      } else if (job.tests[t].measured_bulk_density_kg_m3 > 0 && outcome.result->particle_mass_kg > 0) {
+        // The job's lab weighs its levelled beds (weighed_mass_kg): so does the synthetic one.
+        lab.tests[t].measured_bulk_density_kg_m3 =
+            outcome.result->particle_mass_kg / (cross_section_area_m2(s.apparatus) * s.apparatus.fill_height_m);
       }
       lab.tests[t].measured = data.curve;
       lab.tests[t].measured_is_synthetic = data.synthetic;
@@ -119,6 +124,18 @@ SelfCheckResult run_engine_self_check(const CalibrationJob& job, Evaluator& eval
     ds.baseline.refit = true;
     ParamValues start;
     for (const auto& p : model.baseline_parameters()) start[p.name] = truth.count(p.name) ? truth.at(p.name) : p.absent;
+    if (settings.fit_lab) {
+      CalibrationJob fit_job = lab;
+      fit_job.run_dir = case_dir / "fit";
+      const ParamValues fitted = settings.fit_lab(fit_job);
+      std::vector<std::string> parts;
+      for (auto& [name, value] : start)
+        if (const auto it = fitted.find(name); it != fitted.end()) {
+          value = it->second;
+          parts.push_back(fmt::format("{}={:.4g}", name, value));
+        }
+      c.started_from = "the lab's fit: " + fmt::format("{}", fmt::join(parts, ", "));
+    }
     if (settings.noise_probe_replicates > 0)
       model.measure_noise(start, settings.noise_probe_replicates,
                           shares_model_packing ? EngineDiagnosisModel::NoiseSource::perturbations

@@ -45,6 +45,10 @@ struct EngineSelfCheckSettings {
   // Writes a case's report into the folder given (report/diagnosis_report.hpp write_report);
   // empty: no per-case report.
   std::function<void(const DiagnosisResult&, const std::filesystem::path&)> write_case_report;
+  // Fits the baseline parameters to a case's synthetic lab, as `calib fit` does a user's (the
+  // lab job's run_dir is the case's own folder); the case's noise probe and diagnosis then
+  // start from that fit. Empty: they start from the truth.
+  std::function<ParamValues(const CalibrationJob& lab)> fit_lab;
 };
 
 // For each planted effect (at its example value, on top of `truth`), makes a synthetic

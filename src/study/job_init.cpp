@@ -125,7 +125,7 @@ JobInit init_job(const JobInitOptions& o) {
   const bool levelled = o.fill == "levelled";
   init.notes.push_back(
       levelled ? fmt::format("the lab levelled each bed at the fill height (--fill levelled): graincal pours the cylinder "
-                             "full and cuts the bed at {}, and each specimen's weighed mass is kept in a comment; a fill "
+                             "full and cuts the bed at {}, and each specimen's weighed mass gives its bulk density (weighed_mass_kg); a fill "
                              "by the weighed mass (--fill mass) leaves a poured top about a grain above a levelled one",
                              mm(fill_height_m))
                : "graincal pours each specimen's weighed mass from above the bed ([numerics.fill]); if your lab levels "
@@ -185,8 +185,8 @@ JobInit init_job(const JobInitOptions& o) {
     t += fmt::format("\n[[test]]\nname = {}\nmeasurement = {}\n", quoted(file_safe_name(o.measurements[k].stem().string())),
                      quoted(relative_to(o.measurements[k], job_dir)));
     if (levelled)
-      t += fmt::format("# weighed {:g} g ('{}'); levelled at the fill height, so the model's mass follows from its bed\n",
-                       1e3 * h.fill_mass_kg->value_si, h.fill_mass_kg->label);
+      t += fmt::format("weighed_mass_kg = {}   # '{}': the levelled bed's bulk density, which `calib diagnose` compares\n",
+                       gram(h.fill_mass_kg->value_si), h.fill_mass_kg->label);
     else
       t += fmt::format("sample_mass_kg = {}        # '{}'\n", gram(h.fill_mass_kg->value_si), h.fill_mass_kg->label);
   }

@@ -16,27 +16,14 @@
 #include "io/config.hpp"
 #include "liggghts/deck_writer.hpp"
 #include "study/engine_diagnosis_model.hpp"
+#include "support/effect_shift.hpp"
 
 using namespace graincal;
 using namespace graincal::diagnosis;
 
 namespace {
 
-CalibrationJob ci_job() {
-  CalibrationJob job;
-  job.name = "cohesion-ci";
-  job.engine = "liggghts";
-  job.parallel_runs = 2;
-  job.packing_seeds = {1, 2, 3, 4};
-  job.run_dir = std::filesystem::temp_directory_path() / "graincal_unit_cohesion";
-  TestCase t;
-  t.name = "d40";
-  t.scenario = load_scenario_file(std::string(GRAINCAL_TEST_DATA) + "/ci_scale/scenario.toml");
-  job.tests = {t};
-  job.free = {{"shear_modulus_pa", {"particle.shear_modulus_pa"}, 2e6, 60e6, 11e6, Scale::log},
-              {"static_friction", {"particle_particle.static_friction"}, 0.1, 1.0, 0.6, Scale::linear}};
-  return job;
-}
+CalibrationJob ci_job() { return test_support::ci_effect_job("cohesion", "liggghts", {1, 2, 3, 4}); }
 
 }  // namespace
 
@@ -60,30 +47,15 @@ TEST(CohesionEffect, DecksCarrySjkrCohesionOnEveryPair) {
 }
 
 TEST(CohesionEffect, PlantingItMovesItsSignatureFeatures) {
-  const CalibrationJob job = ci_job();
-  const auto engine = make_engine("liggghts", 1, job.run_dir);
-  Evaluator evaluator(*engine, job.run_dir, job.parallel_runs);
-  const EngineDiagnosisModel model(job, evaluator);
-  ASSERT_TRUE(model.implements("contact_cohesion"));
   const Effect& cohesion = find_effect("contact_cohesion");
-  ParamValues values{{"shear_modulus_pa", 11e6}, {"static_friction", 0.6}};
-  const TestSet without = model.predict(values, {});
-  values[cohesion.parameters.front().name] = cohesion.parameters.front().example;
-  const TestSet with = model.predict(values, {"contact_cohesion"});
-  ASSERT_EQ(model.failed_predictions(), 0);
-  // Residuals with - without against the seed scatter of both (four packings each).
-  const WhereAnalysis where = locate_gap(compute_residuals(with, without, SegmentSettings{}), SegmentSettings{});
-  for (const auto& f : where.pooled)
-    std::cout << fmt::format("[ measured ] {:<24} mean z {:+.2f}  rms z {:.2f}\n", f.feature, f.z_mean, f.z_rms);
+  const auto pooled = test_support::planted_effect_shift(ci_job(), "contact_cohesion", cohesion.parameters.front().example);
   for (const auto& entry : cohesion.signature) {
-    const auto it = std::find_if(where.pooled.begin(), where.pooled.end(),
-                                 [&](const FeatureStats& f) { return f.feature == entry.feature; });
-    ASSERT_NE(it, where.pooled.end()) << entry.feature;
+    const FeatureStats& f = test_support::feature_of(pooled, entry.feature);
     // Beyond the packing noise: the mean shift exceeds twice the band, the single-bed scatter
     // of the four packings (what one lab specimen would show), in the signature's direction.
     // Measured at the example value, 2e6 J/m3: base share -2.3, K -5.7, unloading tail +3.2,
     // residual strain +4.6, hysteresis +2.7 bands.
     const double expected_sign = entry.direction == Direction::raises ? 1.0 : -1.0;
-    EXPECT_GT(expected_sign * it->z_mean, 2.0) << entry.feature << " z " << it->z_mean;
+    EXPECT_GT(expected_sign * f.z_mean, 2.0) << entry.feature << " z " << f.z_mean;
   }
 }

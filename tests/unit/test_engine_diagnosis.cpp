@@ -483,6 +483,39 @@ TEST(EngineSelfCheck, ALabSharingTheModelsSeedFillsEveryTestFromIt) {
   }
 }
 
+// The honest protocol: a case's diagnosis starts from a fit of its own synthetic lab (as a
+// user's starts from `calib fit`), not from the truth; the fit gets the lab's measurements
+// and a run folder of the case's own, and the report says where each case started.
+TEST(EngineSelfCheck, ACaseStartsFromAFitOfItsOwnLab) {
+  CalibrationJob job = spring_job("selfcheck-from-fit");
+  ChaoticSpringEngine engine;
+  Evaluator evaluator(engine, job.run_dir, job.parallel_runs);
+  EngineSelfCheckSettings s;
+  s.diagnosis = dem_diagnosis_profile(3);
+  s.effects = {"machine_compliance"};
+  s.include_null = true;
+  s.noise_probe_replicates = 3;
+  std::vector<std::filesystem::path> fit_folders;
+  s.fit_lab = [&](const CalibrationJob& lab) {
+    fit_folders.push_back(lab.run_dir);
+    EXPECT_GT(lab.tests.front().measured.size(), 10u);
+    EXPECT_TRUE(lab.tests.front().measured_is_synthetic);
+    return ParamValues{{"shear_modulus_pa", 12.5e6}, {"static_friction", 0.55}};
+  };
+  const std::filesystem::path out = job.run_dir / "from_fit";
+  const auto r = run_engine_self_check(job, evaluator, {{"shear_modulus_pa", 11e6}, {"static_friction", 0.6}}, s, out);
+  ASSERT_EQ(r.cases.size(), 2u);
+  EXPECT_EQ(fit_folders, (std::vector<std::filesystem::path>{out / "none" / "fit", out / "machine_compliance" / "fit"}));
+  for (const auto& c : r.cases)
+    EXPECT_EQ(c.started_from, "the lab's fit: shear_modulus_pa=1.25e+07, static_friction=0.55") << c.planted;
+  EXPECT_NE(r.summary_table().find("| the lab's fit: shear_modulus_pa=1.25e+07, static_friction=0.55 |"), std::string::npos);
+  // Without a fit the case says it started from the truth.
+  s.fit_lab = nullptr;
+  const auto from_truth = run_engine_self_check(job, evaluator, {{"shear_modulus_pa", 11e6}, {"static_friction", 0.6}}, s,
+                                                job.run_dir / "from_truth");
+  EXPECT_NE(from_truth.summary_table().find("| the truth |"), std::string::npos);
+}
+
 TEST(EngineEffects, ShapeIsNoCandidateForALevelledBedAndSaysWhy) {
   // Clumps fill by mass; a job whose tests are levelled (no sample mass) cannot run them, and
   // the diagnosis skips the candidate with this reason instead of stopping at its first fill.

@@ -198,14 +198,14 @@ TEST(JobInit, TheBundledLotsJobIsWhatInitWrites) {
 }
 
 // --fill levelled: no test is filled by mass (each fills the cylinder and is cut at the fill
-// height), the weighed masses stay as comments, and the specimens share one bed per seed.
+// height), the weighed masses give each bed's bulk density, and the specimens share one bed per seed.
 TEST(JobInit, ALevelledLotFillsToTheFillHeight) {
   const fs::path dir = fresh_dir("graincal_job_init_levelled");
   JobInitOptions o = options_for(specimens(kLot), dir / "job.toml");
   o.fill = "levelled";
   const JobInit init = init_job(o);
   EXPECT_EQ(init.job_text.find("sample_mass_kg ="), std::string::npos);
-  EXPECT_NE(init.job_text.find("# weighed 264 g ('Fill mass (g)')"), std::string::npos);
+  EXPECT_NE(init.job_text.find("weighed_mass_kg = \"264 g\"   # 'Fill mass (g)'"), std::string::npos);
   std::ofstream(dir / "job.toml") << init.job_text;
   const CalibrationJob job = load_job_file(dir / "job.toml");
   ASSERT_EQ(job.tests.size(), 3u);
@@ -213,6 +213,8 @@ TEST(JobInit, ALevelledLotFillsToTheFillHeight) {
     EXPECT_EQ(t.scenario.sample_mass_kg, 0) << t.name;
     EXPECT_DOUBLE_EQ(t.scenario.apparatus.fill_height_m, 0.08) << t.name;
   }
+  // 264 g in a 100 mm cylinder levelled at 80 mm: 0.264 / (pi 0.05^2 0.08) = 420.17 kg/m3.
+  EXPECT_NEAR(job.tests[0].measured_bulk_density_kg_m3, 420.17, 0.01);
   o.fill = "funnel";
   try {
     init_job(o);

@@ -10,4 +10,5 @@
   X(machine_compliance)               \
   X(packing_density)                  \
   X(contact_cohesion)                 \
+  X(fill_fabric)                      \
   /* the end of the list */
