@@ -84,7 +84,7 @@ ExtraTestPrediction blank_test(const Contender& a, const Contender& b, const Tes
   for (const Effect& e : effect_registry())
     if (e.exact()) {
       any_exact = true;
-      all_corrected = all_corrected && settings.candidates.not_candidates.count(e.name) > 0;
+      all_corrected = all_corrected && settings.candidates.corrected.count(e.name) > 0;
     }
   if (!any_exact || all_corrected) {
     out.not_available = any_exact ? "already run: every test's frame travel is subtracted" : "no effect acts on the frame";

@@ -6,6 +6,7 @@
 #include <cstddef>
 #include <limits>
 #include <map>
+#include <set>
 #include <string>
 
 #include "diagnosis/residuals.hpp"
@@ -40,6 +41,9 @@ struct CandidateStageSettings {
   // data are corrected for them (Effect::corrected_in), or the job's tests cannot run them
   // (Effect::cannot_run).
   std::map<std::string, std::string> not_candidates;
+  // Those of not_candidates the measurements are already corrected for (a blank test's frame
+  // travel subtracted), as against withheld or not runnable.
+  std::set<std::string> corrected;
 };
 
 // After the single candidates, the baseline model at each candidate's baseline parameters

@@ -122,6 +122,30 @@ TEST(DecisiveTest, ABlankRunReadsTheFrameComplianceTimesTheForceAboveThePreload)
       << e.text;
 }
 
+// Only a blank test already subtracted makes the blank run "already run"; compliance that is no
+// candidate for another reason (withheld by the self-check) leaves it to be predicted.
+TEST(DecisiveTest, ABlankRunIsAlreadyRunOnlyWhereTheDataAreCorrectedForTheFrame) {
+  const FakeOedometer model({FakeOedometer::default_tests().front()});
+  const ParamValues truth = FakeOedometer::reference_truth();
+  const TestSet measured = piston_only(synthetic_measurement(model, truth, {}, 5));
+  ParamValues with_wall = truth;
+  with_wall["wall_friction_ratio"] = 0.8;
+  const auto blank_with = [&](const DiagnosisSettings& settings) {
+    return prediction(decisive_test(model, measured, contender("baseline", {}, truth, 0.0),
+                                    contender("wall_friction", {"wall_friction"}, with_wall, 0.5), settings),
+                      "blank test");
+  };
+  DiagnosisSettings withheld;
+  withheld.decisive.simulate_variants = false;
+  withheld.candidates.not_candidates["machine_compliance"] = "withheld by the self-check";
+  const ExtraTestPrediction predicted = blank_with(withheld);
+  EXPECT_TRUE(predicted.not_available.empty()) << predicted.not_available;
+  EXPECT_EQ(predicted.separation, 0.0);  // neither model has a frame: both read no travel
+  DiagnosisSettings corrected = withheld;
+  corrected.candidates.corrected.insert("machine_compliance");
+  EXPECT_EQ(blank_with(corrected).not_available, "already run: every test's frame travel is subtracted");
+}
+
 TEST(DecisiveTest, InstrumentsAlreadyOnTheCylinderAreNotSuggestedAndTheOthersArePredicted) {
   const FakeOedometer model({FakeOedometer::default_tests().front()});
   const ParamValues truth = FakeOedometer::reference_truth();

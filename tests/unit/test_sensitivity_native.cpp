@@ -26,7 +26,11 @@ namespace {
 
 const fs::path& work_dir() {
   static const fs::path dir = [] {
-    const fs::path d = fs::temp_directory_path() / "graincal_sensitivity_native";
+    // One folder per test: ctest runs the tests of this file in parallel processes, and one
+    // clearing a shared folder removed another's outputs mid-test.
+    const fs::path d = fs::temp_directory_path() /
+                       (std::string("graincal_sensitivity_native_") +
+                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
     fs::remove_all(d);  // fresh: the timings below include every simulation
     fs::create_directories(d);
     return d;
