@@ -15,9 +15,7 @@ class FillFabric final : public Effect {
     name = "fill_fabric";
     description = "the lab poured from higher than the simulated fill: a denser, stiffer fabric";
     // 1 m: a scoop emptied well above the rim; beyond it the grains' landing speed (4.4 m/s)
-    // is more than a lab pour gives. Measured at full size on the native kernel (100 mm,
-    // three seeds): porosity 0.443 at rest, 0.436 from 0.3 m, 0.433 from 1 m
-    // (docs/decisions/0013-fill-fabric-and-weighed-beds.md).
+    // is more than a lab pour gives. What a drop does to a bed: docs/decisions/0013-fill-fabric-and-weighed-beds.md.
     parameters = {{.name = kDropHeight, .unit = "m", .lower = 0.0, .upper = 1.0, .log_scale = false, .absent = 0.0,
                    .example = 0.3, .description = "added to the job's pour drop height"}};
     signature = {{segment::seating, Direction::lowers},
