@@ -68,4 +68,18 @@ Curve average_laboratory_curves(const std::vector<Curve>& curves, const Scenario
   return mean;
 }
 
+Curve blank_run_curve(const FrameCompliance& frame, double max_force_n, double speed_m_s, int points) {
+  Curve clean;
+  for (int k = 0; k <= 2 * points; ++k) {
+    const double force = max_force_n * (k <= points ? k : 2 * points - k) / points;
+    const double x = frame.travel_m(force);
+    // A stiff frame travels little per step; the machine's clock still advances (1 ms).
+    const double t = clean.size() == 0 ? 0.0 : clean.time_s.back() + std::abs(x - clean.displacement_m.back()) / speed_m_s + 1e-3;
+    clean.time_s.push_back(t);
+    clean.displacement_m.push_back(x);
+    clean.force_n.push_back(force);
+  }
+  return clean;
+}
+
 }  // namespace graincal

@@ -87,6 +87,9 @@ struct DiagnosisJobSettings {
   int evaluations = 8;            // predictions per candidate fit (each runs tests x seeds simulations)
   int baseline_evaluations = 12;  // the baseline fit's budget when the run folder has no result.json
   int noise_replicates = 12;      // replicates of the packing-noise band (0: each prediction's own)
+  // The search of every diagnosis fit: "lm" (least squares) or "regression" (the regression
+  // search of numerics/regression_search.hpp, which never differences two runs).
+  std::string algorithm = "lm";
   // When two models explain the data equally, simulate the variant tests (a second diameter,
   // a second bed height) among the extra tests that could decide (DecisiveTestSettings).
   bool variant_tests = true;
@@ -104,6 +107,9 @@ struct DiagnosisJobSettings {
     // Each case's diagnosis starts from a `calib fit` of its synthetic lab (from the job's
     // [[free]] start values), as a user's does; false: from the truth (cheaper, less honest).
     bool start_from_fit = true;
+    // A case whose lab's frame has a compliance also records a blank run of that frame, which
+    // is fitted and subtracted from its tests as [apparatus] blank_test does.
+    bool blank_test = false;
     std::map<std::string, double> planted;  // effect parameter -> planted value (else its example)
   } selfcheck;
 };

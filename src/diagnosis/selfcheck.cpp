@@ -62,6 +62,13 @@ std::vector<PlannedCase> self_check_plan(const DiagnosisModel& model, const std:
 
 std::string case_label(const std::string& planted, bool withheld) { return withheld ? planted + " withheld" : planted; }
 
+namespace {
+std::string row_label(const SelfCheckCase& c) {
+  const std::string label = case_label(c.planted, c.withheld);
+  return c.corrected_by.empty() ? label : label + " (" + c.corrected_by + ")";
+}
+}  // namespace
+
 DiagnosisSettings case_settings(const DiagnosisSettings& base, const PlannedCase& c) {
   DiagnosisSettings s = base;
   if (c.withheld)
@@ -101,6 +108,14 @@ void score_case(SelfCheckCase& c, const DiagnosisResult& d, const ParamSpec* spe
       c.sigma = p.sigma;
       c.recovered = parameter_recovered(*spec, p.value, p.sigma, c.true_value);
     }
+}
+
+void score_corrected_case(SelfCheckCase& c, const std::string& corrected_by, double measured, double relative_tolerance) {
+  c.corrected_by = corrected_by;
+  c.correct = c.diagnosed == "none";
+  c.fitted_value = measured;
+  c.sigma = 0;
+  c.recovered = std::abs(measured - c.true_value) <= relative_tolerance * std::abs(c.true_value);
 }
 
 void score_truth(SelfCheckCase& c, const DiagnosisResult& d, const DiagnosisModel& model, const TestSet& measured,
@@ -149,7 +164,7 @@ std::string SelfCheckResult::confusion_table() const {
   std::vector<std::string> rows, columns;
   std::map<std::pair<std::string, std::string>, int> counts;
   for (const auto& c : cases) {
-    const std::string row = case_label(c.planted, c.withheld);
+    const std::string row = row_label(c);
     if (std::find(rows.begin(), rows.end(), row) == rows.end()) rows.push_back(row);
     counts[{row, c.diagnosed}]++;
   }
@@ -182,7 +197,7 @@ std::string SelfCheckResult::summary_table() const {
   for (const auto& c : cases)
     out += fmt::format("| {} | {} | {} | {:.0f} % | {:.0f} % | {:.0f} % | {} | {:.4g} | {:.4g} | {:.2g} | {} | {:.4g} / {:.4g} / {:.4g} | "
                        "{:.0f} % | {} |\n",
-                       case_label(c.planted, c.withheld), c.partial ? c.diagnosed + " (partial)" : c.diagnosed,
+                       row_label(c), c.partial ? c.diagnosed + " (partial)" : c.diagnosed,
                        c.correct ? "yes" : "NO", 100 * c.gap_reduction, 100 * c.excess_reduction,
                        100 * c.heldout_reduction, c.parameter.empty() ? "-" : c.parameter, c.true_value, c.fitted_value,
                        c.sigma, c.parameter.empty() ? "-" : (c.recovered ? "yes" : "no"), c.baseline_objective,

@@ -47,6 +47,8 @@ struct SelfCheckCase {
   double excess_reduction = 0;  // the best candidate's, on the gap beyond the noise band
   // Where the diagnosis started: empty for the truth, else the lab's own fit ("G=..., mu_s=...").
   std::string started_from;
+  // The lab's own measurement that corrected the planted effect ("blank test"), empty if none.
+  std::string corrected_by;
 };
 
 struct SelfCheckResult {
@@ -89,6 +91,10 @@ unsigned case_noise_seed(unsigned base, const std::string& planted);
 // Fills the diagnosed label, correctness, gap reductions and parameter recovery of a case
 // from its diagnosis (spec: the planted effect's first parameter, null for the null case).
 void score_case(SelfCheckCase& c, const DiagnosisResult& d, const ParamSpec* spec);
+// A case whose planted effect the lab's own measurement corrected (the blank test's frame
+// subtracted): correct when the diagnosis flags nothing; `measured` is that measurement's value
+// of the planted parameter, recovered within `relative_tolerance` of the planted one.
+void score_corrected_case(SelfCheckCase& c, const std::string& corrected_by, double measured, double relative_tolerance);
 // Whether a fitted extra parameter recovered the planted value: within 2 sigma or 5 % of its
 // range, a log-scale one in ln(value) against its log range (on the linear range of the
 // wall-friction ratio, 0.25-4, the LIGGGHTS fit 0.32 +- 0.03 "recovered" 0.45).

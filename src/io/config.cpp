@@ -47,11 +47,12 @@ const Keys kObjectiveKeys = {"grid_points", "loading_weight", "unloading_weight"
                              "lateral_pressure_ratio_weight", "base_to_piston_ratio_weight"};
 const Keys kOptimizerKeys = {"algorithm", "max_evaluations", "relative_x_tolerance", "relative_f_tolerance",
                              "initial_step", "random_seed", "jacobian_step"};
-const Keys kDiagnosisKeys = {"evaluations", "baseline_evaluations", "noise_replicates", "variant_tests", "selfcheck"};
+const Keys kDiagnosisKeys = {"evaluations", "baseline_evaluations", "noise_replicates", "algorithm", "variant_tests",
+                             "selfcheck"};
 const Keys kExecutorKeys = {"kind", "retries", "max_queued", "partition", "account", "time_limit_s", "tasks_per_run",
                             "cpus_per_task", "extra_args", "poll_interval_s"};
 const Keys kSelfCheckKeys = {"effects", "include_null", "withheld", "lab_packing_seed", "measure_wall_forces", "start_from_fit",
-                             "planted"};
+                             "blank_test", "planted"};
 const Keys kMaterialKeys = {"name", "source", "particle", "wall", "particle_particle", "particle_wall"};
 const Keys kElasticKeys = {"name", "shear_modulus_pa", "poisson_ratio", "density_kg_m3"};
 const Keys kPairKeys = {"restitution", "static_friction", "rolling_friction"};
@@ -333,6 +334,9 @@ DiagnosisJobSettings read_diagnosis(const Section& s) {
   d.noise_replicates = static_cast<int>(s.integer("noise_replicates", 0, 1000, d.noise_replicates));
   if (d.noise_replicates > 0 && d.noise_replicates < 3)
     s.error_at(s.node_of("noise_replicates"), "noise_replicates", "give 3 or more replicates (or 0: no noise probe)");
+  d.algorithm = s.text("algorithm", d.algorithm);
+  if (d.algorithm != "lm" && d.algorithm != "regression")
+    s.error_at(s.node_of("algorithm"), "algorithm", fmt::format("'{}' is not one of lm, regression", d.algorithm));
   d.variant_tests = s.boolean("variant_tests", d.variant_tests);
   if (auto c = s.sub("selfcheck")) {
     c->only(kSelfCheckKeys);
@@ -342,6 +346,7 @@ DiagnosisJobSettings read_diagnosis(const Section& s) {
     d.selfcheck.lab_packing_seed = static_cast<std::uint32_t>(c->integer("lab_packing_seed", 1, 1000000, 9001));
     d.selfcheck.measure_wall_forces = c->boolean("measure_wall_forces", false);
     d.selfcheck.start_from_fit = c->boolean("start_from_fit", true);
+    d.selfcheck.blank_test = c->boolean("blank_test", false);
     if (auto planted = c->sub("planted"))
       for (const auto& key : planted->keys()) d.selfcheck.planted[key] = planted->number(key);
   }

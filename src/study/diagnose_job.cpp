@@ -40,6 +40,7 @@ DiagnoseJobResult diagnose_job(const CalibrationJob& job, const DiagnoseJobOptio
     out.evaluations = min_evaluations;
   }
   DiagnosisSettings settings = dem_diagnosis_profile(out.evaluations);
+  settings.optimizer.algorithm = table.algorithm;
   settings.decisive.simulate_variants = table.variant_tests;
   ProgressLines progress_lines([&board](const std::string& line) { board.message(line); });
   settings.observer = &progress_lines;
@@ -53,13 +54,14 @@ DiagnoseJobResult diagnose_job(const CalibrationJob& job, const DiagnoseJobOptio
       settings.candidates.not_candidates[effect.name] = "the job cannot run it: " + cannot;
   }
   out.budget_text = fmt::format(
-      "DEM budget: {} prediction(s) per candidate fit and {} for the baseline refit (least squares from the "
+      "DEM budget: {} prediction(s) per candidate fit and {} for the baseline refit ({} from the "
       "baseline optimum), {} more for each of the {} best candidates' second descent, each running {} test(s) x {} "
       "packing seed(s); held-out fits (baseline and candidate) for at most {} candidate(s) that explain the gap on the "
       "fitting data; finite-difference step {} of the unit box; packing-noise band measured "
       "once from {} replicates at the baseline (packings; in a self-check sharing the job's single seed, perturbed "
       "runs of it).",
-      out.evaluations, settings.baseline.max_evaluations, settings.polish.evaluations, settings.polish.count,
+      out.evaluations, settings.baseline.max_evaluations,
+      table.algorithm == "regression" ? "the regression search" : "least squares", settings.polish.evaluations, settings.polish.count,
       job.tests.size(), job.packing_seeds.size(), settings.holdout.leaders, settings.jacobian_step, noise_replicates);
 
   if (options.selfcheck) {
@@ -72,6 +74,7 @@ DiagnoseJobResult diagnose_job(const CalibrationJob& job, const DiagnoseJobOptio
     sc.withheld = options.withheld.value_or(table.selfcheck.withheld);
     sc.synthetic_seed = table.selfcheck.lab_packing_seed;
     sc.measure_wall_forces = table.selfcheck.measure_wall_forces;
+    sc.blank_test = table.selfcheck.blank_test;
     sc.planted_values = ParamValues(table.selfcheck.planted.begin(), table.selfcheck.planted.end());
     sc.noise_probe_replicates = noise_replicates;
     sc.command = options.command;

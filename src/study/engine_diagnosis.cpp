@@ -1,7 +1,9 @@
 #include "study/engine_diagnosis.hpp"
 
+#include <algorithm>
 #include <fstream>
 #include <limits>
+#include <optional>
 
 #include <fmt/format.h>
 #include <fmt/ranges.h>
@@ -9,6 +11,7 @@
 
 #include "diagnosis/effects/registry.hpp"
 #include "core/error.hpp"
+#include "core/frame_compliance.hpp"
 #include "core/wall_pressure.hpp"
 #include "analysis/synthetic.hpp"
 #include "io/instron.hpp"
@@ -24,6 +27,39 @@ ParamValues read_baseline(const fs::path& result_json) {
   for (const auto& p : j.at("parameters")) out[p.at("name").get<std::string>()] = p.at("value").get<double>();
   return out;
 }
+
+namespace {
+
+// The lab's blank run: its frame (compliance_m_per_n, no toe) loaded to the highest target
+// force at the first test's loading speed, recorded with Instron noise into `csv`, fitted and
+// subtracted from every test as [apparatus] blank_test does. Returns the fitted frame.
+FrameCompliance record_blank_test(CalibrationJob& lab, double compliance_m_per_n, std::uint32_t noise_seed,
+                                  const std::string& command, const fs::path& csv) {
+  FrameCompliance frame;
+  frame.compliance_m_per_n = compliance_m_per_n;
+  double max_force_n = 0;
+  for (const auto& t : lab.tests) max_force_n = std::max(max_force_n, t.scenario.protocol.target_force_n);
+  // Its own noise seed: the blank run's noise is not any specimen's.
+  const std::uint32_t blank_seed = noise_seed + 7919;
+  const Curve blank = add_instron_noise(
+      blank_run_curve(frame, max_force_n, lab.tests.front().scenario.protocol.loading_speed_m_s), InstronNoise{}, blank_seed);
+  write_instron_csv(csv, blank,
+                    {{"Synthetic", "yes"},
+                     {"Note", "SYNTHETIC DATA made by graincal's diagnosis self-check: a blank run (piston on the empty "
+                              "base) of the synthetic lab's frame"},
+                     {"Command", command.empty() ? "run_engine_self_check" : command},
+                     {"Frame compliance (m/N)", fmt::format("{:.6g}", compliance_m_per_n)},
+                     {"Noise seed", std::to_string(blank_seed)}});
+  const FrameCompliance fitted = fit_blank_test(read_instron_csv(csv).curve, csv.string());
+  for (auto& t : lab.tests) {
+    t.blank_test_path = csv;
+    t.frame = fitted;
+    t.measured = subtract_frame(t.measured, fitted);
+  }
+  return fitted;
+}
+
+}  // namespace
 
 SelfCheckResult run_engine_self_check(const CalibrationJob& job, Evaluator& evaluator, const ParamValues& truth,
                                       const EngineSelfCheckSettings& settings, const fs::path& out_dir) {
@@ -61,6 +97,7 @@ SelfCheckResult run_engine_self_check(const CalibrationJob& job, Evaluator& eval
     CalibrationJob lab = job;
     const auto scen = probe.scenarios(values, engine_effects);
     std::string lab_failure;  // a case whose lab cannot be simulated is reported, not fatal
+    double lab_frame_compliance_m_per_n = 0;
     for (std::size_t t = 0; t < job.tests.size(); ++t) {
       Scenario s = scen[t].front();
       s.packing_seed = shares_model_packing ? settings.synthetic_seed
@@ -73,6 +110,7 @@ SelfCheckResult run_engine_self_check(const CalibrationJob& job, Evaluator& eval
       }
       Scenario recorded = s;
       if (exact_effect) exact_effect->record_in_lab(recorded, values);
+      lab_frame_compliance_m_per_n = recorded.compliance_m_per_n;
       const std::uint32_t noise_seed = case_noise_seed(settings.noise_seed, c.planted);
       const Curve curve = add_instron_noise(laboratory_curve(*outcome.result, recorded), InstronNoise{}, noise_seed);
       const fs::path csv = case_dir / (job.tests[t].name + ".csv");
@@ -118,9 +156,19 @@ SelfCheckResult run_engine_self_check(const CalibrationJob& job, Evaluator& eval
       result.cases.push_back(std::move(c));
       continue;
     }
+    std::optional<FrameCompliance> blank_frame;
+    if (settings.blank_test && lab_frame_compliance_m_per_n > 0)
+      blank_frame = record_blank_test(lab, lab_frame_compliance_m_per_n, case_noise_seed(settings.noise_seed, c.planted),
+                                      settings.command, case_dir / "blank.csv");
     EngineDiagnosisModel model(lab, evaluator);
     const TestSet measured = measured_test_set(lab);
     DiagnosisSettings ds = case_settings(settings.diagnosis, planned);
+    // What this lab's own measurements correct (its blank test) is no candidate.
+    for (const Effect& effect : effect_registry())
+      if (std::string why = effect.corrected_in(lab.tests); !why.empty() && !ds.candidates.not_candidates.count(effect.name)) {
+        ds.candidates.not_candidates[effect.name] = "the data are corrected for it: " + why;
+        ds.candidates.corrected.insert(effect.name);
+      }
     ds.baseline.refit = true;
     ParamValues start;
     for (const auto& p : model.baseline_parameters()) start[p.name] = truth.count(p.name) ? truth.at(p.name) : p.absent;
@@ -143,6 +191,9 @@ SelfCheckResult run_engine_self_check(const CalibrationJob& job, Evaluator& eval
     const DiagnosisResult d = diagnose(model, measured, start, ds);
     if (settings.write_case_report) settings.write_case_report(d, case_dir / "report");
     score_case(c, d, spec);
+    // 2 %: the blank fit's bar (tests/unit/test_blank_test.cpp recovers the frame within it).
+    if (blank_frame && ds.candidates.corrected.count(c.planted))
+      score_corrected_case(c, "blank test", blank_frame->compliance_m_per_n, 0.02);
     // The truth on the model's side: the planted values, the engine-run effect (compliance
     // is the lab's series spring, an exact transform of the prediction).
     score_truth(c, d, model, measured, values, c.planted == "none" ? std::vector<std::string>{}

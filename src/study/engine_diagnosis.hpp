@@ -39,6 +39,10 @@ struct EngineSelfCheckSettings {
   // ratio on a base load cell (noise-free, as `calib synth` writes them), and the diagnosis
   // compares them; off: the piston curve only.
   bool measure_wall_forces = false;
+  // A case whose lab's frame has a compliance also records a blank run of it (blank.csv in the
+  // case's folder), fitted and subtracted from the lab's tests as [apparatus] blank_test does;
+  // the effects it corrects are no candidates, and the case is scored by score_corrected_case.
+  bool blank_test = false;
   // Perturbed replicates of the noise probe at the baseline start (EngineDiagnosisModel::
   // measure_noise); 0: each prediction's own replicates give its band.
   int noise_probe_replicates = kNoiseProbeReplicates;

@@ -10,6 +10,7 @@
 
 #include <fmt/format.h>
 
+#include "analysis/synthetic.hpp"
 #include "core/error.hpp"
 #include "core/frame_compliance.hpp"
 #include "core/text_file.hpp"
@@ -30,17 +31,7 @@ Curve blank_run(double compliance, double toe_m, double toe_force_n, double max_
   frame.compliance_m_per_n = compliance;
   frame.toe_m = toe_m;
   frame.toe_force_n = toe_force_n;
-  Curve clean;
-  const int n = 400;
-  for (int k = 0; k <= 2 * n; ++k) {
-    const double force = max_force_n * (k <= n ? k : 2 * n - k) / n;
-    const double x = frame.travel_m(force);
-    const double t = clean.size() == 0 ? 0.0 : clean.time_s.back() + std::abs(x - clean.displacement_m.back()) / (10e-3 / 60) + 1e-3;
-    clean.time_s.push_back(t);
-    clean.displacement_m.push_back(x);
-    clean.force_n.push_back(force);
-  }
-  return add_instron_noise(clean, InstronNoise{}, seed);
+  return add_instron_noise(blank_run_curve(frame, max_force_n, 10e-3 / 60), InstronNoise{}, seed);
 }
 
 fs::path fresh_dir(const std::string& name) {

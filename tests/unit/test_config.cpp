@@ -90,6 +90,7 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{"job_weighed_and_sample_mass.toml",
                 ":25: field 'test[0].weighed_mass_kg': is the mass of a levelled bed; this test is filled by its sample_mass_kg, "
                 "which gives the bulk density already"},
+        BadCase{"job_diagnosis_algorithm.toml", ":37: field 'diagnosis.algorithm': 'nelder-mead' is not one of lm, regression"},
         BadCase{"job_pour_drop_negative.toml", ":37: field 'numerics.fill.pour_drop_height_m': must be in [0, 5], got -0.3"},
         BadCase{"job_no_test.toml", ":1: field 'test': at least one [[test]] with a measurement is needed"},
         BadCase{"job_fill_too_high.toml", ":7: field 'apparatus.fill_height_m': 0.09 m exceeds the cylinder height 0.08 m"},

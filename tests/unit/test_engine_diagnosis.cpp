@@ -264,6 +264,17 @@ CalibrationJob spring_job(const std::string& name) {
   return job;
 }
 
+// A cheap self-check of the compliance case (and of the null case when asked): three
+// predictions per fit and a noise probe of three replicates.
+EngineSelfCheckSettings compliance_self_check(bool include_null) {
+  EngineSelfCheckSettings s;
+  s.diagnosis = dem_diagnosis_profile(3);
+  s.effects = {"machine_compliance"};
+  s.include_null = include_null;
+  s.noise_probe_replicates = 3;
+  return s;
+}
+
 }  // namespace
 
 // A stand-in engine whose every (packing seed, perturbation) run is a different bed: a
@@ -468,12 +479,8 @@ TEST(EngineSelfCheck, ALabSharingTheModelsSeedFillsEveryTestFromIt) {
     return std::string("absent");
   };
   for (const std::uint32_t lab_seed : {2u, 9u}) {
-    EngineSelfCheckSettings s;
-    s.diagnosis = dem_diagnosis_profile(3);
-    s.effects = {"machine_compliance"};
-    s.include_null = false;
+    EngineSelfCheckSettings s = compliance_self_check(false);
     s.synthetic_seed = lab_seed;
-    s.noise_probe_replicates = 3;
     const std::filesystem::path out = job.run_dir / ("lab" + std::to_string(lab_seed));
     const auto r = run_engine_self_check(job, evaluator, {{"shear_modulus_pa", 11e6}, {"static_friction", 0.6}}, s, out);
     ASSERT_EQ(r.cases.size(), 1u);
@@ -490,11 +497,7 @@ TEST(EngineSelfCheck, ACaseStartsFromAFitOfItsOwnLab) {
   CalibrationJob job = spring_job("selfcheck-from-fit");
   ChaoticSpringEngine engine;
   Evaluator evaluator(engine, job.run_dir, job.parallel_runs);
-  EngineSelfCheckSettings s;
-  s.diagnosis = dem_diagnosis_profile(3);
-  s.effects = {"machine_compliance"};
-  s.include_null = true;
-  s.noise_probe_replicates = 3;
+  EngineSelfCheckSettings s = compliance_self_check(true);
   std::vector<std::filesystem::path> fit_folders;
   s.fit_lab = [&](const CalibrationJob& lab) {
     fit_folders.push_back(lab.run_dir);
@@ -514,6 +517,45 @@ TEST(EngineSelfCheck, ACaseStartsFromAFitOfItsOwnLab) {
   const auto from_truth = run_engine_self_check(job, evaluator, {{"shear_modulus_pa", 11e6}, {"static_friction", 0.6}}, s,
                                                 job.run_dir / "from_truth");
   EXPECT_NE(from_truth.summary_table().find("| the truth |"), std::string::npos);
+}
+
+// Compliance the way labs handle it: with `blank_test`, the compliance case's lab records a
+// blank run of its frame, which is fitted and subtracted from its tests; compliance is then no
+// candidate and the case is correct when nothing is flagged. Without it the same frame leaves
+// a gap (the control: the blank test is what takes it out).
+TEST(EngineSelfCheck, ALabsBlankTestTakesItsFrameOutOfTheCase) {
+  CalibrationJob job = spring_job("selfcheck-blank");
+  ChaoticSpringEngine engine;
+  Evaluator evaluator(engine, job.run_dir, job.parallel_runs);
+  EngineSelfCheckSettings s = compliance_self_check(false);
+  s.planted_values = {{"compliance", 1e-6}};  // 0.2 mm at 200 N, a tenth of the 2 mm peak
+  s.diagnosis.candidates.fit_without_gap = true;  // so that the candidates' list says why compliance is none
+  std::string compliance_skipped;
+  s.write_case_report = [&](const DiagnosisResult& d, const std::filesystem::path&) {
+    for (const auto& c : d.candidates)
+      if (c.label == "machine_compliance") compliance_skipped = c.skip_reason;
+  };
+  s.blank_test = true;
+  const auto r = run_engine_self_check(job, evaluator, {{"shear_modulus_pa", 11e6}, {"static_friction", 0.6}}, s,
+                                       job.run_dir / "blank");
+  ASSERT_EQ(r.cases.size(), 1u);
+  const auto& c = r.cases.front();
+  EXPECT_EQ(c.corrected_by, "blank test");
+  EXPECT_EQ(c.diagnosed, "none") << c.verdict;
+  EXPECT_TRUE(c.correct);
+  EXPECT_NEAR(c.fitted_value, 1e-6, 0.02e-6);  // the blank fit's 2 % bar
+  EXPECT_TRUE(c.recovered);
+  EXPECT_EQ(compliance_skipped, "the data are corrected for it: every test's blank run was fitted and its frame travel subtracted");
+  EXPECT_TRUE(read_instron_csv(job.run_dir / "blank" / "machine_compliance" / "blank.csv").synthetic);
+  EXPECT_NE(r.summary_table().find("| machine_compliance (blank test) | none | yes |"), std::string::npos) << r.summary_table();
+
+  s.blank_test = false;
+  const auto control = run_engine_self_check(job, evaluator, {{"shear_modulus_pa", 11e6}, {"static_friction", 0.6}}, s,
+                                             job.run_dir / "no_blank");
+  ASSERT_EQ(control.cases.size(), 1u);
+  EXPECT_EQ(control.cases.front().corrected_by, "");
+  EXPECT_NE(control.cases.front().diagnosed, "none") << control.cases.front().verdict;
+  EXPECT_EQ(compliance_skipped, "");
 }
 
 TEST(EngineEffects, ShapeIsNoCandidateForALevelledBedAndSaysWhy) {
