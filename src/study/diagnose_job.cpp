@@ -46,13 +46,10 @@ DiagnoseJobResult diagnose_job(const CalibrationJob& job, const DiagnoseJobOptio
   settings.observer = &progress_lines;
   // An effect the measurements are corrected for (a blank test's frame travel), or that the
   // job's tests cannot run (clumps on a levelled bed), is no candidate.
-  for (const Effect& effect : effect_registry()) {
-    if (std::string why = effect.corrected_in(job.tests); !why.empty()) {
-      settings.candidates.not_candidates[effect.name] = "the data are corrected for it: " + why;
-      settings.candidates.corrected.insert(effect.name);
-    } else if (std::string cannot = effect.cannot_run(job.tests); !cannot.empty())
+  exclude_corrected_effects(job.tests, settings.candidates);
+  for (const Effect& effect : effect_registry())
+    if (std::string cannot = effect.cannot_run(job.tests); !cannot.empty() && !settings.candidates.corrected.count(effect.name))
       settings.candidates.not_candidates[effect.name] = "the job cannot run it: " + cannot;
-  }
   out.budget_text = fmt::format(
       "DEM budget: {} prediction(s) per candidate fit and {} for the baseline refit ({} from the "
       "baseline optimum), {} more for each of the {} best candidates' second descent, each running {} test(s) x {} "

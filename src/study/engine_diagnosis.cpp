@@ -61,6 +61,14 @@ FrameCompliance record_blank_test(CalibrationJob& lab, double compliance_m_per_n
 
 }  // namespace
 
+void exclude_corrected_effects(const std::vector<TestCase>& tests, CandidateStageSettings& candidates) {
+  for (const Effect& effect : effect_registry())
+    if (std::string why = effect.corrected_in(tests); !why.empty() && !candidates.not_candidates.count(effect.name)) {
+      candidates.not_candidates[effect.name] = "the data are corrected for it: " + why;
+      candidates.corrected.insert(effect.name);
+    }
+}
+
 SelfCheckResult run_engine_self_check(const CalibrationJob& job, Evaluator& evaluator, const ParamValues& truth,
                                       const EngineSelfCheckSettings& settings, const fs::path& out_dir) {
   const EngineDiagnosisModel probe(job, evaluator);
@@ -163,12 +171,7 @@ SelfCheckResult run_engine_self_check(const CalibrationJob& job, Evaluator& eval
     EngineDiagnosisModel model(lab, evaluator);
     const TestSet measured = measured_test_set(lab);
     DiagnosisSettings ds = case_settings(settings.diagnosis, planned);
-    // What this lab's own measurements correct (its blank test) is no candidate.
-    for (const Effect& effect : effect_registry())
-      if (std::string why = effect.corrected_in(lab.tests); !why.empty() && !ds.candidates.not_candidates.count(effect.name)) {
-        ds.candidates.not_candidates[effect.name] = "the data are corrected for it: " + why;
-        ds.candidates.corrected.insert(effect.name);
-      }
+    exclude_corrected_effects(lab.tests, ds.candidates);  // what this lab's blank test corrects
     ds.baseline.refit = true;
     ParamValues start;
     for (const auto& p : model.baseline_parameters()) start[p.name] = truth.count(p.name) ? truth.at(p.name) : p.absent;

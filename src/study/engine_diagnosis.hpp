@@ -55,6 +55,10 @@ struct EngineSelfCheckSettings {
   std::function<ParamValues(const CalibrationJob& lab)> fit_lab;
 };
 
+// Makes each effect that the tests' own measurements correct (a blank test's frame travel
+// subtracted) no candidate, with the reason, unless it is no candidate already.
+void exclude_corrected_effects(const std::vector<TestCase>& tests, CandidateStageSettings& candidates);
+
 // For each planted effect (at its example value, on top of `truth`), makes a synthetic
 // measured set into out_dir/<case>/<test>.csv, diagnoses it with the effect withheld
 // (baseline refitted from `truth`) and collects the confusion table. Writes each case's
