@@ -462,6 +462,12 @@ DeckFiles write_clump_deck(const Scenario& s) {
   const double box_top = std::max(g.box_top(), s.apparatus.height_m + 4 * g.r_max);
   std::string d = preamble(s, box_top, true);
   d += fill_commands(s);
+  // The settled packing with each member's body (mol), for the native kernel to compress the
+  // same bodies (verify/oedometer_crosscheck.cpp).
+  d += fmt::format("dump pk all custom 1 {} id type mol x y z radius mass\n", kPackingDump);
+  d += "dump_modify pk format \"%d %d %d %.17g %.17g %.17g %.17g %.17g\"\n";
+  d += "run 0\n";
+  d += "undump pk\n";
   // The compression decks of spheres re-read the packing; here the bodies stay in memory.
   // The piston starts half a smallest member radius above the settled bed, as there.
   d += "unfix out\n";

@@ -15,7 +15,7 @@ std::vector<Sphere> read_liggghts_dump(const std::filesystem::path& file) {
   std::string line;
   std::size_t line_no = 0;
   std::size_t expected = 0;
-  int cx = -1, cy = -1, cz = -1, cr = -1;
+  int cx = -1, cy = -1, cz = -1, cr = -1, cmol = -1;
   std::size_t ncols = 0;
   bool in_atoms = false, next_is_count = false;
   while (std::getline(in, line)) {
@@ -29,12 +29,13 @@ std::vector<Sphere> read_liggghts_dump(const std::filesystem::path& file) {
         std::istringstream cols(line.substr(11));
         std::string name;
         ncols = 0;
-        cx = cy = cz = cr = -1;
+        cx = cy = cz = cr = cmol = -1;
         for (int k = 0; cols >> name; ++k, ++ncols) {
           if (name == "x") cx = k;
           if (name == "y") cy = k;
           if (name == "z") cz = k;
           if (name == "radius") cr = k;
+          if (name == "mol") cmol = k;
         }
         if (cx < 0 || cy < 0 || cz < 0 || cr < 0)
           throw ConfigError(fmt::format("{}:{}: ITEM: ATOMS needs columns x y z radius",
@@ -55,7 +56,8 @@ std::vector<Sphere> read_liggghts_dump(const std::filesystem::path& file) {
       if (!(row >> value))
         throw ConfigError(fmt::format("{}:{}: expected {} numbers", file.string(), line_no, ncols));
     spheres.push_back({v[static_cast<std::size_t>(cx)], v[static_cast<std::size_t>(cy)],
-                       v[static_cast<std::size_t>(cz)], v[static_cast<std::size_t>(cr)]});
+                       v[static_cast<std::size_t>(cz)], v[static_cast<std::size_t>(cr)],
+                       cmol >= 0 ? static_cast<long>(v[static_cast<std::size_t>(cmol)]) : 0L});
   }
   if (spheres.empty()) throw ConfigError(fmt::format("{}: no atoms found", file.string()));
   if (expected && spheres.size() != expected)

@@ -8,19 +8,25 @@
 
 namespace graincal::native {
 
+namespace {
+
 // Bump whenever the kernel's results change for the same scenario, to invalidate caches.
-// 5: contact plasticity and cohesion run (they were refused).
-std::string NativeEngine::version() const { return std::string("graincal-native-5 (") + graincal_git_commit() + ")"; }
+// 5: contact plasticity and cohesion run (they were refused). 6: clumps run (they were
+// refused, and a refusal is remembered as a failed run); sphere scenarios keep 5, their
+// results unchanged bit for bit.
+constexpr const char* kGeneration = "graincal-native-6";
+const char* generation_of(const Scenario& scenario) { return scenario.sizes.clumps() ? kGeneration : "graincal-native-5"; }
+
+}  // namespace
+
+std::string NativeEngine::version() const { return std::string(kGeneration) + " (" + graincal_git_commit() + ")"; }
 
 std::string NativeEngine::fingerprint(const Scenario& scenario) const {
-  return "graincal-native-5\n" + to_json(scenario).dump();
+  return std::string(generation_of(scenario)) + "\n" + to_json(scenario).dump();
 }
 
 Expected<SimulationResult> NativeEngine::run(const Scenario& scenario, const std::filesystem::path& work_dir,
                                              const graincal::ProgressFn& progress) const {
-  if (scenario.sizes.clumps())
-    return tl::unexpected(Failure{Failure::Kind::engine_error,
-                                  "the native engine has spheres only, no clumps (use liggghts)"});
   const auto adapt = [&](const native::Progress& p) {
     if (!progress) return;
     graincal::Progress q;

@@ -12,10 +12,11 @@ class NativeEngine final : public Engine {
   std::string name() const override { return "native"; }
   std::string version() const override;
   std::string fingerprint(const Scenario& scenario) const override;
-  // EEPA plasticity (native/normal_edinburgh.hpp) and SJKR cohesion (native/cohesion_sjkr.hpp);
-  // no clumps.
+  // EEPA plasticity (native/normal_edinburgh.hpp), SJKR cohesion (native/cohesion_sjkr.hpp) and
+  // rigid 3-sphere clumps (native/rigid_bodies.hpp).
   bool supports(EngineCapability capability) const override {
-    return capability == EngineCapability::plastic_contacts || capability == EngineCapability::cohesion;
+    return capability == EngineCapability::plastic_contacts || capability == EngineCapability::cohesion ||
+           capability == EngineCapability::multisphere_clumps;
   }
   Expected<SimulationResult> run(const Scenario& scenario, const std::filesystem::path& work_dir,
                                  const graincal::ProgressFn& progress) const override;

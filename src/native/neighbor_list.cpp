@@ -76,6 +76,7 @@ void NeighborList::build(const Particles& p) {
           for (std::uint32_t k = cell_start_[c]; k < cell_start_[c + 1]; ++k) {
             const std::uint32_t j = cell_items_[k];
             if (j <= i) continue;
+            if (p.body[i] >= 0 && p.body[i] == p.body[j]) continue;  // members of one rigid body
             const double ddx = p.x[i] - p.x[j], ddy = p.y[i] - p.y[j], ddz = p.z[i] - p.z[j];
             const double cut = p.radius[i] + p.radius[j] + skin_m_;
             if (ddx * ddx + ddy * ddy + ddz * ddz < cut * cut) partner.push_back(j);

@@ -1,6 +1,8 @@
 #include "core/version.hpp"
 #include "native/oedometer.hpp"
 
+#include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <numbers>
@@ -14,6 +16,7 @@
 #include "core/error.hpp"
 #include "core/packing.hpp"
 #include "native/fill_cache.hpp"
+#include "native/rigid_bodies.hpp"
 #include "native/simulation.hpp"
 #include "native/vtk_output.hpp"
 
@@ -50,7 +53,8 @@ void set_materials(Simulation& sim, const MaterialSet& m, const ContactLaw& law 
   sim.base.coefficients = wall;
   sim.side.coefficients = wall;
   sim.piston.coefficients = wall;
-  sim.particles.set_density(m.particle.density_kg_m3);
+  if (sim.bodies.empty()) sim.particles.set_density(m.particle.density_kg_m3);
+  else set_body_density(sim.bodies, sim.particles, m.particle.density_kg_m3);
 }
 
 // Runs the whole test on one Simulation and fills the result.
@@ -63,7 +67,7 @@ class OedometerRun {
         on_progress_(on_progress),
         // The fill steps with the fill material's time step, so that a shared fill does not
         // depend on the candidate G; compression switches to the material's (use_material).
-        sim_(fill_timestep_s(s), kNativeSkinRadiusFraction * s.sizes.min_radius_m()),
+        sim_(fill_timestep_s(s), kNativeSkinRadiusFraction * s.sizes.min_contact_radius_m()),
         start_(std::chrono::steady_clock::now()) {
     if (s.sizes.radius_m.empty() || s.sizes.radius_m.size() != s.sizes.mass_fraction.size())
       throw ConfigError("native oedometer: size distribution is empty or inconsistent");
@@ -80,14 +84,30 @@ class OedometerRun {
     result_.rayleigh_time_s = sim_.dt_s / s.numerics.timestep_rayleigh_fraction;
   }
 
+  // Clumps: the member spheres of one body share a body_id and follow each other.
   void load(const std::vector<Sphere>& packing) {
-    for (const Sphere& p : packing)
-      sim_.particles.add({p.x_m, p.y_m, p.z_m}, p.radius_m, s_.fill_material.particle.density_kg_m3);
+    const double density = s_.fill_material.particle.density_kg_m3;
+    if (!s_.sizes.clumps()) {
+      for (const Sphere& p : packing) sim_.particles.add({p.x_m, p.y_m, p.z_m}, p.radius_m, density);
+    } else {
+      // A dump lists atoms in LIGGGHTS' own (spatially sorted) order: gather each body first.
+      std::vector<Sphere> sorted = packing;
+      std::stable_sort(sorted.begin(), sorted.end(), [](const Sphere& a, const Sphere& b) { return a.body_id < b.body_id; });
+      for (std::size_t first = 0, last = 0; first < sorted.size(); first = last) {
+        std::vector<Vec3> members;
+        for (last = first; last < sorted.size() && sorted[last].body_id == sorted[first].body_id; ++last)
+          members.push_back({sorted[last].x_m, sorted[last].y_m, sorted[last].z_m});
+        if (sorted[first].body_id <= 0)
+          throw ConfigError("native oedometer: a clump packing's spheres need their body (LIGGGHTS mol) ids");
+        add_three_sphere_row(sim_.bodies, sim_.particles, members, sorted[first].radius_m, density);
+      }
+    }
     sim_.compute_forces();
   }
   // The freshly inserted column is released falling at the pour's speed.
   void release(double speed_m_s) {
     for (std::size_t i = 0; i < sim_.particles.size(); ++i) sim_.particles.vz[i] = -speed_m_s;
+    for (Vec3& v : sim_.bodies.velocity_m_s) v = {0, 0, -speed_m_s};
   }
 
   // Settles under gravity for at least min_time_s and at most max_time_s; stops earlier once
@@ -98,7 +118,7 @@ class OedometerRun {
     while (sim_.time_s() < t_end) {
       advance(Stage::fill);
       if (sim_.time_s() > t_min && steps_ % 100 == 0 &&
-          sim_.translational_kinetic_energy_j() < threshold * static_cast<double>(sim_.particles.size()))
+          sim_.translational_kinetic_energy_j() < threshold * static_cast<double>(grain_count()))
         break;
     }
   }
@@ -118,8 +138,10 @@ class OedometerRun {
     while (sim_.time_s() < t_end - 0.5 * sim_.dt_s) advance(Stage::fill);
   }
 
-  // Deletes the particles whose centre is above the fill height.
+  // Deletes the particles whose centre is above the fill height. Clumps fill by mass only
+  // (levelling would cut bodies apart), as the LIGGGHTS clump deck does: nothing is cut.
   void level() {
+    if (!sim_.bodies.empty()) return;
     std::vector<char> keep(sim_.particles.size());
     for (std::size_t i = 0; i < keep.size(); ++i)
       keep[i] = sim_.particles.z[i] <= s_.apparatus.fill_height_m;
@@ -130,17 +152,26 @@ class OedometerRun {
   void record_fill() {
     const Particles& p = sim_.particles;
     double solid = 0, mass = 0;
-    for (std::size_t i = 0; i < p.size(); ++i) solid += sphere_volume(p.radius[i]);
+    const RigidBodies& bodies = sim_.bodies;
+    if (bodies.empty())
+      for (std::size_t i = 0; i < p.size(); ++i) solid += sphere_volume(p.radius[i]);
+    for (std::size_t b = 0; b < bodies.size(); ++b) solid += bodies.mass_kg[b] / bodies.density_kg_m3[b];
     use_material();
-    for (std::size_t i = 0; i < p.size(); ++i) mass += p.mass[i];
+    if (bodies.empty())
+      for (std::size_t i = 0; i < p.size(); ++i) mass += p.mass[i];
+    for (double m : bodies.mass_kg) mass += m;
     const double rc = sim_.side.radius_m;
     // As the LIGGGHTS engine reads it: the nominal height of a levelled bed, the mean surface of
     // a bed filled by mass.
     Packing bed;
     for (std::size_t i = 0; i < p.size(); ++i) bed.spheres.push_back({p.x[i], p.y[i], p.z[i], p.radius[i], p.mass[i] / sphere_volume(p.radius[i])});
-    result_.bed_height_after_fill_m = s_.sample_mass_kg > 0 ? bed.surface_m(rc) : s_.apparatus.fill_height_m;
+    // A clump bed's height is its top grain's, as the LIGGGHTS clump deck reports it
+    // (GRAINCAL_BED_TOP), and its count is of grains (bodies), as there.
+    result_.bed_height_after_fill_m = !bodies.empty()       ? sim_.bed_top_m()
+                                      : s_.sample_mass_kg > 0 ? bed.surface_m(rc)
+                                                              : s_.apparatus.fill_height_m;
     result_.fill_porosity = 1.0 - solid / (pi * rc * rc * result_.bed_height_after_fill_m);
-    result_.particle_count = p.size();
+    result_.particle_count = grain_count();
     result_.particle_mass_kg = mass;
     weight_n_ = mass * -sim_.gravity_z_m_s2;
     frame();
@@ -179,6 +210,8 @@ class OedometerRun {
   }
 
   Simulation& sim() { return sim_; }
+  // Grains: spheres, or the bodies of clumps (whose kinetic energy the settling check reads).
+  std::size_t grain_count() const { return sim_.bodies.empty() ? sim_.particles.size() : sim_.bodies.size(); }
 
   FillState fill_state() const { return {sim_, result_, next_output_s_, steps_, particle_steps_}; }
   void start_from(const FillState& fill) {
@@ -276,7 +309,66 @@ class OedometerRun {
 
 }  // namespace
 
+namespace {
+
+// Clumps as the LIGGGHTS clump deck pours them: by mass only, each body a row of three member
+// spheres of its class's volume, randomly oriented, in a column looser by the aspect ratio
+// (deck_writer.cpp: insertion fraction 0.30 / alpha), no member overlapping another.
+std::vector<Sphere> insert_random_clumps(const Scenario& s) {
+  const SizeDistribution& sd = s.sizes;
+  if (s.sample_mass_kg <= 0)
+    throw ConfigError("native oedometer: clumps fill by mass only (sample_mass_kg): a levelled bed would cut them apart");
+  const double rc = 0.5 * s.apparatus.diameter_m, alpha = sd.clump_aspect_ratio, member = sd.member_radius_factor();
+  std::vector<double> weights;
+  for (std::size_t k = 0; k < sd.radius_m.size(); ++k) weights.push_back(sd.mass_fraction[k] / std::pow(sd.radius_m[k], 3));
+  std::mt19937 rng(s.packing_seed);
+  std::discrete_distribution<std::size_t> pick(weights.begin(), weights.end());
+  std::vector<double> radii;  // of the members
+  double solid = 0;
+  while (solid < s.sample_mass_kg / s.fill_material.particle.density_kg_m3) {
+    const double r_equivalent = sd.radius_m[pick(rng)];
+    radii.push_back(member * r_equivalent);
+    solid += sphere_volume(r_equivalent);
+  }
+  const double bound_max = alpha * member * sd.max_radius_m();
+  const double reach_area = pi * (rc - bound_max) * (rc - bound_max);
+  const double top = std::max({s.numerics.fill.insertion_height_m, s.apparatus.height_m,
+                               solid / (insertion_volume_fraction / alpha * reach_area) + 2 * bound_max});
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  std::vector<Sphere> out;
+  for (std::size_t b = 0; b < radii.size(); ++b) {
+    const double r = radii[b], bound = alpha * r, c = (alpha - 1) * r;
+    for (int attempt = 0;; ++attempt) {
+      if (attempt > 100000) throw std::runtime_error("native fill: cannot place a clump");
+      const double rho = (rc - bound) * std::sqrt(unit(rng)), phi = 2 * pi * unit(rng);
+      const Vec3 centre{rho * std::cos(phi), rho * std::sin(phi), bound + (top - 2 * bound) * unit(rng)};
+      const Orientation q = random_orientation(unit(rng), unit(rng), unit(rng));
+      // The body z axis in the world: the third column of the rotation matrix.
+      const Vec3 axis{2 * (q.x * q.z + q.w * q.y), 2 * (q.y * q.z - q.w * q.x), 1 - 2 * (q.x * q.x + q.y * q.y)};
+      const std::array<Vec3, 3> members{centre - c * axis, centre, centre + c * axis};
+      bool free = true;
+      for (std::size_t o = 0; o < out.size() && free; ++o)
+        for (const Vec3& m : members) {
+          const double dx = m.x - out[o].x_m, dy = m.y - out[o].y_m, dz = m.z - out[o].z_m, rs = r + out[o].radius_m;
+          if (dx * dx + dy * dy + dz * dz < rs * rs) {
+            free = false;
+            break;
+          }
+        }
+      if (free) {
+        for (const Vec3& m : members)
+          out.push_back({m.x, m.y, m.z, r, static_cast<long>(b + 1)});
+        break;
+      }
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
 std::vector<Sphere> insert_random_packing(const Scenario& s) {
+  if (s.sizes.clumps()) return insert_random_clumps(s);
   const SizeDistribution& sd = s.sizes;
   const double rc = 0.5 * s.apparatus.diameter_m;
   const double area = pi * rc * rc;
@@ -357,9 +449,9 @@ SimulationResult run_oedometer_from_packing(const Scenario& s, const std::vector
   run.load(packing);
   double piston_start_m = -1;
   if (settle == PackingSettle::like_liggghts_deck) {
-    // As write_compression_deck places it: half the smallest radius above the packing's top
-    // grain as read, before the re-settle.
-    piston_start_m = run.sim().bed_top_m() + 0.5 * s.sizes.min_radius_m();
+    // As write_compression_deck (write_clump_deck) places it: half the smallest (member)
+    // radius above the packing's top grain as read, before the re-settle.
+    piston_start_m = run.sim().bed_top_m() + 0.5 * s.sizes.min_contact_radius_m();
     run.settle_with_material(kCompressionSettleTime_s);
   } else {
     run.settle(0.1 * s.numerics.fill.settle_time_s, s.numerics.fill.settle_time_s);

@@ -14,6 +14,7 @@ namespace graincal::native {
 
 struct Sphere {
   double x_m = 0, y_m = 0, z_m = 0, radius_m = 0;
+  long body_id = 0;  // the clump it is a member of (LIGGGHTS mol); 0: a free sphere
 };
 
 struct Progress {
@@ -28,8 +29,8 @@ struct Progress {
 
 using ProgressFn = std::function<void(const Progress&)>;
 
-// The pair list's skin as a fraction of the smallest radius: few rebuilds while grains fall,
-// a short list when packed.
+// The pair list's skin as a fraction of the smallest contact radius (a clump's member's): few
+// rebuilds while grains fall, a short list when packed.
 inline constexpr double kNativeSkinRadiusFraction = 0.4;
 
 // How the kernel computes, never what: every choice gives the same bits.
@@ -71,7 +72,8 @@ SimulationResult run_oedometer_from_packing(const Scenario& s, const std::vector
 std::vector<Sphere> insert_random_packing(const Scenario& s);
 
 // Reads the last snapshot of a LIGGGHTS `dump custom ... id type x y z radius` file (any
-// column order; the ITEM: ATOMS header names the columns). Throws ConfigError.
+// column order; the ITEM: ATOMS header names the columns; a `mol` column gives each sphere its
+// clump, Sphere::body_id). Throws ConfigError.
 std::vector<Sphere> read_liggghts_dump(const std::filesystem::path& file);
 
 }  // namespace graincal::native

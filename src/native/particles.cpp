@@ -1,6 +1,7 @@
 #include "native/particles.hpp"
 
 #include <numbers>
+#include <stdexcept>
 
 namespace graincal::native {
 
@@ -26,6 +27,7 @@ void Particles::add(Vec3 p, double radius_m, double density_kg_m3) {
   mass.push_back(0);
   inv_mass.push_back(0);
   inv_inertia.push_back(0);
+  body.push_back(-1);
   const std::size_t i = size() - 1;
   const double m = density_kg_m3 * 4.0 / 3.0 * std::numbers::pi * radius_m * radius_m * radius_m;
   mass[i] = m;
@@ -38,9 +40,12 @@ void Particles::compact(const std::vector<char>& keep) {
   for (auto* v : {&x, &y, &z, &vx, &vy, &vz, &wx, &wy, &wz, &fx, &fy, &fz, &tx, &ty, &tz,
                   &radius, &mass, &inv_mass, &inv_inertia})
     compact_vector(*v, keep);
+  compact_vector(body, keep);
 }
 
 void Particles::set_density(double density_kg_m3) {
+  for (const std::int32_t b : body)
+    if (b >= 0) throw std::logic_error("Particles::set_density: a rigid body's members take their mass from the body");
   ++generation;
   for (std::size_t i = 0; i < size(); ++i) {
     const double r = radius[i];

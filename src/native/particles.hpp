@@ -1,6 +1,7 @@
 #pragma once
 // Particle state as structure of arrays: the force loop streams through each array.
 #include <cstddef>
+#include <cstdint>
 #include <vector>
 
 #include "numerics/vec3.hpp"
@@ -10,6 +11,9 @@ namespace graincal::native {
 struct Particles {
   std::vector<double> x, y, z, vx, vy, vz, wx, wy, wz, fx, fy, fz, tx, ty, tz;
   std::vector<double> radius, mass, inv_mass, inv_inertia;
+  // The rigid body (native/rigid_bodies.hpp) each particle is a member of; -1: a free sphere.
+  // Members of one body are never each other's contacts.
+  std::vector<std::int32_t> body;
   // Changes whenever particles, radii or masses may have changed (caches of pair constants).
   std::size_t generation = 0;
 

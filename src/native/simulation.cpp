@@ -32,7 +32,23 @@ void Simulation::resize_wall_history() {
     if (h->size() != n) h->resize(n);
 }
 
+void Simulation::step_rigid_bodies() {
+  // fix rigid initial_integrate: half kick of v and L, drift, rotation; members follow
+  const double half = 0.5 * dt_s;
+  kick_bodies(bodies, half);
+  drift_and_rotate_bodies(bodies, dt_s);
+  place_members(bodies, particles, true);
+  base.z_m += dt_s * base.velocity_z_m_s;
+  piston.z_m += dt_s * piston.velocity_z_m_s;
+  time_s_ += dt_s;
+  compute_forces();
+  // final_integrate: second half kick with the new loads
+  kick_bodies(bodies, half);
+  place_members(bodies, particles, false);
+}
+
 void Simulation::step() {
+  if (!bodies.empty()) return step_rigid_bodies();
   Particles& p = particles;
   const std::size_t n = p.size();
   const double half = 0.5 * dt_s;
@@ -57,16 +73,19 @@ void Simulation::compute_forces() {
   const std::size_t n = p.size();
   resize_wall_history();
   if (neighbors.needs_rebuild(p)) neighbors.build(p);
+  // fix gravity: on each free sphere, or on each body as a whole (gather_body_loads)
+  const double member_gravity = bodies.empty() ? gravity_z_m_s2 : 0.0;
   for (std::size_t i = 0; i < n; ++i) {
     p.fx[i] = 0;
     p.fy[i] = 0;
-    p.fz[i] = p.mass[i] * gravity_z_m_s2;  // fix gravity
+    p.fz[i] = p.mass[i] * member_gravity;
     p.tx[i] = p.ty[i] = p.tz[i] = 0;
   }
   const double max_ratio = plain_pair_loop ? add_pair_forces_plain(particle_particle, dt_s, p, neighbors)
                                            : add_pair_forces(particle_particle, dt_s, p, neighbors, pair_scratch_, threads);
   max_overlap_ratio_ = max_ratio;
   wall_contacts();
+  if (!bodies.empty()) gather_body_loads(bodies, p, gravity_z_m_s2);
 }
 
 void Simulation::update_wall_candidates() {
@@ -164,6 +183,7 @@ void Simulation::wall_contacts() {
 }
 
 void Simulation::remove(const std::vector<char>& keep) {
+  if (!bodies.empty()) compact_bodies(bodies, keep);  // first: it refuses a mask that cuts a body
   resize_wall_history();
   auto compact = [&](std::vector<ContactHistory>& h) {
     std::size_t out = 0;
@@ -176,9 +196,13 @@ void Simulation::remove(const std::vector<char>& keep) {
   compact(piston_history_);
   neighbors.compact(keep);
   particles.compact(keep);
+  for (std::size_t b = 0; b < bodies.size(); ++b)
+    for (std::uint32_t i = bodies.first_member[b]; i < bodies.first_member[b + 1]; ++i)
+      particles.body[i] = static_cast<std::int32_t>(b);
 }
 
 double Simulation::translational_kinetic_energy_j() const {
+  if (!bodies.empty()) return bodies.translational_kinetic_energy_j();
   const Particles& p = particles;
   double e = 0;
   for (std::size_t i = 0; i < p.size(); ++i)

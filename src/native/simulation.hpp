@@ -1,6 +1,7 @@
 #pragma once
 // The native DEM system: particles, three walls (base plane, side cylinder, piston plane),
-// gravity, and the LAMMPS/LIGGGHTS velocity-Verlet step (fix nve/sphere).
+// gravity, and the LAMMPS/LIGGGHTS velocity-Verlet step (fix nve/sphere), or, for rigid
+// clumps, that of fix rigid / fix multisphere (native/rigid_bodies.hpp).
 #include <vector>
 
 #include "native/contact.hpp"
@@ -8,6 +9,7 @@
 #include "core/pair_coefficients.hpp"
 #include "native/pair_kernel.hpp"
 #include "native/particles.hpp"
+#include "native/rigid_bodies.hpp"
 
 namespace graincal::native {
 
@@ -41,6 +43,9 @@ class Simulation {
   double dt_s;
   double gravity_z_m_s2 = -9.81;
   Particles particles;
+  // Rigid clumps: empty, every particle is a free sphere; otherwise every particle is a member
+  // of one of them (add_rigid_body), and the bodies are what is integrated.
+  RigidBodies bodies;
   PairCoefficients particle_particle;
   PlaneWall base, piston;
   CylinderWall side;
@@ -57,7 +62,7 @@ class Simulation {
   const WallLoads& loads() const { return loads_; }
   double time_s() const { return time_s_; }
   double step_max_overlap_ratio() const { return max_overlap_ratio_; }
-  double translational_kinetic_energy_j() const;
+  double translational_kinetic_energy_j() const;  // of the bodies where there are clumps
   // Mean overlap / min radius over the touching pairs and wall contacts now.
   double mean_overlap_ratio() const;
   // Contacts (touching pairs and walls) of each particle.
@@ -68,6 +73,7 @@ class Simulation {
  private:
   void wall_contacts();
   void resize_wall_history();
+  void step_rigid_bodies();
   void update_wall_candidates();
 
   double time_s_ = 0;

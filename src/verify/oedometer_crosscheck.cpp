@@ -48,10 +48,14 @@ double curve_nrmse(const Scenario& s, const SimulationResult& a, const Simulatio
 Expected<SamePackingComparison> compare_same_packing(const Scenario& s, const liggghts::LiggghtsOptions& options,
                                                      const fs::path& work_dir) {
   const liggghts::LiggghtsEngine engine(options);
-  auto fill_dir = engine.fill(s, {});
-  if (!fill_dir) return tl::unexpected(fill_dir.error());
   SamePackingComparison out;
-  out.packing_dump = *fill_dir / liggghts::kPackingDump;
+  if (!s.sizes.clumps()) {
+    auto fill_dir = engine.fill(s, {});
+    if (!fill_dir) return tl::unexpected(fill_dir.error());
+    out.packing_dump = *fill_dir / liggghts::kPackingDump;
+  } else {  // the clump deck fills and compresses in one run, and dumps its settled bodies
+    out.packing_dump = work_dir / "liggghts" / liggghts::kPackingDump;
+  }
   auto ligg = engine.run(s, work_dir / "liggghts", {});
   if (!ligg) return tl::unexpected(ligg.error());
   out.liggghts = std::move(*ligg);

@@ -187,7 +187,7 @@ TEST(EngineDiagnosisModel, ImplementsWhatTheEngineCanDo) {
   test.scenario = base_scenario();
   job.tests = {test};
   // An engine with the base model only and one with every capability (the real native kernel
-  // has plastic and cohesive contacts but no clumps: NativeEepa.TheNativeEngineRunsPlasticAndCohesiveContactsButNoClumps).
+  // has them all: NativeEepa.TheNativeEngineRunsPlasticAndCohesiveContactsAndClumps).
   struct Fake final : Engine {
     std::string engine_name;
     bool full_model = false;
@@ -208,7 +208,7 @@ TEST(EngineDiagnosisModel, ImplementsWhatTheEngineCanDo) {
   const EngineDiagnosisModel mn(job, en), ml(job, el);
   EXPECT_FALSE(mn.implements("contact_plasticity"));
   EXPECT_TRUE(ml.implements("contact_plasticity"));
-  EXPECT_FALSE(mn.implements("particle_shape"));  // the native kernel has spheres only
+  EXPECT_FALSE(mn.implements("particle_shape"));  // an engine with spheres only
   EXPECT_TRUE(ml.implements("particle_shape"));
   for (const auto* m : {&mn, &ml}) {
     EXPECT_TRUE(m->implements("wall_friction"));

@@ -113,9 +113,9 @@ TEST(NativeEepa, RejectsRatiosOutsideTheOpenUnitInterval) {
   }
 }
 
-TEST(NativeEepa, TheNativeEngineRunsPlasticAndCohesiveContactsButNoClumps) {
+TEST(NativeEepa, TheNativeEngineRunsPlasticAndCohesiveContactsAndClumps) {
   const NativeEngine engine;
   EXPECT_TRUE(engine.supports(EngineCapability::plastic_contacts));
   EXPECT_TRUE(engine.supports(EngineCapability::cohesion));
-  EXPECT_FALSE(engine.supports(EngineCapability::multisphere_clumps));
+  EXPECT_TRUE(engine.supports(EngineCapability::multisphere_clumps));  // native/rigid_bodies.hpp
 }
