@@ -95,8 +95,11 @@ class OedometerRun {
       std::stable_sort(sorted.begin(), sorted.end(), [](const Sphere& a, const Sphere& b) { return a.body_id < b.body_id; });
       for (std::size_t first = 0, last = 0; first < sorted.size(); first = last) {
         std::vector<Vec3> members;
-        for (last = first; last < sorted.size() && sorted[last].body_id == sorted[first].body_id; ++last)
+        for (last = first; last < sorted.size() && sorted[last].body_id == sorted[first].body_id; ++last) {
           members.push_back({sorted[last].x_m, sorted[last].y_m, sorted[last].z_m});
+          if (sorted[last].radius_m != sorted[first].radius_m)
+            throw ConfigError(fmt::format("native oedometer: the member spheres of clump {} differ in radius", sorted[first].body_id));
+        }
         if (sorted[first].body_id <= 0)
           throw ConfigError("native oedometer: a clump packing's spheres need their body (LIGGGHTS mol) ids");
         add_three_sphere_row(sim_.bodies, sim_.particles, members, sorted[first].radius_m, density);
@@ -311,6 +314,14 @@ class OedometerRun {
 
 namespace {
 
+// Draws a grain's size class: number fractions from mass fractions, n_k ~ w_k / r_k^3 (same
+// density; a clump has its class's sphere volume).
+std::discrete_distribution<std::size_t> size_class_picker(const SizeDistribution& sd) {
+  std::vector<double> weights;
+  for (std::size_t k = 0; k < sd.radius_m.size(); ++k) weights.push_back(sd.mass_fraction[k] / std::pow(sd.radius_m[k], 3));
+  return std::discrete_distribution<std::size_t>(weights.begin(), weights.end());
+}
+
 // Clumps as the LIGGGHTS clump deck pours them: by mass only, each body a row of three member
 // spheres of its class's volume, randomly oriented, in a column looser by the aspect ratio
 // (deck_writer.cpp: insertion fraction 0.30 / alpha), no member overlapping another.
@@ -319,10 +330,8 @@ std::vector<Sphere> insert_random_clumps(const Scenario& s) {
   if (s.sample_mass_kg <= 0)
     throw ConfigError("native oedometer: clumps fill by mass only (sample_mass_kg): a levelled bed would cut them apart");
   const double rc = 0.5 * s.apparatus.diameter_m, alpha = sd.clump_aspect_ratio, member = sd.member_radius_factor();
-  std::vector<double> weights;
-  for (std::size_t k = 0; k < sd.radius_m.size(); ++k) weights.push_back(sd.mass_fraction[k] / std::pow(sd.radius_m[k], 3));
   std::mt19937 rng(s.packing_seed);
-  std::discrete_distribution<std::size_t> pick(weights.begin(), weights.end());
+  std::discrete_distribution<std::size_t> pick = size_class_picker(sd);
   std::vector<double> radii;  // of the members
   double solid = 0;
   while (solid < s.sample_mass_kg / s.fill_material.particle.density_kg_m3) {
@@ -372,12 +381,8 @@ std::vector<Sphere> insert_random_packing(const Scenario& s) {
   const SizeDistribution& sd = s.sizes;
   const double rc = 0.5 * s.apparatus.diameter_m;
   const double area = pi * rc * rc;
-  // Number fractions from mass fractions: n_k ~ w_k / r_k^3 (same density).
-  std::vector<double> weights;
-  for (std::size_t k = 0; k < sd.radius_m.size(); ++k)
-    weights.push_back(sd.mass_fraction[k] / std::pow(sd.radius_m[k], 3));
   std::mt19937 rng(s.packing_seed);
-  std::discrete_distribution<std::size_t> pick(weights.begin(), weights.end());
+  std::discrete_distribution<std::size_t> pick = size_class_picker(sd);
   std::vector<double> radii;
   double solid = 0;
   const double density = s.fill_material.particle.density_kg_m3;

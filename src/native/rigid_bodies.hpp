@@ -69,7 +69,8 @@ void add_rigid_body(RigidBodies& bodies, Particles& particles, Vec3 centre_m, Or
 // A row of three equal spheres (three_sphere_row_properties) from its members' positions, as a
 // LIGGGHTS dump gives them (any order): the centre of mass is their mean, the axis joins the two
 // farthest apart, the aspect ratio follows from their distance. Throws ConfigError unless there
-// are three members of one radius in a row (within 1e-6 of their spacing).
+// are three members in an evenly spaced row (the middle one within 1e-6 of the spacing of
+// their mean); the caller checks that they share one radius.
 void add_three_sphere_row(RigidBodies& bodies, Particles& particles, const std::vector<Vec3>& members_m,
                           double member_radius_m, double density_kg_m3);
 // Uniformly random orientation from three numbers uniform in [0, 1) (Shoemake 1992).

@@ -12,6 +12,7 @@
 #include <limits>
 #include <numbers>
 #include <stdexcept>
+#include <string>
 
 #include <fmt/format.h>
 
@@ -46,6 +47,16 @@ double clump_timestep_s() {
 void add_clump(Simulation& sim, Vec3 centre, Orientation q, double aspect_ratio) {
   add_rigid_body(sim.bodies, sim.particles, centre, q, three_sphere_row_offsets(kMemberRadius, aspect_ratio),
                  kMemberRadius, three_sphere_row_properties(kMemberRadius, aspect_ratio, sunflower.density_kg_m3));
+}
+
+template <class F>
+void expect_config_error(F&& f, const std::string& message) {
+  try {
+    f();
+    ADD_FAILURE() << "no ConfigError; expected: " << message;
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(std::string(e.what()), message);
+  }
 }
 
 // Rotation of v about the unit axis u by angle a (Rodrigues).
@@ -273,7 +284,17 @@ TEST(NativeClumps, ABodyIsRebuiltFromItsMembersInADump) {
   EXPECT_NEAR(bodies.principal_inertia_kg_m2[0].z, expected.principal_inertia_kg_m2.z, 1e-9 * expected.principal_inertia_kg_m2.z);
   for (std::size_t i = 0; i < 3; ++i)  // each member where the dump put it
     EXPECT_LT(norm(bodies.position_m[0] + bodies.world_offset(0, i) - members[i]), 1e-12 * r) << i;
-  EXPECT_THROW(add_three_sphere_row(bodies, particles, {centre, centre + c * axis}, r, 759), ConfigError);
-  EXPECT_THROW(add_three_sphere_row(bodies, particles, {centre, centre + c * axis, centre + 3 * c * axis}, r, 759),
-               ConfigError);  // not evenly spaced: the middle member is off the centre
+  expect_config_error([&] { add_three_sphere_row(bodies, particles, {centre, centre + c * axis}, r, 759); },
+                      "a clump has 2 member spheres; the native kernel's clumps are rows of three");
+  expect_config_error([&] { add_three_sphere_row(bodies, particles, {centre, centre + c * axis, centre + 3 * c * axis}, r, 759); },
+                      "a clump's three member spheres are not an evenly spaced row");
+  // Clumps are poured by mass: a levelled bed would cut them.
+  Scenario s = test_scenarios::small_oedometer();
+  s.sizes.clump_aspect_ratio = 1.6;
+  expect_config_error([&] { insert_random_packing(s); },
+                      "native oedometer: clumps fill by mass only (sample_mass_kg): a levelled bed would cut them apart");
+  std::vector<Sphere> unequal = {{0, 0, 0.01, r, 1}, {0, 0, 0.01 + c, r, 1}, {0, 0, 0.01 + 2 * c, 0.9 * r, 1}};
+  s.sample_mass_kg = 0.001;
+  expect_config_error([&] { run_oedometer_from_packing(s, unequal, {}); },
+                      "native oedometer: the member spheres of clump 1 differ in radius");
 }
