@@ -20,9 +20,15 @@ Orientation from_eigen(const Eigen::Quaterniond& q) { return {q.w(), q.x(), q.y(
 Eigen::Vector3d to_eigen(Vec3 v) { return {v.x, v.y, v.z}; }
 Vec3 from_eigen(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
 
+std::array<double, 9> matrix_of(const Eigen::Quaterniond& q) {
+  std::array<double, 9> out;
+  Eigen::Map<Eigen::Matrix3d>(out.data()) = q.toRotationMatrix();
+  return out;
+}
+Eigen::Map<const Eigen::Matrix3d> as_matrix(const std::array<double, 9>& m) { return Eigen::Map<const Eigen::Matrix3d>(m.data()); }
+
 // omega = R I^-1 R^T L (fix rigid's mq_to_omega).
-Eigen::Vector3d omega_from(const Eigen::Quaterniond& q, const Eigen::Vector3d& angular_momentum, Vec3 inertia) {
-  const Eigen::Matrix3d r = q.toRotationMatrix();
+Eigen::Vector3d omega_from(const Eigen::Matrix3d& r, const Eigen::Vector3d& angular_momentum, Vec3 inertia) {
   Eigen::Vector3d body = r.transpose() * angular_momentum;
   body.x() = inertia.x > 0 ? body.x() / inertia.x : 0.0;
   body.y() = inertia.y > 0 ? body.y() / inertia.y : 0.0;
@@ -112,6 +118,7 @@ void add_rigid_body(RigidBodies& bodies, Particles& particles, Vec3 centre_m, Or
   bodies.angular_momentum_kg_m2_s.push_back({});
   bodies.omega_rad_s.push_back({});
   bodies.orientation.push_back(from_eigen(q));
+  bodies.rotation.push_back(matrix_of(q));
   bodies.principal_inertia_kg_m2.push_back(properties.principal_inertia_kg_m2);
   bodies.mass_kg.push_back(properties.mass_kg);
   bodies.density_kg_m3.push_back(properties.density_kg_m3);
@@ -173,8 +180,7 @@ void kick_bodies(RigidBodies& bodies, double h_s) {
   for (std::size_t b = 0; b < bodies.size(); ++b) {
     bodies.velocity_m_s[b] += (h_s / bodies.mass_kg[b]) * bodies.force_n[b];
     bodies.angular_momentum_kg_m2_s[b] += h_s * bodies.torque_n_m[b];
-    bodies.omega_rad_s[b] = from_eigen(omega_from(to_eigen(bodies.orientation[b]),
-                                                  to_eigen(bodies.angular_momentum_kg_m2_s[b]),
+    bodies.omega_rad_s[b] = from_eigen(omega_from(as_matrix(bodies.rotation[b]), to_eigen(bodies.angular_momentum_kg_m2_s[b]),
                                                   bodies.principal_inertia_kg_m2[b]));
   }
 }
@@ -190,18 +196,19 @@ void drift_and_rotate_bodies(RigidBodies& bodies, double dt_s) {
     // their extrapolation 2 q_half - q_full, normalised.
     const Eigen::Quaterniond full = advanced(q, omega, dt_s);
     Eigen::Quaterniond half = advanced(q, omega, 0.5 * dt_s);
-    half = advanced(half, omega_from(half, l, inertia), 0.5 * dt_s);
+    half = advanced(half, omega_from(half.toRotationMatrix(), l, inertia), 0.5 * dt_s);
     Eigen::Quaterniond next;
     next.coeffs() = 2.0 * half.coeffs() - full.coeffs();
     next.normalize();
     bodies.orientation[b] = from_eigen(next);
-    bodies.omega_rad_s[b] = from_eigen(omega_from(next, l, inertia));
+    bodies.rotation[b] = matrix_of(next);
+    bodies.omega_rad_s[b] = from_eigen(omega_from(as_matrix(bodies.rotation[b]), l, inertia));
   }
 }
 
 void place_members(const RigidBodies& bodies, Particles& p, bool with_positions) {
   for (std::size_t b = 0; b < bodies.size(); ++b) {
-    const Eigen::Matrix3d r = to_eigen(bodies.orientation[b]).toRotationMatrix();
+    const Eigen::Map<const Eigen::Matrix3d> r = as_matrix(bodies.rotation[b]);
     const Vec3 centre = bodies.position_m[b], v = bodies.velocity_m_s[b], w = bodies.omega_rad_s[b];
     for (std::uint32_t i = bodies.first_member[b]; i < bodies.first_member[b + 1]; ++i) {
       const Vec3 arm = from_eigen(r * to_eigen(bodies.member_offset_m[i]));
@@ -242,6 +249,7 @@ void compact_bodies(RigidBodies& bodies, const std::vector<char>& keep) {
     kept.angular_momentum_kg_m2_s.push_back(bodies.angular_momentum_kg_m2_s[b]);
     kept.omega_rad_s.push_back(bodies.omega_rad_s[b]);
     kept.orientation.push_back(bodies.orientation[b]);
+    kept.rotation.push_back(bodies.rotation[b]);
     kept.principal_inertia_kg_m2.push_back(bodies.principal_inertia_kg_m2[b]);
     kept.mass_kg.push_back(bodies.mass_kg[b]);
     kept.density_kg_m3.push_back(bodies.density_kg_m3[b]);

@@ -7,6 +7,7 @@
 // advanced by Richardson iteration (LAMMPS MathExtra::richardson: one full step against two
 // half steps of dq/dt = 1/2 (0, omega) q, extrapolated; omega from the angular momentum at
 // the half step).
+#include <array>
 #include <cstdint>
 #include <vector>
 
@@ -40,6 +41,9 @@ std::vector<Vec3> three_sphere_row_offsets(double member_radius_m, double aspect
 struct RigidBodies {
   std::vector<Vec3> position_m, velocity_m_s, angular_momentum_kg_m2_s, omega_rad_s;
   std::vector<Orientation> orientation;
+  // The rotation matrix of each orientation (column-major), kept with it: the kicks and the
+  // members' placement read it instead of rebuilding it from the quaternion.
+  std::vector<std::array<double, 9>> rotation;
   std::vector<Vec3> principal_inertia_kg_m2;
   std::vector<double> mass_kg, density_kg_m3;
   std::vector<Vec3> force_n, torque_n_m;  // about the centre of mass, gravity included
