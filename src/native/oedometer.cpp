@@ -166,12 +166,15 @@ class OedometerRun {
     const double rc = sim_.side.radius_m;
     // As the LIGGGHTS engine reads it: the nominal height of a levelled bed, the mean surface of
     // a bed filled by mass.
-    Packing bed;
-    for (std::size_t i = 0; i < p.size(); ++i) bed.spheres.push_back({p.x[i], p.y[i], p.z[i], p.radius[i], p.mass[i] / sphere_volume(p.radius[i])});
+    const auto surface_m = [&] {
+      Packing bed;
+      for (std::size_t i = 0; i < p.size(); ++i) bed.spheres.push_back({p.x[i], p.y[i], p.z[i], p.radius[i], p.mass[i] / sphere_volume(p.radius[i])});
+      return bed.surface_m(rc);
+    };
     // A clump bed's height is its top grain's, as the LIGGGHTS clump deck reports it
     // (GRAINCAL_BED_TOP), and its count is of grains (bodies), as there.
     result_.bed_height_after_fill_m = !bodies.empty()       ? sim_.bed_top_m()
-                                      : s_.sample_mass_kg > 0 ? bed.surface_m(rc)
+                                      : s_.sample_mass_kg > 0 ? surface_m()
                                                               : s_.apparatus.fill_height_m;
     result_.fill_porosity = 1.0 - solid / (pi * rc * rc * result_.bed_height_after_fill_m);
     result_.particle_count = grain_count();

@@ -9,6 +9,8 @@
 
 #include <cstdio>
 #include <filesystem>
+#include <stdexcept>
+#include <string>
 
 #include "io/config.hpp"
 #include "verify/oedometer_crosscheck.hpp"
@@ -21,26 +23,26 @@ Scenario ci_scale() { return load_scenario_file(std::filesystem::path(GRAINCAL_T
 
 liggghts::LiggghtsOptions options(const std::filesystem::path& dir) { return {"liggghts", 1, dir / "packings", {}, nullptr}; }
 
+// Three fills per engine (seeds 1-3) in a folder of their own; prints the comparison.
+verify::IndependentFillComparison independent_fills(const Scenario& s, const std::string& folder, const std::string& label) {
+  const auto dir = std::filesystem::temp_directory_path() / folder;
+  auto cmp = verify::compare_independent_fills(s, options(dir), {1, 2, 3}, dir);
+  if (!cmp) throw std::runtime_error(cmp.error().message);
+  std::printf("    independent fills%s: mean-curve NRMSE %.4f, scatter liggghts %.4f native %.4f, band %.4f\n", label.c_str(),
+              cmp->mean_difference_nrmse, cmp->liggghts_scatter_nrmse, cmp->native_scatter_nrmse, cmp->band_nrmse);
+  return std::move(*cmp);
+}
+
 }  // namespace
 
 TEST(EngineCrosscheck, IndependentFillsPlasticWithinSeedScatter) {
-  const auto dir = std::filesystem::temp_directory_path() / "graincal_crosscheck_independent_plastic";
   Scenario plastic = ci_scale();
   plastic.contact_plasticity_ratio = 0.35;
-  const auto cmp = verify::compare_independent_fills(plastic, options(dir), {1, 2, 3}, dir);
-  ASSERT_TRUE(cmp) << cmp.error().message;
-  std::printf("    independent fills, lambda_p 0.35: mean-curve NRMSE %.4f, scatter liggghts %.4f native %.4f, band %.4f\n",
-              cmp->mean_difference_nrmse, cmp->liggghts_scatter_nrmse, cmp->native_scatter_nrmse, cmp->band_nrmse);
-  EXPECT_TRUE(cmp->within_band());
+  EXPECT_TRUE(independent_fills(plastic, "graincal_crosscheck_independent_plastic", ", lambda_p 0.35").within_band());
 }
 
 TEST(EngineCrosscheck, IndependentFillsWithinSeedScatter) {
-  const auto dir = std::filesystem::temp_directory_path() / "graincal_crosscheck_independent";
-  const auto cmp = verify::compare_independent_fills(ci_scale(), options(dir), {1, 2, 3}, dir);
-  ASSERT_TRUE(cmp) << cmp.error().message;
-  std::printf("    independent fills: mean-curve NRMSE %.4f, scatter liggghts %.4f native %.4f, band %.4f\n",
-              cmp->mean_difference_nrmse, cmp->liggghts_scatter_nrmse, cmp->native_scatter_nrmse, cmp->band_nrmse);
-  EXPECT_TRUE(cmp->within_band());
+  EXPECT_TRUE(independent_fills(ci_scale(), "graincal_crosscheck_independent", "").within_band());
 }
 
 namespace {
@@ -58,17 +60,13 @@ Scenario ci_scale_clumps() {
 }  // namespace
 
 TEST(EngineCrosscheck, IndependentFillsClumpsWithinSeedScatter) {
-  const auto dir = std::filesystem::temp_directory_path() / "graincal_crosscheck_independent_clumps";
-  const auto cmp = verify::compare_independent_fills(ci_scale_clumps(), options(dir), {1, 2, 3}, dir);
-  ASSERT_TRUE(cmp) << cmp.error().message;
-  std::printf("    independent fills, clumps 1.6: mean-curve NRMSE %.4f, scatter liggghts %.4f native %.4f, band %.4f\n",
-              cmp->mean_difference_nrmse, cmp->liggghts_scatter_nrmse, cmp->native_scatter_nrmse, cmp->band_nrmse);
-  for (std::size_t k = 0; k < cmp->seeds.size(); ++k)
+  const auto cmp = independent_fills(ci_scale_clumps(), "graincal_crosscheck_independent_clumps", ", clumps 1.6");
+  for (std::size_t k = 0; k < cmp.seeds.size(); ++k)
     std::printf("    seed %u: mass %.5f / %.5f kg, grains %zu / %zu, porosity %.3f / %.3f (liggghts / native)\n",
-                cmp->seeds[k], cmp->liggghts[k].particle_mass_kg, cmp->native[k].particle_mass_kg,
-                cmp->liggghts[k].particle_count, cmp->native[k].particle_count, cmp->liggghts[k].fill_porosity,
-                cmp->native[k].fill_porosity);
-  EXPECT_TRUE(cmp->within_band());
+                cmp.seeds[k], cmp.liggghts[k].particle_mass_kg, cmp.native[k].particle_mass_kg,
+                cmp.liggghts[k].particle_count, cmp.native[k].particle_count, cmp.liggghts[k].fill_porosity,
+                cmp.native[k].fill_porosity);
+  EXPECT_TRUE(cmp.within_band());
 }
 
 TEST(EngineCrosscheck, SamePackingClumpsTheNativeKernelCompressesLiggghtsBodies) {
