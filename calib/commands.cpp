@@ -56,6 +56,7 @@ void register_sensitivity(CLI::App& app);
 void register_diagnose(CLI::App& app);
 void register_init(CLI::App& app);
 void register_ratecheck(CLI::App& app);
+void register_rev(CLI::App& app);
 
 void register_all(CLI::App& app) {
   register_init(app);
@@ -66,5 +67,6 @@ void register_all(CLI::App& app) {
   register_crosscheck(app);
   register_sensitivity(app);
   register_diagnose(app);
+  register_rev(app);
 }
 }  // namespace graincal::cli

@@ -13,7 +13,7 @@ BUILD=build-asan
 EXCLUDE=_NOT_BUILT  # the long tests are not built here (their executable stands in as *_NOT_BUILT)
 if [ "${1:-}" = "--ci" ]; then
   shift
-  EXCLUDE="$EXCLUDE|^(Slurm|Faults|EngineColumns|FastApproach|LiggghtsOedometer|LiggghtsClumps|LiggghtsVtk|MaterialCardLiggghts|RecoveryLiggghts)\.|LiggghtsImpactGolden|^CohesionEffect\.PlantingItMovesItsSignatureFeatures|^JobInit\.TheWrittenJobRunsCalibFitUnchanged|^SensitivityNative\.(ReferenceFillIsIndependentOfShearModulus|MorrisOutputsSplitPackingFromCompression)"
+  EXCLUDE="$EXCLUDE|^(Slurm|Faults|EngineColumns|FastApproach|LiggghtsOedometer|LiggghtsClumps|LiggghtsChamber|LiggghtsVtk|MaterialCardLiggghts|RecoveryLiggghts)\.|LiggghtsImpactGolden|^CohesionEffect\.PlantingItMovesItsSignatureFeatures|^JobInit\.TheWrittenJobRunsCalibFitUnchanged|^SensitivityNative\.(ReferenceFillIsIndependentOfShearModulus|MorrisOutputsSplitPackingFromCompression)"
 fi
 if [ ! -f "$BUILD/build.ninja" ]; then
   cmake -S . -B "$BUILD" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DGRAINCAL_SANITIZE=ON -DGRAINCAL_WERROR=OFF

@@ -6,28 +6,12 @@
 #include <numbers>
 #include <stdexcept>
 
+#include "numerics/statistics.hpp"
+
 namespace graincal {
 namespace {
 
 constexpr double nan = std::numeric_limits<double>::quiet_NaN();
-
-// Least-squares slope of y on x over [first, last).
-double least_squares_slope(const std::vector<double>& x, const std::vector<double>& y, std::size_t first,
-                           std::size_t last) {
-  if (last - first < 2) return nan;
-  const auto n = static_cast<double>(last - first);
-  double mean_x = 0, mean_y = 0;
-  for (std::size_t i = first; i < last; ++i) {
-    mean_x += x[i] / n;
-    mean_y += y[i] / n;
-  }
-  double sxy = 0, sxx = 0;
-  for (std::size_t i = first; i < last; ++i) {
-    sxy += (x[i] - mean_x) * (y[i] - mean_y);
-    sxx += (x[i] - mean_x) * (x[i] - mean_x);
-  }
-  return sxx > 0 ? sxy / sxx : nan;
-}
 
 void require_nonempty(const Curve& curve) {
   if (curve.size() == 0 || curve.force_n.size() != curve.size())

@@ -13,6 +13,7 @@
 #include "core/observable_registry.hpp"
 #include "core/error.hpp"
 #include "io/instron.hpp"
+#include "io/rev_job.hpp"
 #include "io/toml_section.hpp"
 #include "io/units.hpp"
 #include "core/executor.hpp"
@@ -411,6 +412,9 @@ void check_blank_against(const FrameCompliance& frame, const TestCase& test, con
 
 }  // namespace
 
+SizeDistribution read_particles_section(const Section& s) { return read_particles(s); }
+fs::path resolve_relative_to(const fs::path& base_file, const std::string& relative) { return resolve(base_file, relative); }
+
 const std::vector<ConfigSection>& config_sections() {
   static const std::vector<ConfigSection> sections = {
       {"top level (job file)", kJobKeys},
@@ -432,7 +436,12 @@ const std::vector<ConfigSection>& config_sections() {
       {"material: [particle] and [wall]", kElasticKeys},
       {"material: [particle_particle] and [particle_wall]", kPairKeys},
   };
-  return sections;
+  static const std::vector<ConfigSection> all = [] {
+    std::vector<ConfigSection> out = sections;
+    for (const ConfigSection& c : rev_job_sections()) out.push_back(c);
+    return out;
+  }();
+  return all;
 }
 
 MaterialSet load_material_file(const fs::path& path) {

@@ -28,4 +28,10 @@ struct ConfigSection {
 };
 const std::vector<ConfigSection>& config_sections();
 
+class Section;
+// The [particles] reader of jobs, for the other files that describe grains (io/rev_job.hpp).
+SizeDistribution read_particles_section(const Section& s);
+// A path written in a file, relative to that file's folder unless absolute.
+std::filesystem::path resolve_relative_to(const std::filesystem::path& base_file, const std::string& relative);
+
 }  // namespace graincal

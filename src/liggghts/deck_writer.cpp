@@ -19,20 +19,6 @@ constexpr double kPi = std::numbers::pi;
 // on the 100 mm bed); only the piston is a mesh, because it must move.
 constexpr double kPerturbationStep_m = 1e-7;  // a perturbation replicate's higher piston start
 
-bool is_prime(std::uint64_t n) {
-  if (n < 2) return false;
-  for (std::uint64_t d = 2; d * d <= n; ++d)
-    if (n % d == 0) return false;
-  return true;
-}
-
-// LIGGGHTS wants prime random seeds above 10000; derive distinct ones from the packing seed.
-std::uint64_t prime_seed(std::uint32_t packing_seed, int stream) {
-  std::uint64_t n = 10007 + static_cast<std::uint64_t>(packing_seed) * 7919 + static_cast<std::uint64_t>(stream) * 104729;
-  while (!is_prime(n)) ++n;
-  return n;
-}
-
 std::string n(double value) { return number(value, "value"); }
 
 // Shared preamble: box, units, neighbour settings.
@@ -137,20 +123,6 @@ std::string computes_block() {
   return out;
 }
 
-// A bounded loop: run `chunk` steps until `condition` holds or `max_chunks` have run.
-std::string run_until(const std::string& label, long chunk, long max_chunks, const std::string& condition) {
-  std::string out;
-  out += fmt::format("variable {}_i loop {}\n", label, max_chunks);
-  out += fmt::format("label {}_top\n", label);
-  out += fmt::format("run {} pre no post no\n", chunk);
-  out += fmt::format("if \"{}\" then \"jump SELF {}_done\"\n", condition, label);
-  out += fmt::format("next {}_i\n", label);
-  out += fmt::format("jump SELF {}_top\n", label);
-  out += fmt::format("label {}_done\n", label);
-  out += fmt::format("variable {}_i delete\n", label);
-  return out;
-}
-
 long steps_for(double seconds, double dt) { return std::max(1L, std::lround(seconds / dt)); }
 
 std::string piston_stl(double radius_m) {
@@ -167,7 +139,33 @@ std::string piston_stl(double radius_m) {
   return out;
 }
 
+bool is_prime(std::uint64_t n) {
+  if (n < 2) return false;
+  for (std::uint64_t d = 2; d * d <= n; ++d)
+    if (n % d == 0) return false;
+  return true;
+}
+
 }  // namespace
+
+std::uint64_t prime_seed(std::uint32_t packing_seed, int stream) {
+  std::uint64_t n = 10007 + static_cast<std::uint64_t>(packing_seed) * 7919 + static_cast<std::uint64_t>(stream) * 104729;
+  while (!is_prime(n)) ++n;
+  return n;
+}
+
+std::string run_until(const std::string& label, long chunk, long max_chunks, const std::string& condition) {
+  std::string out;
+  out += fmt::format("variable {}_i loop {}\n", label, max_chunks);
+  out += fmt::format("label {}_top\n", label);
+  out += fmt::format("run {} pre no post no\n", chunk);
+  out += fmt::format("if \"{}\" then \"jump SELF {}_done\"\n", condition, label);
+  out += fmt::format("next {}_i\n", label);
+  out += fmt::format("jump SELF {}_top\n", label);
+  out += fmt::format("label {}_done\n", label);
+  out += fmt::format("variable {}_i delete\n", label);
+  return out;
+}
 
 std::string cohesion_property_line(double energy_density_j_m3) {
   return fmt::format("fix mcoh all property/global cohesionEnergyDensity peratomtypepair {}\n",

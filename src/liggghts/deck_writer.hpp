@@ -1,6 +1,7 @@
 #pragma once
 // Writes LIGGGHTS input decks for the oedometer test from a Scenario. Pure text generation:
 // it knows nothing of processes or files on disk; the caller writes DeckFiles out.
+#include <cstdint>
 #include <map>
 #include <string>
 #include <vector>
@@ -68,6 +69,13 @@ std::string elastic_contact_model();
 // The whitelist every piece of user text passes before it may reach a deck.
 // Throws ConfigError naming `field` when `text` is not a plain identifier.
 std::string checked_identifier(const std::string& text, const std::string& field);
+
+// LIGGGHTS wants prime random seeds above 10000: a distinct one per packing seed and stream.
+std::uint64_t prime_seed(std::uint32_t packing_seed, int stream);
+
+// A bounded loop of deck commands: run `chunk` steps until `condition` holds or `max_chunks`
+// have run.
+std::string run_until(const std::string& label, long chunk, long max_chunks, const std::string& condition);
 
 // Numbers reach decks only through this: full precision, finite or ConfigError.
 std::string number(double value, const std::string& field);

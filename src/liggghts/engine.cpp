@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <array>
 #include <cmath>
 #include <fstream>
 #include <map>
@@ -15,6 +16,7 @@
 #include "core/hash.hpp"
 #include "core/run_folder.hpp"
 #include "core/scenario_json.hpp"
+#include "liggghts/chamber_deck.hpp"
 #include "liggghts/deck_writer.hpp"
 #include "liggghts/output_parser.hpp"
 #include "runner/launcher.hpp"
@@ -245,6 +247,39 @@ Expected<SimulationResult> LiggghtsEngine::run_deck(const Scenario& s, const Dec
   result.wall_time_s = outcome.wall_time_s;
   result.engine = name();
   result.engine_version = version();
+  return result;
+}
+
+Expected<ChamberResult> LiggghtsEngine::run_chamber(const ChamberTest& test, const fs::path& work_dir) const {
+  const double limit = test.numerics.wall_time_limit_s;
+  const ProcessSpec spec = liggghts_process(options_, work_dir, limit);
+  if (!launcher_->holds_earlier_run(work_dir, spec.output_path)) write_files(work_dir, write_chamber_deck(test));
+  const ProcessOutcome outcome = launcher_->run(spec, {}, options_.cancel);
+  if (auto failure = check_run(outcome, work_dir, "GRAINCAL_CHAMBER_DONE", limit)) return tl::unexpected(*failure);
+  auto series = parse_chamber_series(read_text_file(work_dir / kChamberSeriesFile), (work_dir / kChamberSeriesFile).string());
+  if (!series) return tl::unexpected(series.error());
+  // "GRAINCAL_CHAMBER_FILL <grains> <mass kg> <solid m3>", printed once after the fill.
+  const std::string log_text = read_text_file(work_dir / kLogFile);
+  std::optional<std::array<double, 3>> fill;
+  std::istringstream lines(log_text);
+  for (std::string line; std::getline(lines, line);) {
+    std::istringstream words(line);
+    std::string key;
+    std::array<double, 3> v{};
+    if (words >> key && key == "GRAINCAL_CHAMBER_FILL" && words >> v[0] >> v[1] >> v[2]) fill = v;
+  }
+  if (!fill) return tl::unexpected(Failure{Failure::Kind::parse, "the chamber deck's log lacks GRAINCAL_CHAMBER_FILL in " + work_dir.string()});
+  ChamberResult result;
+  result.series = std::move(*series);
+  result.particle_count = static_cast<std::size_t>((*fill)[0]);
+  result.particle_mass_kg = (*fill)[1];
+  result.solid_volume_m3 = (*fill)[2];
+  const CuboidChamber& c = test.chamber;
+  result.fill_porosity = 1 - result.solid_volume_m3 / (c.width_m * c.thickness_m * c.fill_height_m);
+  result.timestep_s = chamber_timestep_s(test);
+  result.steps = result.series.time_s.empty() ? 0 : result.series.time_s.back() / result.timestep_s;
+  result.particle_steps = result.steps * static_cast<double>(result.particle_count);
+  result.wall_time_s = outcome.wall_time_s;
   return result;
 }
 

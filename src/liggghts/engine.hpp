@@ -6,6 +6,7 @@
 #include <mutex>
 #include <string>
 
+#include "core/chamber.hpp"
 #include "core/engine.hpp"
 #include "core/packing.hpp"
 #include "liggghts/deck_writer.hpp"
@@ -39,6 +40,8 @@ class LiggghtsEngine final : public Engine {
   // regular packings).
   Expected<SimulationResult> compress(const Scenario& scenario, const Packing& packing,
                                       const std::filesystem::path& work_dir, const ProgressFn& progress) const;
+  // The cuboid chamber test (liggghts/chamber_deck.hpp): its deck run in work_dir and read back.
+  Expected<ChamberResult> run_chamber(const ChamberTest& test, const std::filesystem::path& work_dir) const;
 
  private:
   // The compression deck (or the clump deck, which fills too) run in work_dir and read back.

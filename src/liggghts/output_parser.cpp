@@ -78,8 +78,13 @@ Expected<Packing> parse_dump(const std::string& text, const std::string& source_
   return packing;
 }
 
-Expected<TimeSeries> parse_series(const std::string& text, const std::string& source_name) {
-  TimeSeries series;
+namespace {
+
+// The data rows of a deck's series file: `columns` finite numbers each, the second a stage id
+// (a small whole number); '#' lines are titles.
+Expected<std::vector<std::vector<double>>> series_rows(const std::string& text, const std::string& source_name,
+                                                       std::size_t columns) {
+  std::vector<std::vector<double>> rows;
   std::istringstream in(text);
   std::string line;
   std::size_t line_no = 0;
@@ -87,16 +92,29 @@ Expected<TimeSeries> parse_series(const std::string& text, const std::string& so
     ++line_no;
     if (line.empty() || line[0] == '#') continue;
     const auto words = split_ws(line);
-    if (words.size() != 9)
+    if (words.size() != columns)
       return fail(Failure::Kind::parse,
-                  fmt::format("{}:{}: expected 9 columns, found {}", source_name, line_no, words.size()));
-    double v[9];
-    for (int c = 0; c < 9; ++c)
+                  fmt::format("{}:{}: expected {} columns, found {}", source_name, line_no, columns, words.size()));
+    std::vector<double> v(columns);
+    for (std::size_t c = 0; c < columns; ++c)
       if (!to_double(words[c], v[c]) || !std::isfinite(v[c]))
         return fail(Failure::Kind::nan, fmt::format("{}:{}: '{}' is not a finite number", source_name, line_no, words[c]));
     // The deck's stage ids are small whole numbers; anything else is no series of a deck.
     if (!(v[1] >= 0 && v[1] <= 99 && v[1] == std::floor(v[1])))
       return fail(Failure::Kind::parse, fmt::format("{}:{}: stage '{}' is not a stage number", source_name, line_no, words[1]));
+    rows.push_back(std::move(v));
+  }
+  if (rows.empty()) return fail(Failure::Kind::parse, source_name + ": no data rows");
+  return rows;
+}
+
+}  // namespace
+
+Expected<TimeSeries> parse_series(const std::string& text, const std::string& source_name) {
+  const auto rows = series_rows(text, source_name, 9);
+  if (!rows) return tl::unexpected(rows.error());
+  TimeSeries series;
+  for (const auto& v : *rows) {
     series.time_s.push_back(v[0]);
     series.stage.push_back(static_cast<int>(v[1]));
     series.piston_z_m.push_back(v[2]);
@@ -107,7 +125,23 @@ Expected<TimeSeries> parse_series(const std::string& text, const std::string& so
     series.kinetic_energy_j.push_back(v[7]);
     series.bed_height_m.push_back(v[8]);
   }
-  if (series.size() == 0) return fail(Failure::Kind::parse, source_name + ": no data rows");
+  return series;
+}
+
+Expected<ChamberSeries> parse_chamber_series(const std::string& text, const std::string& source_name) {
+  const auto rows = series_rows(text, source_name, 11);
+  if (!rows) return tl::unexpected(rows.error());
+  ChamberSeries series;
+  for (const auto& v : *rows) {
+    series.time_s.push_back(v[0]);
+    series.stage.push_back(static_cast<int>(v[1]));
+    series.lid_z_m.push_back(v[2]);
+    series.lid_force_n.push_back(v[3]);
+    series.base_force_n.push_back(v[4]);
+    for (int w = 0; w < ChamberSeries::kWalls; ++w) series.wall_normal_force_n[w].push_back(v[5 + static_cast<std::size_t>(w)]);
+    series.wall_vertical_force_n.push_back(v[9]);
+    series.kinetic_energy_j.push_back(v[10]);
+  }
   return series;
 }
 

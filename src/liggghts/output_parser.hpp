@@ -3,6 +3,7 @@
 #include <optional>
 #include <string>
 
+#include "core/chamber.hpp"
 #include "core/error.hpp"
 #include "core/packing.hpp"
 #include "core/result.hpp"
@@ -14,6 +15,9 @@ Expected<Packing> parse_dump(const std::string& text, const std::string& source_
 
 // series.txt as the compression deck writes it (one row per output interval).
 Expected<TimeSeries> parse_series(const std::string& text, const std::string& source_name);
+
+// chamber_series.txt as the chamber deck writes it (liggghts/chamber_deck.hpp).
+Expected<ChamberSeries> parse_chamber_series(const std::string& text, const std::string& source_name);
 
 // Classifies a finished run from its screen log: an ERROR line, lost atoms, NaN values, or
 // a graincal check in the deck. Returns nothing when the log shows no failure.

@@ -24,10 +24,28 @@ void half_kick(Particles& p, double h) {
   }
 }
 
+// The overlap of a sphere (centre x, y, z, radius r) with a vertical wall and the contact
+// normal from the wall to the sphere: the plane's normal where the centre is at or above the
+// wall's bottom edge, else the direction from the nearest point of the edge.
+struct WallTouch {
+  double overlap_m;
+  Vec3 normal;
+};
+WallTouch vertical_wall_touch(const VerticalWall& w, double x, double y, double z, double r) {
+  const double d = x * w.normal_x + y * w.normal_y - w.offset_m;
+  const double below = z - w.bottom_z_m;
+  if (below >= 0 || d <= 0) return {r - d, {w.normal_x, w.normal_y, 0}};
+  const double dist = std::sqrt(d * d + below * below);
+  return {r - dist, {d * w.normal_x / dist, d * w.normal_y / dist, below / dist}};
+}
+
 }  // namespace
 
 void Simulation::resize_wall_history() {
   const std::size_t n = particles.size();
+  vertical_history_.resize(vertical_walls.size());
+  for (auto& h : vertical_history_)
+    if (h.size() != n) h.resize(n);
   for (auto* h : {&base_history_, &side_history_, &piston_history_})
     if (h->size() != n) h->resize(n);
 }
@@ -92,6 +110,7 @@ void Simulation::update_wall_candidates() {
   WallCandidates& c = wall_candidates_;
   const double skin = neighbors.skin_m();
   if (c.list_build == neighbors.builds() && c.piston_active == piston.active &&
+      c.vertical.size() == vertical_walls.size() &&
       std::fabs(piston.z_m - c.piston_z_m) <= 0.5 * skin && std::fabs(base.z_m - c.base_z_m) <= 0.5 * skin)
     return;
   // A particle left out has a gap above the skin now; it moves at most half the skin before the
@@ -118,6 +137,11 @@ void Simulation::update_wall_candidates() {
   collect(c.side, side_history_, [&](std::size_t i) {
     return side.radius_m - std::sqrt(p.x[i] * p.x[i] + p.y[i] * p.y[i]) - p.radius[i];
   });
+  c.vertical.resize(vertical_walls.size());
+  for (std::size_t w = 0; w < vertical_walls.size(); ++w)
+    collect(c.vertical[w], vertical_history_[w], [&](std::size_t i) {
+      return -vertical_wall_touch(vertical_walls[w], p.x[i], p.y[i], p.z[i], p.radius[i]).overlap_m;
+    });
 }
 
 void Simulation::wall_contacts() {
@@ -180,6 +204,15 @@ void Simulation::wall_contacts() {
       }
     }
   }
+  loads_.vertical_n.assign(vertical_walls.size(), Vec3{});
+  for (std::size_t w = 0; w < vertical_walls.size(); ++w)
+    for (const std::uint32_t i : wall_candidates_.vertical[w]) {
+      const WallTouch t = vertical_wall_touch(vertical_walls[w], p.x[i], p.y[i], p.z[i], p.radius[i]);
+      if (t.overlap_m > 0)
+        loads_.vertical_n[w] += touch(i, t.normal, t.overlap_m, Vec3{}, vertical_walls[w].coefficients, vertical_history_[w][i]);
+      else
+        vertical_history_[w][i] = ContactHistory{};
+    }
 }
 
 void Simulation::remove(const std::vector<char>& keep) {
@@ -194,6 +227,7 @@ void Simulation::remove(const std::vector<char>& keep) {
   compact(base_history_);
   compact(side_history_);
   compact(piston_history_);
+  for (auto& h : vertical_history_) compact(h);
   neighbors.compact(keep);
   particles.compact(keep);
   for (std::size_t b = 0; b < bodies.size(); ++b)
@@ -239,6 +273,10 @@ void for_each_contact(const Simulation& s, F&& f) {
     }
     const double overlap = std::sqrt(p.x[i] * p.x[i] + p.y[i] * p.y[i]) + r - s.side.radius_m;
     if (s.side.active && overlap > 0) f(i, -1L, overlap / r);
+    for (const VerticalWall& w : s.vertical_walls) {
+      const double o = vertical_wall_touch(w, p.x[i], p.y[i], p.z[i], r).overlap_m;
+      if (o > 0) f(i, -1L, o / r);
+    }
   }
 }
 

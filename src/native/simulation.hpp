@@ -1,5 +1,6 @@
 #pragma once
-// The native DEM system: particles, three walls (base plane, side cylinder, piston plane),
+// The native DEM system: particles, walls (base plane, side cylinder, piston plane, and the
+// vertical planes of a box),
 // gravity, and the LAMMPS/LIGGGHTS velocity-Verlet step (fix nve/sphere), or, for rigid
 // clumps, that of fix rigid / fix multisphere (native/rigid_bodies.hpp).
 #include <vector>
@@ -30,10 +31,22 @@ struct CylinderWall {
   PairCoefficients coefficients;
 };
 
+// A vertical plane wall of a box (the cuboid chamber's sides): the points whose horizontal
+// position (x, y) satisfies (x, y) . normal = offset_m, from bottom_z_m up, with its face
+// towards +normal (the inside). A grain whose centre is below the bottom edge touches the edge
+// (a line) instead of the plane.
+struct VerticalWall {
+  double normal_x = 1, normal_y = 0;  // unit, horizontal
+  double offset_m = 0;
+  double bottom_z_m = -1e30;
+  PairCoefficients coefficients;
+};
+
 // Totals of one force evaluation: forces exerted BY each wall ON the particles.
 struct WallLoads {
   Vec3 base_n, side_n, piston_n;
   double side_radial_n = 0;  // sum of the radial (normal) force magnitudes on the side wall
+  std::vector<Vec3> vertical_n;  // one per Simulation::vertical_walls
 };
 
 class Simulation {
@@ -49,6 +62,8 @@ class Simulation {
   PairCoefficients particle_particle;
   PlaneWall base, piston;
   CylinderWall side;
+  // Plane side walls (a box); the cylinder and these may be used together.
+  std::vector<VerticalWall> vertical_walls;
   NeighborList neighbors;
   // Threads of the pair forces (OpenMP); the results are the same bits for any count.
   int threads = 1;
@@ -81,11 +96,13 @@ class Simulation {
   double max_overlap_ratio_ = 0;
   // History of each particle's contact with each wall (reset when the contact opens).
   std::vector<ContactHistory> base_history_, side_history_, piston_history_;
+  std::vector<std::vector<ContactHistory>> vertical_history_;  // [wall][particle]
   PairForceScratch pair_scratch_;
   // The particles that may touch each wall before the next rebuild (gap below the skin when
   // built), rebuilt with the pair list and whenever a plane wall has moved half the skin.
   struct WallCandidates {
     std::vector<std::uint32_t> base, side, piston;
+    std::vector<std::vector<std::uint32_t>> vertical;
     std::size_t list_build = static_cast<std::size_t>(-1);
     double piston_z_m = 0, base_z_m = 0;
     bool piston_active = false;

@@ -7,6 +7,7 @@
 
 #include <boost/math/distributions/binomial.hpp>
 #include <boost/math/distributions/fisher_f.hpp>
+#include <boost/math/distributions/normal.hpp>
 #include <boost/math/distributions/students_t.hpp>
 
 namespace graincal {
@@ -138,6 +139,63 @@ MeanAndDeviation mean_and_deviation(const std::vector<double>& values) {
   for (double x : values) ss += (x - out.mean) * (x - out.mean);
   out.standard_deviation = values.size() >= 2 ? std::sqrt(ss / (n - 1)) : std::numeric_limits<double>::quiet_NaN();
   return out;
+}
+
+double least_squares_slope(const std::vector<double>& x, const std::vector<double>& y, std::size_t first,
+                           std::size_t last) {
+  if (last <= first || last - first < 2) return std::numeric_limits<double>::quiet_NaN();
+  const auto n = static_cast<double>(last - first);
+  double mean_x = 0, mean_y = 0;
+  for (std::size_t i = first; i < last; ++i) {
+    mean_x += x[i] / n;
+    mean_y += y[i] / n;
+  }
+  double sxy = 0, sxx = 0;
+  for (std::size_t i = first; i < last; ++i) {
+    sxy += (x[i] - mean_x) * (y[i] - mean_y);
+    sxx += (x[i] - mean_x) * (x[i] - mean_x);
+  }
+  return sxx > 0 ? sxy / sxx : std::numeric_limits<double>::quiet_NaN();
+}
+
+namespace {
+
+// The difference of the means, its Welch standard error and Satterthwaite's degrees of freedom.
+struct WelchDifference {
+  double difference = 0, standard_error = 0, dof = 0;
+};
+WelchDifference welch_difference(const std::vector<double>& a, const std::vector<double>& b) {
+  const MeanAndDeviation ma = mean_and_deviation(a), mb = mean_and_deviation(b);
+  const double na = static_cast<double>(a.size()), nb = static_cast<double>(b.size());
+  const double va = ma.standard_deviation * ma.standard_deviation / na;
+  const double vb = mb.standard_deviation * mb.standard_deviation / nb;
+  const double dof = va + vb > 0 ? (va + vb) * (va + vb) / (va * va / (na - 1) + vb * vb / (nb - 1)) : 0;
+  return {ma.mean - mb.mean, std::sqrt(va + vb), dof};
+}
+
+double student_upper_tail(double t, double dof) {
+  return boost::math::cdf(boost::math::complement(boost::math::students_t_distribution<double>(dof), t));
+}
+
+}  // namespace
+
+double normal_quantile(double probability) { return boost::math::quantile(boost::math::normal_distribution<double>(), probability); }
+
+double welch_t_test_p_value(const std::vector<double>& a, const std::vector<double>& b) {
+  if (a.size() < 2 || b.size() < 2) return std::numeric_limits<double>::quiet_NaN();
+  const WelchDifference w = welch_difference(a, b);
+  if (!(w.standard_error > 0)) return w.difference == 0 ? 1.0 : 0.0;
+  return 2 * student_upper_tail(std::fabs(w.difference) / w.standard_error, w.dof);
+}
+
+double welch_equivalence_p_value(const std::vector<double>& a, const std::vector<double>& b, double margin) {
+  if (a.size() < 2 || b.size() < 2) return std::numeric_limits<double>::quiet_NaN();
+  const WelchDifference w = welch_difference(a, b);
+  if (!(w.standard_error > 0)) return std::fabs(w.difference) < margin ? 0.0 : 1.0;
+  // H0: d <= -margin (rejected by a large (d + margin) / se) and H0: d >= margin.
+  const double lower = student_upper_tail((w.difference + margin) / w.standard_error, w.dof);
+  const double upper = student_upper_tail((margin - w.difference) / w.standard_error, w.dof);
+  return std::max(lower, upper);
 }
 
 double lottery_p_value(const std::vector<double>& lottery, double objective, double draws) {

@@ -14,6 +14,26 @@ struct MeanAndDeviation {
 };
 MeanAndDeviation mean_and_deviation(const std::vector<double>& values);
 
+// Least-squares slope of y on x over the samples [first, last); NaN for fewer than two or
+// when x does not vary.
+double least_squares_slope(const std::vector<double>& x, const std::vector<double>& y, std::size_t first,
+                           std::size_t last);
+
+// The standard normal quantile: P(Z <= x) = probability (Boost.Math).
+double normal_quantile(double probability);
+
+// Welch's two-sided t-test of equal means for two samples of unequal variance (Welch 1947,
+// Biometrika 34:28; Satterthwaite's degrees of freedom): the p-value. Two samples without
+// spread give 1 for equal means and 0 otherwise; NaN with fewer than two values in either.
+double welch_t_test_p_value(const std::vector<double>& a, const std::vector<double>& b);
+
+// The equivalence test of the same two samples (Schuirmann's two one-sided tests, 1987,
+// J. Pharmacokinet. Biopharm. 15:657, with Welch's standard error and degrees of freedom): the
+// p-value of "the means differ by margin or more"; below a level alpha the means agree within
+// +-margin (the 1 - 2 alpha confidence interval of the difference lies inside it). NaN with
+// fewer than two values in either; without spread 0 inside the margin and 1 outside.
+double welch_equivalence_p_value(const std::vector<double>& a, const std::vector<double>& b, double margin);
+
 // Durbin-Watson statistic d = sum_{t>=2} (e_t - e_{t-1})^2 / sum_t e_t^2
 // (Durbin & Watson 1950, Biometrika 37:409). d ~ 2 for uncorrelated residuals, -> 0 for
 // positive lag-1 autocorrelation (d ~ 2 (1 - rho1)), -> 4 for negative. NaN if all zero.

@@ -23,9 +23,11 @@
 #include "native/rigid_bodies.hpp"
 #include "native/simulation.hpp"
 #include "../common/small_oedometer.hpp"
+#include "../common/expect_config_error.hpp"
 
 using namespace graincal;
 using namespace graincal::native;
+using graincal::test_support::expect_config_error;
 
 namespace {
 
@@ -49,15 +51,6 @@ void add_clump(Simulation& sim, Vec3 centre, Orientation q, double aspect_ratio)
                  kMemberRadius, three_sphere_row_properties(kMemberRadius, aspect_ratio, sunflower.density_kg_m3));
 }
 
-template <class F>
-void expect_config_error(F&& f, const std::string& message) {
-  try {
-    f();
-    ADD_FAILURE() << "no ConfigError; expected: " << message;
-  } catch (const ConfigError& e) {
-    EXPECT_EQ(std::string(e.what()), message);
-  }
-}
 
 // Rotation of v about the unit axis u by angle a (Rodrigues).
 Vec3 rotated(Vec3 v, Vec3 u, double a) {
