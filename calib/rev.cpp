@@ -49,9 +49,9 @@ void register_rev(CLI::App& app) {
       write_rev_files(study);
       const auto plots = plot_rev_study(study);
       std::cout << format_rev_study(study);
-      std::cout << fmt::format("written to {} (rev.json, rev_table.csv, rev_runs.csv, curves/, {} plots; VTK frames in "
-                               "rev/<run>/vtk)\n",
-                               job.run_dir.string(), plots.size());
+      std::cout << fmt::format("written to {} (rev.json, rev_table.csv, rev_runs.csv, curves/, profiles/, {} plots{})\n",
+                               job.run_dir.string(), plots.size(),
+                               job.engine == "native" ? "; ParaView frames in rev/<run>/vtk/particles.pvd" : "");
       set_exit_code(study.failed == 0 ? 0 : 1);
     }, 1);
   });

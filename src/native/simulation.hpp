@@ -1,8 +1,8 @@
 #pragma once
-// The native DEM system: particles, walls (base plane, side cylinder, piston plane, and the
-// vertical planes of a box),
-// gravity, and the LAMMPS/LIGGGHTS velocity-Verlet step (fix nve/sphere), or, for rigid
-// clumps, that of fix rigid / fix multisphere (native/rigid_bodies.hpp).
+// The native DEM system: particles, walls (base plane, side cylinder, piston plane and the
+// vertical planes of a box), gravity, and the LAMMPS/LIGGGHTS velocity-Verlet step
+// (fix nve/sphere), or, for rigid clumps, that of fix rigid / fix multisphere
+// (native/rigid_bodies.hpp).
 #include <vector>
 
 #include "native/contact.hpp"
@@ -34,7 +34,8 @@ struct CylinderWall {
 // A vertical plane wall of a box (the cuboid chamber's sides): the points whose horizontal
 // position (x, y) satisfies (x, y) . normal = offset_m, from bottom_z_m up, with its face
 // towards +normal (the inside). A grain whose centre is below the bottom edge touches the edge
-// (a line) instead of the plane.
+// (a line) instead of the plane. The wall stands still: the grains that may touch it are
+// collected with each rebuild of the pair list only.
 struct VerticalWall {
   double normal_x = 1, normal_y = 0;  // unit, horizontal
   double offset_m = 0;

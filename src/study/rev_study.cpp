@@ -71,18 +71,19 @@ RevStudy run_rev_study(const RevJob& job, const ChamberRunner& runner, const Rev
   RevStudy study;
   study.job = job;
   std::vector<ChamberTest> tests;
+  std::vector<std::string> keys;  // what test.json holds once the run has finished
   for (double t : job.thicknesses_m)
     for (std::uint32_t seed : job.packing_seeds) {
       ChamberTest test = job.base;
       test.chamber.thickness_m = t;
       test.packing_seed = seed;
       tests.push_back(test);
+      keys.push_back(to_json(test).dump(1) + "\nengine " + runner.engine + "\n");
       RevRun run;
       run.thickness_m = t;
       run.packing_seed = seed;
-      const std::string key = to_json(test).dump(1) + "\nengine " + runner.engine + "\n";
-      run.folder = job.run_dir / "rev" / fmt::format("{}_{}", run_name(t, seed), hash_hex(key).substr(0, 8));
-      run.reused = read_back(run, key);
+      run.folder = job.run_dir / "rev" / fmt::format("{}_{}", run_name(t, seed), hash_hex(keys.back()).substr(0, 8));
+      run.reused = read_back(run, keys.back());
       study.runs.push_back(std::move(run));
     }
   // The work of a run grows with its grain count, so with the thickness: time left by thickness.
@@ -128,7 +129,7 @@ RevStudy run_rev_study(const RevJob& job, const ChamberRunner& runner, const Rev
         fs::create_directories(run.folder);
         run.result = runner.run(tests[i], run.folder);
         write_text_file(run.folder / "result.json", to_json(run.result).dump() + "\n");
-        write_text_file(run.folder / "test.json", to_json(tests[i]).dump(1) + "\nengine " + runner.engine + "\n");
+        write_text_file(run.folder / "test.json", keys[i]);
         run.ok = true;
       } catch (const ConfigError&) {
         throw;
@@ -140,7 +141,8 @@ RevStudy run_rev_study(const RevJob& job, const ChamberRunner& runner, const Rev
       finish(i, true);
     }
   };
-  // The first run checks the configuration (a ConfigError stops the study before the threads).
+  // A ConfigError (a test the engine cannot take) stops the study: the other workers take no
+  // new run, and it is rethrown once they are done.
   std::vector<std::thread> threads;
   std::exception_ptr config_error;
   for (int k = 0; k < std::max(1, job.parallel_runs); ++k)
@@ -242,10 +244,16 @@ std::string format_rev_study(const RevStudy& s) {
   }
   for (const RevQuantity& q : d.quantities) {
     out += fmt::format("  {}: representative from {:g} mm", q.label, 1e3 * d.thicknesses_m[q.first_representative]);
-    if (q.seeds_to_decide > 0)
+    // Beyond a hundred seeds the mean sits at the margin's edge: no study would run them.
+    const double below_mm = q.first_representative > 0 ? 1e3 * d.thicknesses_m[q.first_representative - 1] : 0;
+    if (q.seeds_to_decide > 100)
+      out += fmt::format(" ({:g} mm lies just inside the margin: over a hundred seeds per thickness would be needed to "
+                         "show the agreement)",
+                         below_mm);
+    else if (q.seeds_to_decide > 0)
       out += fmt::format(" ({:g} mm lies within the margin but scatters too widely: about {:g} seeds per thickness would "
                          "show the agreement)",
-                         1e3 * d.thicknesses_m[q.first_representative - 1], q.seeds_to_decide);
+                         below_mm, q.seeds_to_decide);
     out += "\n";
   }
   out += fmt::format("Test: {}.\n", d.test_description());
