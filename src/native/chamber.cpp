@@ -210,9 +210,7 @@ std::vector<Sphere> insert_chamber_column(const ChamberTest& t) {
   const CuboidChamber& c = t.chamber;
   const SizeDistribution& sd = t.sizes;
   std::mt19937 rng(t.packing_seed);
-  std::vector<double> weights;  // number fractions n_k ~ w_k / r_k^3
-  for (std::size_t k = 0; k < sd.radius_m.size(); ++k) weights.push_back(sd.mass_fraction[k] / std::pow(sd.radius_m[k], 3));
-  std::discrete_distribution<std::size_t> pick(weights.begin(), weights.end());
+  std::discrete_distribution<std::size_t> pick = size_class_picker(sd);
   const ChamberPour pour = chamber_pour(t);
   std::vector<double> radii;
   double solid = 0;

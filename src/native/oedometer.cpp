@@ -317,13 +317,6 @@ class OedometerRun {
 
 namespace {
 
-// Draws a grain's size class: number fractions from mass fractions, n_k ~ w_k / r_k^3 (same
-// density; a clump has its class's sphere volume).
-std::discrete_distribution<std::size_t> size_class_picker(const SizeDistribution& sd) {
-  std::vector<double> weights;
-  for (std::size_t k = 0; k < sd.radius_m.size(); ++k) weights.push_back(sd.mass_fraction[k] / std::pow(sd.radius_m[k], 3));
-  return std::discrete_distribution<std::size_t>(weights.begin(), weights.end());
-}
 
 // Clumps as the LIGGGHTS clump deck pours them: by mass only, each body a row of three member
 // spheres of its class's volume, randomly oriented, in a column looser by the aspect ratio
@@ -378,6 +371,12 @@ std::vector<Sphere> insert_random_clumps(const Scenario& s) {
 }
 
 }  // namespace
+
+std::discrete_distribution<std::size_t> size_class_picker(const SizeDistribution& sd) {
+  std::vector<double> weights;
+  for (std::size_t k = 0; k < sd.radius_m.size(); ++k) weights.push_back(sd.mass_fraction[k] / std::pow(sd.radius_m[k], 3));
+  return std::discrete_distribution<std::size_t>(weights.begin(), weights.end());
+}
 
 std::vector<Sphere> insert_random_packing(const Scenario& s) {
   if (s.sizes.clumps()) return insert_random_clumps(s);

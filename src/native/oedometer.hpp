@@ -4,6 +4,7 @@
 // the candidate material, then piston approach/preload, loading and unloading.
 #include <filesystem>
 #include <functional>
+#include <random>
 #include <string>
 #include <vector>
 
@@ -67,6 +68,10 @@ SimulationResult run_oedometer_from_packing(const Scenario& s, const std::vector
                                             const ProgressFn& on_progress = {},
                                             PackingSettle settle = PackingSettle::fill_material,
                                             const KernelOptions& kernel = {});
+
+// Draws a grain's size class: number fractions from mass fractions, n_k ~ w_k / r_k^3 (same
+// density; a clump has its class's sphere volume). The pours of every native apparatus use it.
+std::discrete_distribution<std::size_t> size_class_picker(const SizeDistribution& sd);
 
 // The random non-overlapping packing run_oedometer starts from (before settling).
 std::vector<Sphere> insert_random_packing(const Scenario& s);
