@@ -57,6 +57,7 @@ void register_diagnose(CLI::App& app);
 void register_init(CLI::App& app);
 void register_ratecheck(CLI::App& app);
 void register_rev(CLI::App& app);
+void register_micromacro(CLI::App& app);
 
 void register_all(CLI::App& app) {
   register_init(app);
@@ -68,5 +69,6 @@ void register_all(CLI::App& app) {
   register_sensitivity(app);
   register_diagnose(app);
   register_rev(app);
+  register_micromacro(app);
 }
 }  // namespace graincal::cli

@@ -49,4 +49,25 @@ PairCoefficients mix_pair(const ElasticMaterial& a, const ElasticMaterial& b,
   return c;
 }
 
+PairCoefficients linear_pair(const LinearSpringProperties& p) {
+  if (!(p.normal_stiffness_n_per_m > 0) || !(p.tangential_stiffness_n_per_m > 0))
+    throw ConfigError("linear contact: k_n and k_t must be > 0");
+  if (!(p.restitution > 0.05 && p.restitution <= 1))
+    throw ConfigError(fmt::format("restitution {} outside (0.05, 1]", p.restitution));
+  if (!(p.friction >= 0)) throw ConfigError("friction coefficients must be >= 0");
+  if (!(p.reference_meff_kg > 0)) throw ConfigError("linear contact: the reference effective mass must be > 0");
+  PairCoefficients c;
+  c.linear_normal_stiffness_n_per_m = p.normal_stiffness_n_per_m;
+  c.linear_tangential_stiffness_n_per_m = p.tangential_stiffness_n_per_m;
+  // The damped linear oscillator m* x'' + m* gamma x' + k x = 0 rebounds with
+  // e = exp(-pi zeta / sqrt(1 - zeta^2)), zeta = gamma / (2 sqrt(k / m*)); so
+  // zeta = -ln e / sqrt(pi^2 + ln^2 e) (the beta of createBetaEff with its sign turned).
+  const double log_e = std::log(p.restitution);
+  const double zeta = -log_e / std::sqrt(log_e * log_e + std::numbers::pi * std::numbers::pi);
+  c.linear_normal_damping_per_s = 2 * zeta * std::sqrt(p.normal_stiffness_n_per_m / p.reference_meff_kg);
+  c.linear_tangential_damping_per_s = c.linear_normal_damping_per_s;
+  c.friction = p.friction;
+  return c;
+}
+
 }  // namespace graincal

@@ -25,7 +25,27 @@ struct PairCoefficients {
   // SJKR cohesion (LIGGGHTS cohesionEnergyDensity); 0: none.
   double cohesion_energy_density_j_m3 = 0;
   bool cohesive() const { return cohesion_energy_density_j_m3 > 0; }
+  // Linear springs (LIGGGHTS hooke/stiffness, native/normal_hooke.hpp: linear_pair); zero for
+  // the Hertz family. The damping coefficients are per unit effective mass, as hooke/stiffness's
+  // gamman and gammat without absolute_damping.
+  double linear_normal_stiffness_n_per_m = 0;      // k_n
+  double linear_tangential_stiffness_n_per_m = 0;  // k_t
+  double linear_normal_damping_per_s = 0;          // gamma_n: Fn_damping = -m* gamma_n vn
+  double linear_tangential_damping_per_s = 0;      // gamma_t
+  bool linear() const { return linear_normal_stiffness_n_per_m > 0; }
 };
+
+// The linear spring contact of a micro-macro study: constant k_n and k_t, Coulomb friction, and
+// viscous damping that gives a pair of effective mass reference_meff_kg the restitution asked
+// for. Throws ConfigError for stiffnesses <= 0, restitution outside (0.05, 1] or friction < 0.
+struct LinearSpringProperties {
+  double normal_stiffness_n_per_m = 0;
+  double tangential_stiffness_n_per_m = 0;
+  double restitution = 0.5;
+  double friction = 0.5;
+  double reference_meff_kg = 0;
+};
+PairCoefficients linear_pair(const LinearSpringProperties& properties);
 
 // Mixes two materials and a pair's properties as LIGGGHTS 3.8 does
 // (src/global_properties.cpp: createYeff, createGeff, createBetaEff). Throws ConfigError for

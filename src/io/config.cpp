@@ -14,6 +14,7 @@
 #include "core/error.hpp"
 #include "io/instron.hpp"
 #include "io/rev_job.hpp"
+#include "io/micromacro_job.hpp"
 #include "io/toml_section.hpp"
 #include "io/units.hpp"
 #include "core/executor.hpp"
@@ -439,6 +440,7 @@ const std::vector<ConfigSection>& config_sections() {
   static const std::vector<ConfigSection> all = [] {
     std::vector<ConfigSection> out = sections;
     for (const ConfigSection& c : rev_job_sections()) out.push_back(c);
+    for (const ConfigSection& c : micromacro_job_sections()) out.push_back(c);
     return out;
   }();
   return all;

@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <numbers>
 #include <random>
 #include <stdexcept>
 
@@ -18,8 +17,6 @@ namespace graincal::native {
 
 namespace {
 
-constexpr double pi = std::numbers::pi;
-double sphere_volume(double r) { return 4.0 / 3.0 * pi * r * r * r; }
 
 void check(const ChamberTest& t) {
   const CuboidChamber& c = t.chamber;
@@ -52,9 +49,9 @@ class ChamberRun {
     sim_.piston = PlaneWall{false, 0.0, -1.0, 0.0, wall};
     const double hw = 0.5 * c.width_m, ht = 0.5 * c.thickness_m;
     // Inward normals; (x, y) . n = offset on the wall.
-    sim_.vertical_walls = {VerticalWall{1, 0, -hw, -1e30, wall}, VerticalWall{-1, 0, -hw, -1e30, wall},
-                           VerticalWall{0, 1, -ht, c.wall_floor_gap_m, wall},
-                           VerticalWall{0, -1, -ht, c.wall_floor_gap_m, wall}};
+    sim_.vertical_walls = {VerticalWall{1, 0, -hw, -1e30, wall, 0}, VerticalWall{-1, 0, -hw, -1e30, wall, 0},
+                           VerticalWall{0, 1, -ht, c.wall_floor_gap_m, wall, 0},
+                           VerticalWall{0, -1, -ht, c.wall_floor_gap_m, wall, 0}};
     result_.timestep_s = sim_.dt_s;
   }
 
@@ -73,7 +70,7 @@ class ChamberRun {
     const Particles& p = sim_.particles;
     double solid = 0, mass = 0;
     for (std::size_t i = 0; i < p.size(); ++i) {
-      solid += sphere_volume(p.radius[i]);
+      solid += sphere_volume_m3(p.radius[i]);
       mass += p.mass[i];
     }
     const CuboidChamber& c = t_.chamber;
@@ -216,7 +213,7 @@ std::vector<Sphere> insert_chamber_column(const ChamberTest& t) {
   double solid = 0;
   while (solid < pour.solid_m3) {
     radii.push_back(sd.radius_m[pick(rng)]);
-    solid += sphere_volume(radii.back());
+    solid += sphere_volume_m3(radii.back());
   }
   const double pour_width = pour.width_m, top = pour.column_top_m;
   std::uniform_real_distribution<double> unit(0.0, 1.0);

@@ -6,6 +6,7 @@
 #include "native/cohesion_sjkr.hpp"
 #include "native/normal_edinburgh.hpp"
 #include "native/normal_hertz.hpp"
+#include "native/normal_hooke.hpp"
 #include "native/rolling_cdt.hpp"
 #include "native/tangential_history.hpp"
 
@@ -68,6 +69,14 @@ struct ContactOutput {
   return compose_contact(c, in, normal, dt_s, shear_m);
 }
 
+// The linear spring contact (c.linear()): hooke/stiffness normal law.
+[[gnu::always_inline]] inline ContactOutput resolve_linear_contact(const PairCoefficients& c, const ContactInput& in,
+                                                                   double dt_s, Vec3& shear_m) {
+  const double vn = dot(in.v_rel_m_s, in.en);
+  const NormalForce normal = hooke_normal(c, in.overlap_m, in.meff_kg, vn);
+  return compose_contact(c, in, normal, dt_s, shear_m);
+}
+
 // The cohesive contact (c.cohesive()): Hertz, then SJKR's attraction k A along e_n.
 [[gnu::always_inline]] inline ContactOutput resolve_cohesive_contact(const PairCoefficients& c, const ContactInput& in,
                                                                      double dt_s, Vec3& shear_m) {
@@ -88,6 +97,7 @@ struct ContactHistory {
 // vectorised loop).
 inline ContactOutput resolve_any_contact(const PairCoefficients& c, const ContactInput& in, double dt_s,
                                          ContactHistory& history) {
+  if (c.linear()) return resolve_linear_contact(c, in, dt_s, history.shear_m);
   if (c.plastic()) return resolve_plastic_contact(c, in, dt_s, history.shear_m, history.normal);
   if (c.cohesive()) return resolve_cohesive_contact(c, in, dt_s, history.shear_m);
   return resolve_contact(c, in, dt_s, history.shear_m);

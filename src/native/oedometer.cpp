@@ -26,7 +26,6 @@ namespace {
 
 constexpr double pi = std::numbers::pi;
 
-double sphere_volume(double r) { return 4.0 / 3.0 * pi * r * r * r; }
 
 // Solid volume fraction of the insertion column: random sequential insertion jams near 0.38
 // in 3D, so a looser column keeps the number of rejected tries small.
@@ -157,7 +156,7 @@ class OedometerRun {
     double solid = 0, mass = 0;
     const RigidBodies& bodies = sim_.bodies;
     if (bodies.empty())
-      for (std::size_t i = 0; i < p.size(); ++i) solid += sphere_volume(p.radius[i]);
+      for (std::size_t i = 0; i < p.size(); ++i) solid += sphere_volume_m3(p.radius[i]);
     for (std::size_t b = 0; b < bodies.size(); ++b) solid += bodies.mass_kg[b] / bodies.density_kg_m3[b];
     use_material();
     if (bodies.empty())
@@ -168,7 +167,7 @@ class OedometerRun {
     // a bed filled by mass.
     const auto surface_m = [&] {
       Packing bed;
-      for (std::size_t i = 0; i < p.size(); ++i) bed.spheres.push_back({p.x[i], p.y[i], p.z[i], p.radius[i], p.mass[i] / sphere_volume(p.radius[i])});
+      for (std::size_t i = 0; i < p.size(); ++i) bed.spheres.push_back({p.x[i], p.y[i], p.z[i], p.radius[i], p.mass[i] / sphere_volume_m3(p.radius[i])});
       return bed.surface_m(rc);
     };
     // A clump bed's height is its top grain's, as the LIGGGHTS clump deck reports it
@@ -333,7 +332,7 @@ std::vector<Sphere> insert_random_clumps(const Scenario& s) {
   while (solid < s.sample_mass_kg / s.fill_material.particle.density_kg_m3) {
     const double r_equivalent = sd.radius_m[pick(rng)];
     radii.push_back(member * r_equivalent);
-    solid += sphere_volume(r_equivalent);
+    solid += sphere_volume_m3(r_equivalent);
   }
   const double bound_max = alpha * member * sd.max_radius_m();
   const double reach_area = pi * (rc - bound_max) * (rc - bound_max);
@@ -392,7 +391,7 @@ std::vector<Sphere> insert_random_packing(const Scenario& s) {
                                                    : fill_solid_fraction * area * s.apparatus.fill_height_m;
   while (solid < target_solid) {
     radii.push_back(sd.radius_m[pick(rng)]);
-    solid += sphere_volume(radii.back());
+    solid += sphere_volume_m3(radii.back());
   }
   // The column is sized by the region the centres can reach (radius rc - r_max, from r_max
   // up): in a narrow cylinder (the CI-scale 40 mm one with r = 4.5 mm) the full cross-section

@@ -51,8 +51,8 @@ void index_list(const Particles& p, const NeighborList& nl, PairForceScratch& s)
 }
 
 // The contact laws a loop is instantiated for: Hertz, Hertz with SJKR cohesion, EEPA (with its
-// per-pair history).
-enum class Law { hertz, hertz_sjkr, eepa };
+// per-pair history), linear springs.
+enum class Law { hertz, hertz_sjkr, eepa, hooke };
 
 // The contact law of entries [begin, end), touching or not (whether two grains touch is a coin
 // flip to the branch predictor, so every entry is computed and the open ones masked out): the
@@ -124,6 +124,8 @@ template <Law L>
       out = resolve_plastic_contact(c, in, dt_s, shear, history);
       plastic_overlap[t] = touching ? history.plastic_overlap_m : 0.0;
       previous_overlap[t] = touching ? history.previous_overlap_m : 0.0;
+    } else if constexpr (L == Law::hooke) {
+      out = resolve_linear_contact(c, in, dt_s, shear);
     } else if constexpr (L == Law::hertz_sjkr) {
       in.cohesion_area_m2 = sjkr_pair_area_m2(r, ri, rj);
       out = resolve_cohesive_contact(c, in, dt_s, shear);
@@ -171,8 +173,16 @@ template <Law L>
   return contact_loop_body<Law::eepa>(c, dt_s, p, nl, s, begin, end);
 }
 
+[[gnu::target_clones("avx2", "default")]] double linear_contact_loop(const PairCoefficients& c, double dt_s,
+                                                                    const Particles& p, NeighborList& nl,
+                                                                    PairForceScratch& s, std::size_t begin,
+                                                                    std::size_t end) {
+  return contact_loop_body<Law::hooke>(c, dt_s, p, nl, s, begin, end);
+}
+
 double contact_loop(const PairCoefficients& c, double dt_s, const Particles& p, NeighborList& nl, PairForceScratch& s,
                     std::size_t begin, std::size_t end) {
+  if (c.linear()) return linear_contact_loop(c, dt_s, p, nl, s, begin, end);
   if (c.plastic()) return plastic_contact_loop(c, dt_s, p, nl, s, begin, end);
   if (c.cohesive()) return cohesive_contact_loop(c, dt_s, p, nl, s, begin, end);
   return elastic_contact_loop(c, dt_s, p, nl, s, begin, end);

@@ -2,11 +2,14 @@
 // Particle state as structure of arrays: the force loop streams through each array.
 #include <cstddef>
 #include <cstdint>
+#include <numbers>
 #include <vector>
 
 #include "numerics/vec3.hpp"
 
 namespace graincal::native {
+
+inline double sphere_volume_m3(double radius_m) { return 4.0 / 3.0 * std::numbers::pi * radius_m * radius_m * radius_m; }
 
 struct Particles {
   std::vector<double> x, y, z, vx, vy, vz, wx, wy, wz, fx, fy, fz, tx, ty, tz;

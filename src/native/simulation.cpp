@@ -50,14 +50,20 @@ void Simulation::resize_wall_history() {
     if (h->size() != n) h->resize(n);
 }
 
+void Simulation::move_walls() {
+  base.z_m += dt_s * base.velocity_z_m_s;
+  piston.z_m += dt_s * piston.velocity_z_m_s;
+  for (VerticalWall& w : vertical_walls)
+    if (w.velocity_m_s != 0) w.offset_m += dt_s * w.velocity_m_s;
+}
+
 void Simulation::step_rigid_bodies() {
   // fix rigid initial_integrate: half kick of v and L, drift, rotation; members follow
   const double half = 0.5 * dt_s;
   kick_bodies(bodies, half);
   drift_and_rotate_bodies(bodies, dt_s);
   place_members(bodies, particles, true);
-  base.z_m += dt_s * base.velocity_z_m_s;
-  piston.z_m += dt_s * piston.velocity_z_m_s;
+  move_walls();
   time_s_ += dt_s;
   compute_forces();
   // final_integrate: second half kick with the new loads
@@ -78,8 +84,7 @@ void Simulation::step() {
     p.z[i] += dt_s * p.vz[i];
   }
   // fix move/mesh moves the walls in initial_integrate as well
-  base.z_m += dt_s * base.velocity_z_m_s;
-  piston.z_m += dt_s * piston.velocity_z_m_s;
+  move_walls();
   time_s_ += dt_s;
   compute_forces();
   // final_integrate: second half kick with the new forces
@@ -109,8 +114,10 @@ void Simulation::compute_forces() {
 void Simulation::update_wall_candidates() {
   WallCandidates& c = wall_candidates_;
   const double skin = neighbors.skin_m();
-  if (c.list_build == neighbors.builds() && c.piston_active == piston.active &&
-      c.vertical.size() == vertical_walls.size() &&
+  bool vertical_within = c.vertical.size() == vertical_walls.size() && c.vertical_offset_m.size() == vertical_walls.size();
+  for (std::size_t w = 0; vertical_within && w < vertical_walls.size(); ++w)
+    vertical_within = std::fabs(vertical_walls[w].offset_m - c.vertical_offset_m[w]) <= 0.5 * skin;
+  if (c.list_build == neighbors.builds() && c.piston_active == piston.active && vertical_within &&
       std::fabs(piston.z_m - c.piston_z_m) <= 0.5 * skin && std::fabs(base.z_m - c.base_z_m) <= 0.5 * skin)
     return;
   // A particle left out has a gap above the skin now; it moves at most half the skin before the
@@ -121,6 +128,8 @@ void Simulation::update_wall_candidates() {
   c.piston_active = piston.active;
   c.piston_z_m = piston.z_m;
   c.base_z_m = base.z_m;
+  c.vertical_offset_m.resize(vertical_walls.size());
+  for (std::size_t w = 0; w < vertical_walls.size(); ++w) c.vertical_offset_m[w] = vertical_walls[w].offset_m;
   const Particles& p = particles;
   auto collect = [&](std::vector<std::uint32_t>& out, std::vector<ContactHistory>& history, auto gap_of) {
     out.clear();
@@ -205,14 +214,18 @@ void Simulation::wall_contacts() {
     }
   }
   loads_.vertical_n.assign(vertical_walls.size(), Vec3{});
-  for (std::size_t w = 0; w < vertical_walls.size(); ++w)
+  for (std::size_t w = 0; w < vertical_walls.size(); ++w) {
+    const VerticalWall& wall = vertical_walls[w];
+    const Vec3 v_wall = wall.velocity_m_s != 0 ? Vec3{wall.velocity_m_s * wall.normal_x, wall.velocity_m_s * wall.normal_y, 0}
+                                               : Vec3{};
     for (const std::uint32_t i : wall_candidates_.vertical[w]) {
-      const WallTouch t = vertical_wall_touch(vertical_walls[w], p.x[i], p.y[i], p.z[i], p.radius[i]);
+      const WallTouch t = vertical_wall_touch(wall, p.x[i], p.y[i], p.z[i], p.radius[i]);
       if (t.overlap_m > 0)
-        loads_.vertical_n[w] += touch(i, t.normal, t.overlap_m, Vec3{}, vertical_walls[w].coefficients, vertical_history_[w][i]);
+        loads_.vertical_n[w] += touch(i, t.normal, t.overlap_m, v_wall, wall.coefficients, vertical_history_[w][i]);
       else
         vertical_history_[w][i] = ContactHistory{};
     }
+  }
 }
 
 void Simulation::remove(const std::vector<char>& keep) {

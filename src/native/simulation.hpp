@@ -34,13 +34,14 @@ struct CylinderWall {
 // A vertical plane wall of a box (the cuboid chamber's sides): the points whose horizontal
 // position (x, y) satisfies (x, y) . normal = offset_m, from bottom_z_m up, with its face
 // towards +normal (the inside). A grain whose centre is below the bottom edge touches the edge
-// (a line) instead of the plane. The wall stands still: the grains that may touch it are
-// collected with each rebuild of the pair list only.
+// (a line) instead of the plane. The wall moves along its normal at velocity_m_s (> 0: inwards;
+// a servo-controlled wall of a triaxial cell sets it every step).
 struct VerticalWall {
   double normal_x = 1, normal_y = 0;  // unit, horizontal
   double offset_m = 0;
   double bottom_z_m = -1e30;
   PairCoefficients coefficients;
+  double velocity_m_s = 0;
 };
 
 // Totals of one force evaluation: forces exerted BY each wall ON the particles.
@@ -90,6 +91,7 @@ class Simulation {
   void wall_contacts();
   void resize_wall_history();
   void step_rigid_bodies();
+  void move_walls();
   void update_wall_candidates();
 
   double time_s_ = 0;
@@ -106,6 +108,7 @@ class Simulation {
     std::vector<std::vector<std::uint32_t>> vertical;
     std::size_t list_build = static_cast<std::size_t>(-1);
     double piston_z_m = 0, base_z_m = 0;
+    std::vector<double> vertical_offset_m;
     bool piston_active = false;
   } wall_candidates_;
 };

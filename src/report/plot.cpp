@@ -4,6 +4,7 @@
 
 #include <fmt/format.h>
 
+#include "core/text_file.hpp"
 #include "runner/process.hpp"
 
 namespace graincal {
@@ -43,6 +44,17 @@ bool plot_force_displacement(const PlotSpec& spec) {
     gp << "\n";
   }
   return run_gnuplot(script, spec.png_path);
+}
+
+std::string gnuplot_csv_png_header(const fs::path& png, const std::string& size) {
+  return fmt::format("set terminal pngcairo size {} noenhanced\nset output {}\nset datafile separator ','\nset grid\n", size,
+                     gnuplot_quote(png.string()));
+}
+
+void draw_gnuplot_png(const fs::path& dir, const std::string& stem, const std::string& script, std::vector<fs::path>& made) {
+  const fs::path png = dir / (stem + ".png"), gp = dir / (stem + ".gp");
+  write_text_file(gp, script);
+  if (run_gnuplot(gp, png)) made.push_back(png);
 }
 
 bool run_gnuplot(const fs::path& script, const fs::path& png) {

@@ -30,6 +30,14 @@ bool plot_force_displacement(const PlotSpec& spec);
 // is missing or fails or no PNG appeared.
 bool run_gnuplot(const std::filesystem::path& script, const std::filesystem::path& png);
 
+// The start of a script that draws a PNG of size "w,h" from comma-separated files, with a grid.
+std::string gnuplot_csv_png_header(const std::filesystem::path& png, const std::string& size);
+
+// Writes <dir>/<stem>.gp and runs it (it must draw <dir>/<stem>.png); the PNG is appended to
+// `made` when it appeared.
+void draw_gnuplot_png(const std::filesystem::path& dir, const std::string& stem, const std::string& script,
+                      std::vector<std::filesystem::path>& made);
+
 // Escapes a title for a gnuplot string literal.
 std::string gnuplot_quote(const std::string& text);
 

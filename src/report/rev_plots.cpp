@@ -2,17 +2,13 @@
 
 #include <fmt/format.h>
 
-#include "core/text_file.hpp"
 #include "report/plot.hpp"
 
 namespace graincal {
 namespace fs = std::filesystem;
 namespace {
 
-std::string header(const fs::path& png, const std::string& size) {
-  return fmt::format("set terminal pngcairo size {} noenhanced\nset output {}\nset datafile separator ','\nset grid\n", size,
-                     gnuplot_quote(png.string()));
-}
+std::string header(const fs::path& png, const std::string& size) { return gnuplot_csv_png_header(png, size); }
 
 // One colour per thickness (gnuplot's line types 1..), the seeds of a thickness alike; x and y
 // are gnuplot expressions of the curve CSV's columns (branch, strain, sigma_z, lateral x, y).
@@ -53,11 +49,7 @@ std::string profile_plot(const RevStudy& s, std::size_t mean, double scale) {
 std::vector<fs::path> plot_rev_study(const RevStudy& s) {
   const fs::path dir = s.job.run_dir;
   std::vector<fs::path> made;
-  const auto draw = [&](const std::string& stem, const std::string& script) {
-    const fs::path png = dir / (stem + ".png"), gp = dir / (stem + ".gp");
-    write_text_file(gp, script);
-    if (run_gnuplot(gp, png)) made.push_back(png);
-  };
+  const auto draw = [&](const std::string& stem, const std::string& script) { draw_gnuplot_png(dir, stem, script, made); };
   const std::string title = fmt::format("{}: ", s.job.name);
 
   draw("rev_sigma_z", header(dir / "rev_sigma_z.png", "900,650") +

@@ -1,11 +1,8 @@
 #include "study/rev_study.hpp"
 
-#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
-#include <mutex>
-#include <thread>
 
 #include <fmt/format.h>
 
@@ -14,6 +11,7 @@
 #include "core/text_file.hpp"
 #include "liggghts/engine.hpp"
 #include "native/chamber.hpp"
+#include "study/kept_runs.hpp"
 
 namespace graincal {
 namespace {
@@ -32,20 +30,6 @@ std::vector<RevQuantity> empty_quantities(std::size_t thicknesses) {
 std::vector<double> values_of(const ChamberObservables& o) { return {o.porosity, o.effective_modulus_pa, o.k_x, o.k_y}; }
 
 std::string run_name(double thickness_m, std::uint32_t seed) { return fmt::format("T{:g}mm_seed{}", 1e3 * thickness_m, seed); }
-
-// A finished run's folder holds test.json (the key) and result.json; anything else (a run
-// killed before it wrote result.json, a test changed since) is run again.
-bool read_back(RevRun& run, const std::string& key) {
-  if (read_text_file(run.folder / "test.json") != key) return false;
-  const std::string text = read_text_file(run.folder / "result.json");
-  if (text.empty()) return false;
-  try {
-    run.result = chamber_result_from_json(nlohmann::json::parse(text));
-  } catch (const std::exception&) {
-    return false;
-  }
-  return true;
-}
 
 }  // namespace
 
@@ -71,41 +55,44 @@ RevStudy run_rev_study(const RevJob& job, const ChamberRunner& runner, const Rev
   RevStudy study;
   study.job = job;
   std::vector<ChamberTest> tests;
-  std::vector<std::string> keys;  // what test.json holds once the run has finished
+  std::vector<KeptRun> kept;
   for (double t : job.thicknesses_m)
     for (std::uint32_t seed : job.packing_seeds) {
       ChamberTest test = job.base;
       test.chamber.thickness_m = t;
       test.packing_seed = seed;
       tests.push_back(test);
-      keys.push_back(to_json(test).dump(1) + "\nengine " + runner.engine + "\n");
+      KeptRun k;
+      k.key = to_json(test).dump(1) + "\nengine " + runner.engine + "\n";
+      k.folder = job.run_dir / "rev" / fmt::format("{}_{}", run_name(t, seed), hash_hex(k.key).substr(0, 8));
+      kept.push_back(k);
       RevRun run;
       run.thickness_m = t;
       run.packing_seed = seed;
-      run.folder = job.run_dir / "rev" / fmt::format("{}_{}", run_name(t, seed), hash_hex(keys.back()).substr(0, 8));
-      run.reused = read_back(run, keys.back());
+      run.folder = k.folder;
       study.runs.push_back(std::move(run));
     }
   // The work of a run grows with its grain count, so with the thickness: time left by thickness.
+  // Read-back runs report first and leave the total.
   double work_total = 0, work_done = 0;
-  for (const RevRun& r : study.runs)
-    if (!r.reused) work_total += r.thickness_m;
-  std::mutex mutex;
+  for (const RevRun& r : study.runs) work_total += r.thickness_m;
   std::size_t finished = 0;
-  const auto finish = [&](std::size_t i, bool simulated) {
+  KeptRunHooks hooks;
+  hooks.accept = [&](std::size_t i, const nlohmann::json& json) {
     RevRun& run = study.runs[i];
-    if (run.ok || run.reused) {
-      try {
-        run.observables = observe_chamber(run.result, tests[i].chamber, job.analysis);
-        run.ok = true;
-      } catch (const std::exception& e) {
-        run.ok = false;
-        run.error = e.what();
-      }
-    }
-    std::lock_guard lock(mutex);
+    run.result = chamber_result_from_json(json);
+    run.observables = observe_chamber(run.result, tests[i].chamber, job.analysis);
+    return true;
+  };
+  hooks.simulate = [&](std::size_t i) { return to_json(runner.run(tests[i], kept[i].folder)); };
+  hooks.finished = [&](std::size_t i) {
+    RevRun& run = study.runs[i];
+    run.ok = kept[i].ok;
+    run.reused = kept[i].reused;
+    run.error = kept[i].error;
     ++finished;
-    if (simulated) work_done += run.thickness_m;
+    if (run.reused) work_total -= run.thickness_m;
+    else work_done += run.thickness_m;
     if (!progress) return;
     const double left_s = work_done > 0 ? elapsed_s() * (work_total - work_done) / work_done : 0;
     const std::string what =
@@ -117,46 +104,7 @@ RevStudy run_rev_study(const RevJob& job, const ChamberRunner& runner, const Rev
     progress(fmt::format("[rev] {}/{} T = {:g} mm seed {}: {}; {:.0f} s elapsed, about {:.0f} s left", finished,
                          study.runs.size(), 1e3 * run.thickness_m, run.packing_seed, what, elapsed_s(), left_s));
   };
-  for (std::size_t i = 0; i < study.runs.size(); ++i)
-    if (study.runs[i].reused) finish(i, false);
-
-  std::atomic<std::size_t> next{0};
-  const auto worker = [&] {
-    for (std::size_t i = next++; i < study.runs.size(); i = next++) {
-      RevRun& run = study.runs[i];
-      if (run.reused) continue;
-      try {
-        fs::create_directories(run.folder);
-        run.result = runner.run(tests[i], run.folder);
-        write_text_file(run.folder / "result.json", to_json(run.result).dump() + "\n");
-        write_text_file(run.folder / "test.json", keys[i]);
-        run.ok = true;
-      } catch (const ConfigError&) {
-        throw;
-      } catch (const std::exception& e) {
-        // A failed run is reported and left out of the statistics; the study goes on.
-        run.ok = false;
-        run.error = e.what();
-      }
-      finish(i, true);
-    }
-  };
-  // A ConfigError (a test the engine cannot take) stops the study: the other workers take no
-  // new run, and it is rethrown once they are done.
-  std::vector<std::thread> threads;
-  std::exception_ptr config_error;
-  for (int k = 0; k < std::max(1, job.parallel_runs); ++k)
-    threads.emplace_back([&] {
-      try {
-        worker();
-      } catch (...) {
-        std::lock_guard lock(mutex);
-        config_error = std::current_exception();
-        next = study.runs.size();
-      }
-    });
-  for (std::thread& t : threads) t.join();
-  if (config_error) std::rethrow_exception(config_error);
+  run_kept(kept, job.parallel_runs, hooks);
 
   std::vector<RevQuantity> quantities = empty_quantities(job.thicknesses_m.size());
   for (std::size_t i = 0; i < study.runs.size(); ++i) {

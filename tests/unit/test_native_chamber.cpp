@@ -61,7 +61,7 @@ struct Impact {
     const MaterialSet pea = load_material_file(kPea);
     coefficients = mix_pair(pea.particle, pea.wall, PairProperties{1.0, 0.0, 0.0});
     sim.gravity_z_m_s2 = 0;
-    sim.vertical_walls = {VerticalWall{0, 1, 0, bottom_z_m, coefficients}};
+    sim.vertical_walls = {VerticalWall{0, 1, 0, bottom_z_m, coefficients, 0}};
     sim.particles.add({0, radius_m + 1e-5, 0}, radius_m, pea.particle.density_kg_m3);
     sim.particles.vy[0] = -speed_m_s;
     sim.compute_forces();
