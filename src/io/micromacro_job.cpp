@@ -64,8 +64,6 @@ MicroMacroJob load_micromacro_job(const std::filesystem::path& path) {
   if (auto c = root.sub("contact")) {
     c->only(kContactKeys);
     if (c->has("normal_stiffnesses_n_m")) job.normal_stiffnesses_n_per_m = sweep(*c, "normal_stiffnesses_n_m", 1e-6, 1e12);
-    for (double kn : job.normal_stiffnesses_n_per_m)
-      if (!(kn > 0)) c->error_at(nullptr, "normal_stiffnesses_n_m", "stiffnesses must be > 0");
     if (c->has("stiffness_ratios")) job.stiffness_ratios = sweep(*c, "stiffness_ratios", 0.01, 10);
     t.contact.friction = c->in_range("friction", 0, 10, t.contact.friction);
     t.contact.restitution = c->number("restitution", t.contact.restitution);
