@@ -6,6 +6,7 @@
 // (native/impact.hpp, liggghts/impact_deck.hpp).
 #include <optional>
 
+#include "core/pair_coefficients.hpp"
 #include "core/scenario.hpp"
 #include "numerics/vec3.hpp"
 
@@ -28,6 +29,11 @@ struct ImpactCase {
   double plasticity_ratio = 0;
   // > 0: SJKR cohesion with this energy density on the contact (cohesion_model_sjkr.h).
   double cohesion_energy_density_j_m3 = 0;
+  // > 0: linear springs (LIGGGHTS hooke/stiffness, core/pair_coefficients.hpp linear_pair) with
+  // these k_n and k_t, damped so that the case's own pair (m*) rebounds at pair.restitution;
+  // the case then needs its timestep_s (no Hertz contact time).
+  double linear_normal_stiffness_n_per_m = 0;
+  double linear_tangential_stiffness_n_per_m = 0;
   double gravity_m_s2 = 0;     // magnitude, along -z
   double duration_s = 0;       // > 0: run this long (sliding/rolling); 0: until separation
   double timestep_s = 0;       // 0: Hertz contact time / steps_per_contact
@@ -53,6 +59,10 @@ struct ImpactResult {
   double timestep_s = 0;
   bool separated = false;
 };
+
+// The linear spring pair of a case with linear stiffnesses (effective mass: the two spheres',
+// or the sphere's on the wall).
+PairCoefficients impact_linear_pair(const ImpactCase& c);
 
 // Analytic Hertz results for an elastic normal impact at relative speed v (Chung & Ooi
 // eqs. for tests 1-2; Johnson, Contact Mechanics, 1985, sec. 11.4).

@@ -64,6 +64,8 @@ ImpactDeck write_impact_deck(const ImpactCase& c) {
 
   ImpactDeck deck;
   deck.timestep_s = c.timestep_s;
+  if (deck.timestep_s <= 0 && c.linear_normal_stiffness_n_per_m > 0)
+    throw ConfigError("impact deck: a linear spring case needs its timestep_s");
   if (deck.timestep_s <= 0) {
     const Vec3 vrel = c.sphere.velocity_m_s - (two ? c.other->velocity_m_s : Vec3{});
     if (std::fabs(vrel.z) <= 0) throw ConfigError("impact deck: give a normal approach speed or a timestep");
@@ -107,9 +109,19 @@ ImpactDeck write_impact_deck(const ImpactCase& c) {
   d += fmt::format("fix m4 all property/global coefficientFriction peratomtypepair {}\n", pair(c.pair.static_friction));
   d += fmt::format("fix m5 all property/global coefficientRollingFriction peratomtypepair {}\n",
                    pair(c.pair.rolling_friction));
-  const std::string model = contact_model({c.plasticity_ratio, c.cohesion_energy_density_j_m3});
+  const bool linear = c.linear_normal_stiffness_n_per_m > 0;
+  const std::string model =
+      linear ? "model hooke/stiffness tangential history" : contact_model({c.plasticity_ratio, c.cohesion_energy_density_j_m3});
   if (c.plasticity_ratio > 0) d += eepa_property_lines(1 / (1 - c.plasticity_ratio));
   if (c.cohesion_energy_density_j_m3 > 0) d += cohesion_property_line(c.cohesion_energy_density_j_m3);
+  if (linear) {
+    // hooke/stiffness: k_n, k_t, and gamman, gammat per unit effective mass (absolute_damping off).
+    const PairCoefficients spring = impact_linear_pair(c);
+    d += fmt::format("fix k1 all property/global kn peratomtypepair {}\n", pair(spring.linear_normal_stiffness_n_per_m));
+    d += fmt::format("fix k2 all property/global kt peratomtypepair {}\n", pair(spring.linear_tangential_stiffness_n_per_m));
+    d += fmt::format("fix k3 all property/global gamman peratomtypepair {}\n", pair(spring.linear_normal_damping_per_s));
+    d += fmt::format("fix k4 all property/global gammat peratomtypepair {}\n", pair(spring.linear_tangential_damping_per_s));
+  }
   d += fmt::format("pair_style gran {}\npair_coeff * *\n", model);
   d += fmt::format("timestep {}\n", n(deck.timestep_s));
   d += fmt::format("create_atoms 1 single 0.0 0.0 {} units box\n", n(z1));

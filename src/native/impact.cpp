@@ -24,6 +24,10 @@ ImpactResult simulate_impact(const ImpactCase& c) {
   const PairCoefficients elastic = mix_pair(a.material, partner_material, c.pair);
   PairCoefficients coeff = c.plasticity_ratio > 0 ? with_eepa(elastic, c.plasticity_ratio, c.pair.restitution) : elastic;
   coeff.cohesion_energy_density_j_m3 = c.cohesion_energy_density_j_m3;
+  if (c.linear_normal_stiffness_n_per_m > 0) {
+    if (!(c.timestep_s > 0)) throw ConfigError("impact: a linear spring case needs its timestep_s");
+    coeff = impact_linear_pair(c);
+  }
   const double ma = sphere_mass(a);
   const double reff = two ? a.radius_m * c.other->radius_m / (a.radius_m + c.other->radius_m)
                           : a.radius_m;

@@ -68,6 +68,8 @@ GoldenCase load_golden_case(const std::filesystem::path& file) {
   c.pair = {need(*p, "restitution"), (*p)["static_friction"].value_or(0.0), (*p)["rolling_friction"].value_or(0.0)};
   c.plasticity_ratio = (*p)["eepa_lambda_p"].value_or(0.0);
   c.cohesion_energy_density_j_m3 = (*p)["cohesion_energy_density_j_m3"].value_or(0.0);
+  c.linear_normal_stiffness_n_per_m = (*p)["linear_normal_stiffness_n_m"].value_or(0.0);
+  c.linear_tangential_stiffness_n_per_m = (*p)["linear_tangential_stiffness_n_m"].value_or(0.0);
   if (const toml::table* r = doc["run"].as_table()) {
     c.gravity_m_s2 = (*r)["gravity_m_s2"].value_or(0.0);
     c.duration_s = (*r)["duration_s"].value_or(0.0);
