@@ -1,5 +1,5 @@
 // The micro-macro study at full size (data/examples/micromacro/job.toml: 5500 grains, 100 kPa,
-// k_n 9 and 34 kN/m, k_t / k_n 0.1 to 1.0; native kernel, about 17 minutes on 2 cores) against
+// k_n 9 and 34 kN/m, k_t / k_n 0.1 to 1.0; native kernel, about 16 minutes on 2 cores) against
 // what an elastic network must do: every isotropic state carries its walls' stress through its
 // contacts, no specimen is stiffer than the Voigt estimate of its own contacts (uniform strain
 // is an upper bound of a spring network's stiffness; sliding only softens it), and stiffer
