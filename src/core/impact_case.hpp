@@ -60,6 +60,9 @@ struct ImpactResult {
   bool separated = false;
 };
 
+// A sphere's mass, density x 4/3 pi r^3 (both engines' impact runs use this one).
+double impact_sphere_mass_kg(const ImpactSphere& sphere);
+
 // The linear spring pair of a case with linear stiffnesses (effective mass: the two spheres',
 // or the sphere's on the wall).
 PairCoefficients impact_linear_pair(const ImpactCase& c);

@@ -22,17 +22,13 @@ namespace {
 
 std::string n(double value) { return number(value, "impact case"); }
 
-double sphere_mass(const ImpactSphere& s) {
-  return s.material.density_kg_m3 * 4.0 / 3.0 * std::numbers::pi * std::pow(s.radius_m, 3);
-}
-
 // The upper sphere's start height: touching (z = R), or resting at the Hertz static overlap
 // under its weight, m g = 4/3 E* sqrt(R) delta^(3/2) (Johnson 1985, eq. 4.23), as
 // native::simulate_impact places it.
 double start_z(const ImpactCase& c, double youngs_eff) {
   double z0 = c.sphere.radius_m;
   if (c.start_at_static_overlap && !c.other)
-    z0 -= std::pow(sphere_mass(c.sphere) * c.gravity_m_s2 / (4.0 / 3.0 * youngs_eff * std::sqrt(c.sphere.radius_m)),
+    z0 -= std::pow(impact_sphere_mass_kg(c.sphere) * c.gravity_m_s2 / (4.0 / 3.0 * youngs_eff * std::sqrt(c.sphere.radius_m)),
                    2.0 / 3.0);
   if (!c.other) z0 += c.start_gap_m;
   return z0;
@@ -57,10 +53,10 @@ ImpactDeck write_impact_deck(const ImpactCase& c) {
   const bool two = c.other.has_value();
   const ElasticMaterial& partner = two ? c.other->material : c.wall;
   const PairCoefficients coeff = mix_pair(c.sphere.material, partner, c.pair);
-  const double ma = sphere_mass(c.sphere);
+  const double ma = impact_sphere_mass_kg(c.sphere);
   const double r1 = c.sphere.radius_m, r2 = two ? c.other->radius_m : 0.0;
   const double reff = two ? r1 * r2 / (r1 + r2) : r1;
-  const double meff = two ? ma * sphere_mass(*c.other) / (ma + sphere_mass(*c.other)) : ma;
+  const double meff = two ? ma * impact_sphere_mass_kg(*c.other) / (ma + impact_sphere_mass_kg(*c.other)) : ma;
 
   ImpactDeck deck;
   deck.timestep_s = c.timestep_s;
@@ -213,7 +209,7 @@ Expected<ImpactResult> parse_impact_dump(const std::string& text, const ImpactCa
   r.angular_velocity_rad_s = last.omega.at(1);
   if (c.other) r.other_velocity_m_s = last.xv.at(2).second;
   // Contact impulse on the upper sphere: momentum change minus the gravity impulse.
-  const double m = sphere_mass(c.sphere);
+  const double m = impact_sphere_mass_kg(c.sphere);
   const double t = static_cast<double>(last.step - frames.front().step) * deck.timestep_s;
   const Vec3 impulse = m * (last.xv.at(1).second - frames.front().xv.at(1).second) - Vec3{0, 0, -m * c.gravity_m_s2 * t};
   r.normal_impulse_n_s = impulse.z;

@@ -9,14 +9,6 @@
 
 namespace graincal::native {
 
-namespace {
-
-double sphere_mass(const ImpactSphere& s) {
-  return s.material.density_kg_m3 * 4.0 / 3.0 * std::numbers::pi * std::pow(s.radius_m, 3);
-}
-
-}  // namespace
-
 ImpactResult simulate_impact(const ImpactCase& c) {
   const ImpactSphere& a = c.sphere;
   const bool two = c.other.has_value();
@@ -28,10 +20,10 @@ ImpactResult simulate_impact(const ImpactCase& c) {
     if (!(c.timestep_s > 0)) throw ConfigError("impact: a linear spring case needs its timestep_s");
     coeff = impact_linear_pair(c);
   }
-  const double ma = sphere_mass(a);
+  const double ma = impact_sphere_mass_kg(a);
   const double reff = two ? a.radius_m * c.other->radius_m / (a.radius_m + c.other->radius_m)
                           : a.radius_m;
-  const double meff = two ? ma * sphere_mass(*c.other) / (ma + sphere_mass(*c.other)) : ma;
+  const double meff = two ? ma * impact_sphere_mass_kg(*c.other) / (ma + impact_sphere_mass_kg(*c.other)) : ma;
 
   double dt = c.timestep_s;
   if (dt <= 0) {

@@ -176,8 +176,7 @@ class TriaxialRun {
     return servo_top_speed_m_s_ * std::clamp((p - stress_pa) / (p * t_.numerics.servo_band), -1.0, 1.0);
   }
 
-  void servo_lateral() {
-    const std::array<double, 6> s = wall_stresses(sim_);
+  void servo_lateral(const std::array<double, 6>& s) {
     for (int w = 0; w < 4; ++w) sim_.vertical_walls[w].velocity_m_s = servo_speed(s[w]);
   }
 
@@ -225,7 +224,7 @@ class TriaxialRun {
     const std::size_t cap = steps_ + 20'000'000;
     for (std::size_t k = 0;; ++k) {
       const std::array<double, 6> s = wall_stresses(sim_);
-      servo_lateral();
+      servo_lateral(s);
       sim_.base.velocity_z_m_s = servo_speed(s[4]);
       sim_.piston.velocity_z_m_s = -servo_speed(s[5]);
       if (k % 200 == 0) {
@@ -298,7 +297,7 @@ class TriaxialRun {
     sample();
     const std::size_t first = steps_;
     for (std::size_t k = 1;; ++k) {
-      servo_lateral();
+      servo_lateral(wall_stresses(sim_));
       step();
       if (k % every == 0) {
         sample();
