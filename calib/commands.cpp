@@ -58,6 +58,7 @@ void register_init(CLI::App& app);
 void register_ratecheck(CLI::App& app);
 void register_rev(CLI::App& app);
 void register_micromacro(CLI::App& app);
+void register_sweep(CLI::App& app);
 
 void register_all(CLI::App& app) {
   register_init(app);
@@ -70,5 +71,6 @@ void register_all(CLI::App& app) {
   register_diagnose(app);
   register_rev(app);
   register_micromacro(app);
+  register_sweep(app);
 }
 }  // namespace graincal::cli

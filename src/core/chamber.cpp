@@ -2,6 +2,7 @@
 
 #include <algorithm>
 
+#include "core/error.hpp"
 #include "core/scenario_json.hpp"
 
 namespace graincal {
@@ -18,6 +19,61 @@ ChamberPour chamber_pour(const ChamberTest& t) {
   p.column_top_m = std::max(c.height_m, p.solid_m3 / (t.numerics.insertion_volume_fraction * p.width_m * c.thickness_m) +
                                             2 * t.sizes.max_radius_m());
   return p;
+}
+
+ChamberTest chamber_test_of(const Scenario& s) {
+  if (!s.apparatus.is_chamber()) throw ConfigError("chamber_test_of: the scenario's apparatus is not a cuboid chamber");
+  if (s.sizes.clumps()) throw ConfigError("a cuboid_chamber test takes spheres (no clump_aspect_ratio)");
+  if (s.contact_plasticity_ratio != 0 || s.cohesion_energy_density_j_m3 != 0 || s.compliance_m_per_n != 0 ||
+      s.sample_mass_kg != 0 || s.perturbation != 0)
+    throw ConfigError(
+        "a cuboid_chamber test runs the elastic grains of its material, filled to its fill height (no plasticity, cohesion, "
+        "compliance, sample mass or perturbation)");
+  ChamberTest t;
+  t.material = s.material;
+  t.sizes = s.sizes;
+  t.chamber = s.apparatus.chamber;
+  t.chamber.height_m = s.apparatus.height_m;
+  t.chamber.fill_height_m = s.apparatus.fill_height_m;
+  const double area = t.chamber.width_m * t.chamber.thickness_m;
+  t.protocol.lid_speed_m_s = s.protocol.loading_speed_m_s;
+  t.protocol.target_pressure_pa = s.protocol.target_force_n / area;
+  t.protocol.end_pressure_pa = s.protocol.end_force_n / area;
+  t.numerics.timestep_rayleigh_fraction = s.numerics.timestep_rayleigh_fraction;
+  t.numerics.lid_speedup = s.numerics.piston_speedup;
+  t.numerics.output_interval_s = s.numerics.output_interval_s;
+  t.numerics.settle_time_s = s.numerics.fill.settle_time_s;
+  t.numerics.kinetic_energy_settled_j_per_particle = s.numerics.fill.kinetic_energy_settled_j_per_particle;
+  t.numerics.wall_time_limit_s = s.numerics.wall_time_limit_s;
+  t.packing_seed = s.packing_seed;
+  return t;
+}
+
+SimulationResult simulation_result_of(const ChamberResult& r, const Scenario& scenario) {
+  SimulationResult out;
+  const ChamberSeries& c = r.series;
+  TimeSeries& t = out.series;
+  t.time_s = c.time_s;
+  t.stage = c.stage;
+  t.piston_z_m = c.lid_z_m;
+  t.piston_force_n = c.lid_force_n;
+  t.base_force_n = c.base_force_n;
+  t.wall_vertical_force_n = c.wall_vertical_force_n;
+  t.kinetic_energy_j = c.kinetic_energy_j;
+  t.wall_radial_force_n.assign(c.size(), 0.0);
+  for (const auto& wall : c.wall_normal_force_n)
+    for (std::size_t k = 0; k < c.size() && k < wall.size(); ++k) t.wall_radial_force_n[k] += wall[k];
+  t.bed_height_m.assign(c.size(), scenario.apparatus.fill_height_m);
+  out.particle_count = r.particle_count;
+  out.particle_mass_kg = r.particle_mass_kg;
+  out.fill_porosity = r.fill_porosity;
+  out.bed_height_after_fill_m = scenario.apparatus.fill_height_m;
+  out.max_overlap_ratio = r.max_overlap_ratio;
+  out.timestep_s = r.timestep_s;
+  out.rayleigh_time_s = rayleigh_time_s(scenario.material.particle, scenario.sizes.min_radius_m());
+  out.steps = r.steps;
+  out.wall_time_s = r.wall_time_s;
+  return out;
 }
 
 nlohmann::json to_json(const ChamberTest& t) {

@@ -7,24 +7,10 @@
 
 #include <nlohmann/json.hpp>
 
+#include "core/result.hpp"
 #include "core/scenario.hpp"
 
 namespace graincal {
-
-// x across the width, y across the adjustable thickness, z up; the box is centred on the z axis
-// with its floor at z = 0.
-struct CuboidChamber {
-  double width_m = 0.12;
-  double height_m = 0.12;
-  double thickness_m = 0.044;
-  // The two adjustable walls (normal y) stand this far above the floor; a grain below their
-  // bottom edge touches the edge.
-  double wall_floor_gap_m = 0.001;
-  double fill_height_m = 0.12;  // the poured bed is levelled here
-  // The stream falls against the x = -width/2 wall over this fraction of the width (the
-  // brief's eccentric pour); 1: over the whole box.
-  double pour_width_fraction = 0.5;
-};
 
 struct ChamberProtocol {
   double lid_speed_m_s = 0.35e-3 / 60;  // down to the target pressure and back up
@@ -109,5 +95,17 @@ struct ChamberResult {
 };
 nlohmann::json to_json(const ChamberResult& result);
 ChamberResult chamber_result_from_json(const nlohmann::json& json);
+
+// A calibration test in the chamber (a Scenario whose apparatus is the cuboid chamber) as the
+// chamber test both engines run: the lid moves at the loading speed x piston_speedup to the
+// target force over the box's cross-section and back to the end force's; the pour, the
+// levelling and the settling as the REV study's; grains of the scenario's material. Throws
+// ConfigError for a scenario the chamber cannot run (no chamber, clumps, an Effect the
+// chamber does not model).
+ChamberTest chamber_test_of(const Scenario& scenario);
+
+// The chamber's series as an oedometer test's: the lid as the piston, the four walls' normal
+// forces as the side wall's radial force, the bed height after the fill the fill height.
+SimulationResult simulation_result_of(const ChamberResult& result, const Scenario& scenario);
 
 }  // namespace graincal

@@ -28,6 +28,8 @@ double rayleigh_time_s(const ElasticMaterial& particle, double radius_m) {
          (0.1631 * particle.poisson_ratio + 0.8766);
 }
 
+double Oedometer::narrowest_width_m() const { return is_chamber() ? std::min(chamber.width_m, chamber.thickness_m) : diameter_m; }
+
 double clump_volume_factor(double aspect_ratio) {
   const double a = aspect_ratio;
   return 4 * std::numbers::pi - std::numbers::pi / 6 * (3 + a) * (3 - a) * (3 - a);

@@ -56,11 +56,40 @@ struct SizeDistribution {
 //   V = r^3 [4 pi - (pi / 6)(3 + alpha)(3 - alpha)^2].
 double clump_volume_factor(double aspect_ratio);
 
-// The cylinder oedometer: a steel cylinder, base at z = 0, piston from the top.
+// The cuboid chamber of the pea REV study (seeds/pea_rev_uniaxial_compression_brief.md): a box
+// of steel walls, a lid from the top. x across the width, y across the adjustable thickness,
+// z up; the box is centred on the z axis with its floor at z = 0.
+struct CuboidChamber {
+  double width_m = 0.12;
+  double height_m = 0.12;
+  double thickness_m = 0.044;
+  // The two adjustable walls (normal y) stand this far above the floor; a grain below their
+  // bottom edge touches the edge.
+  double wall_floor_gap_m = 0.001;
+  double fill_height_m = 0.12;  // the poured bed is levelled here
+  // The stream falls against the x = -width/2 wall over this fraction of the width (the
+  // brief's eccentric pour); 1: over the whole box.
+  double pour_width_fraction = 0.5;
+};
+
+// The apparatus of a calibration test: the cylinder oedometer (a steel cylinder, base at
+// z = 0, piston from the top), or the cuboid chamber with its lid as the piston (a test of
+// `calib fit` beside oedometer tests: a joint fit of both).
+enum class ApparatusType { cylinder_oedometer, cuboid_chamber };
+
 struct Oedometer {
+  Oedometer() = default;
+  // A cylinder oedometer.
+  Oedometer(double diameter, double height, double fill_height)
+      : diameter_m(diameter), height_m(height), fill_height_m(fill_height) {}
+  ApparatusType type = ApparatusType::cylinder_oedometer;
   double diameter_m = 0.1;
   double height_m = 0.08;
   double fill_height_m = 0.06;  // the bed is levelled to this height before loading
+  CuboidChamber chamber;        // the cuboid chamber's box (height and fill height as above)
+  bool is_chamber() const { return type == ApparatusType::cuboid_chamber; }
+  // The narrowest width across the bed: the diameter, or the chamber's thickness.
+  double narrowest_width_m() const;
 };
 
 // The Instron protocol, at laboratory speeds.

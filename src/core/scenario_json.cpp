@@ -58,6 +58,13 @@ nlohmann::json to_json(const Scenario& s) {
   if (s.sizes.clumps()) j["sizes"]["clump_aspect_ratio"] = s.sizes.clump_aspect_ratio;
   if (s.numerics.approach_speedup != 0) j["numerics"]["approach_speedup"] = s.numerics.approach_speedup;
   if (f.pour_drop_height_m != 0) j["numerics"]["fill"]["pour_drop_height_m"] = f.pour_drop_height_m;
+  if (s.apparatus.is_chamber()) {
+    const CuboidChamber& c = s.apparatus.chamber;
+    j["apparatus"] = {{"type", "cuboid_chamber"},         {"width_m", c.width_m},
+                      {"thickness_m", c.thickness_m},     {"height_m", s.apparatus.height_m},
+                      {"fill_height_m", s.apparatus.fill_height_m}, {"wall_floor_gap_m", c.wall_floor_gap_m},
+                      {"pour_width_fraction", c.pour_width_fraction}};
+  }
   return j;
 }
 

@@ -7,11 +7,14 @@
 namespace graincal {
 
 double cross_section_area_m2(const Oedometer& apparatus) {
+  if (apparatus.is_chamber()) return apparatus.chamber.width_m * apparatus.chamber.thickness_m;
   return std::numbers::pi * apparatus.diameter_m * apparatus.diameter_m / 4;
 }
 
 double lateral_pressure_pa(double wall_radial_force_n, double bed_height_m, const Oedometer& apparatus) {
-  return wall_radial_force_n / (std::numbers::pi * apparatus.diameter_m * bed_height_m);
+  const double perimeter_m = apparatus.is_chamber() ? 2 * (apparatus.chamber.width_m + apparatus.chamber.thickness_m)
+                                                    : std::numbers::pi * apparatus.diameter_m;
+  return wall_radial_force_n / (perimeter_m * bed_height_m);
 }
 
 namespace {

@@ -7,8 +7,9 @@
 
 namespace graincal {
 
-double cross_section_area_m2(const Oedometer& apparatus);  // pi D^2 / 4
-// Mean radial pressure on the side wall in contact with a bed of height h: F_r / (pi D h).
+double cross_section_area_m2(const Oedometer& apparatus);  // pi D^2 / 4 (a chamber: width x thickness)
+// Mean radial pressure on the side wall in contact with a bed of height h: F_r / (pi D h)
+// (a chamber: the four walls' normal forces over 2 (width + thickness) h).
 double lateral_pressure_pa(double wall_radial_force_n, double bed_height_m, const Oedometer& apparatus);
 
 // K over the virgin loading from `from_fraction` of the peak piston force to the peak:

@@ -1,5 +1,7 @@
 #include "evaluate/checks.hpp"
 
+#include "core/wall_pressure.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <numbers>
@@ -71,7 +73,7 @@ RunChecks check_run(const Scenario& s, const SimulationResult& r, int window_row
   }
 
   // Inertial number at peak: strain rate v/H, mean grain diameter, vertical stress.
-  const double area = std::numbers::pi * std::pow(s.apparatus.diameter_m / 2, 2);
+  const double area = cross_section_area_m2(s.apparatus);
   const double speed = s.protocol.loading_speed_m_s * s.numerics.piston_speedup;
   const double height = r.bed_height_after_fill_m > 0 ? r.bed_height_after_fill_m : s.apparatus.fill_height_m;
   c.inertial_number = inertial_number(s, speed, height, target / area);

@@ -15,6 +15,7 @@
 #include "io/instron.hpp"
 #include "io/rev_job.hpp"
 #include "io/micromacro_job.hpp"
+#include "io/dryer_job.hpp"
 #include "io/toml_section.hpp"
 #include "io/units.hpp"
 #include "core/executor.hpp"
@@ -32,7 +33,9 @@ const Keys kJobKeys = {"name", "engine", "mpi_ranks", "parallel_runs", "run_dir"
                        "particles", "numerics", "test", "free", "objective", "optimizer", "sensitivity",
                        "diagnosis", "executor"};
 const Keys kScenarioKeys = {"material", "apparatus", "protocol", "particles", "numerics", "packing_seed", "sample_mass_kg"};
-const Keys kApparatusKeys = {"type", "diameter_m", "height_m", "fill_height_m", "blank_test"};
+const Keys kApparatusKeys = {"type", "diameter_m", "height_m", "fill_height_m", "blank_test", "width_m", "thickness_m",
+                             "wall_floor_gap_m", "pour_width_fraction"};
+const Keys kChamberOnlyKeys = {"width_m", "thickness_m", "wall_floor_gap_m", "pour_width_fraction"};
 const Keys kProtocolKeys = {"preload_force_n", "preload_speed_m_s", "target_force_n", "loading_speed_m_s",
                             "unloading_speed_m_s", "end_force_n"};
 const Keys kParticlesKeys = {"distribution", "radius_m", "mass_fraction", "min_radius_m", "max_radius_m", "classes",
@@ -43,7 +46,7 @@ const Keys kNumericsKeys = {"timestep_rayleigh_fraction", "packing_seeds", "pert
 const Keys kFillKeys = {"insertion_height_m", "insertion_time_s", "settle_time_s", "kinetic_energy_settled_j_per_particle",
                         "fill_with_reference_material", "pour_drop_height_m"};
 const Keys kTestKeys = {"name", "measurement", "blank_test", "diameter_m", "fill_height_m", "sample_mass_kg", "target_force_n",
-                        "lateral_pressure_ratio", "base_to_piston_ratio", "weighed_mass_kg"};
+                        "lateral_pressure_ratio", "base_to_piston_ratio", "weighed_mass_kg", "apparatus"};
 const Keys kFreeKeys = {"name", "targets", "lower", "upper", "start", "scale"};
 const Keys kObjectiveKeys = {"grid_points", "loading_weight", "unloading_weight", "loading_start_fraction",
                              "lateral_pressure_ratio_weight", "base_to_piston_ratio_weight"};
@@ -110,13 +113,31 @@ MaterialSet read_material(const Section& s) {
 Oedometer read_apparatus(const Section& s) {
   s.only(kApparatusKeys);
   const std::string type = s.text("type", "cylinder_oedometer");
-  if (type != "cylinder_oedometer") s.error_at(nullptr, "type", "only 'cylinder_oedometer' is supported");
   Oedometer o;
-  o.diameter_m = s.positive("diameter_m");
+  if (type == "cuboid_chamber") {
+    // The pea REV study's box with its lid (core/scenario.hpp CuboidChamber).
+    if (s.has("diameter_m")) s.error_at(nullptr, "diameter_m", "a cuboid_chamber has width_m and thickness_m, not a diameter");
+    o.type = ApparatusType::cuboid_chamber;
+    CuboidChamber& c = o.chamber;
+    c.width_m = s.positive("width_m");
+    c.thickness_m = s.positive("thickness_m");
+    c.wall_floor_gap_m = s.number("wall_floor_gap_m", c.wall_floor_gap_m);
+    if (c.wall_floor_gap_m < 0) s.error_at(nullptr, "wall_floor_gap_m", "must be >= 0");
+    c.pour_width_fraction = s.in_range("pour_width_fraction", 0.05, 1.0, c.pour_width_fraction);
+  } else if (type == "cylinder_oedometer") {
+    for (const std::string& key : kChamberOnlyKeys)
+      if (s.has(key)) s.error_at(nullptr, key, "belongs to a cuboid_chamber; a cylinder_oedometer has diameter_m");
+    o.diameter_m = s.positive("diameter_m");
+  } else {
+    s.error_at(nullptr, "type", fmt::format("'{}' is not 'cylinder_oedometer' or 'cuboid_chamber'", type));
+  }
   o.height_m = s.positive("height_m");
   o.fill_height_m = s.positive("fill_height_m");
   if (o.fill_height_m > o.height_m)
-    s.error_at(nullptr, "fill_height_m", fmt::format("{} m exceeds the cylinder height {} m", o.fill_height_m, o.height_m));
+    s.error_at(nullptr, "fill_height_m",
+               fmt::format("{} m exceeds the {} height {} m", o.fill_height_m, o.is_chamber() ? "chamber" : "cylinder", o.height_m));
+  o.chamber.height_m = o.height_m;
+  o.chamber.fill_height_m = o.fill_height_m;
   return o;
 }
 
@@ -208,6 +229,16 @@ fs::path resolve(const fs::path& base_file, const std::string& relative) {
   return p.is_absolute() ? p : base_file.parent_path() / p;
 }
 
+// The grains must leave room across the bed; a chamber takes spheres filled to its height.
+void check_grains_fit(const Section& at, const Scenario& s) {
+  if (2 * s.sizes.max_radius_m() * 4 > s.apparatus.narrowest_width_m())
+    at.error_at(nullptr, "particles",
+                s.apparatus.is_chamber() ? "the largest grain is wider than a quarter of the chamber's thickness"
+                                         : "the largest grain is wider than a quarter of the cylinder diameter");
+  if (s.apparatus.is_chamber() && s.sizes.clumps())
+    at.error_at(nullptr, "particles", "a cuboid_chamber test takes spheres (no clump_aspect_ratio)");
+}
+
 // The shared scenario sections of a job or scenario file.
 Scenario read_scenario(const Section& root, const fs::path& path, std::vector<std::uint32_t>* seeds) {
   Scenario s;
@@ -217,8 +248,7 @@ Scenario read_scenario(const Section& root, const fs::path& path, std::vector<st
   s.protocol = read_protocol(root.required_sub("protocol"));
   s.sizes = read_particles(root.required_sub("particles"));
   if (auto n = root.sub("numerics")) s.numerics = read_numerics(*n, seeds);
-  if (2 * s.sizes.max_radius_m() * 4 > s.apparatus.diameter_m)
-    root.error_at(nullptr, "particles", "the largest grain is wider than a quarter of the cylinder diameter");
+  check_grains_fit(root, s);
   return s;
 }
 
@@ -441,6 +471,7 @@ const std::vector<ConfigSection>& config_sections() {
     std::vector<ConfigSection> out = sections;
     for (const ConfigSection& c : rev_job_sections()) out.push_back(c);
     for (const ConfigSection& c : micromacro_job_sections()) out.push_back(c);
+    for (const ConfigSection& c : dryer_job_sections()) out.push_back(c);
     return out;
   }();
   return all;
@@ -493,10 +524,25 @@ CalibrationJob load_job_file(const fs::path& path) {
     // A self-check makes its own (synthetic) measurements.
     const bool measured = !job.has_selfcheck || t.has("measurement");
     if (measured) test.measurement_path = resolve(path, t.text("measurement"));
-    if (t.has("diameter_m")) test.scenario.apparatus.diameter_m = t.positive("diameter_m");
-    if (t.has("fill_height_m")) test.scenario.apparatus.fill_height_m = t.positive("fill_height_m");
+    // A test in another apparatus than the job's (a joint fit of oedometer and chamber tests).
+    if (auto a = t.sub("apparatus")) {
+      if (a->has("blank_test")) a->error_at(nullptr, "blank_test", "belongs to the [[test]] itself (blank_test = ...)");
+      test.scenario.apparatus = read_apparatus(*a);
+      check_grains_fit(t, test.scenario);
+    }
+    if (t.has("diameter_m")) {
+      if (test.scenario.apparatus.is_chamber())
+        t.error_at(nullptr, "diameter_m", "this test's apparatus is a cuboid_chamber: set its width_m and thickness_m");
+      test.scenario.apparatus.diameter_m = t.positive("diameter_m");
+    }
+    if (t.has("fill_height_m")) {
+      test.scenario.apparatus.fill_height_m = t.positive("fill_height_m");
+      test.scenario.apparatus.chamber.fill_height_m = test.scenario.apparatus.fill_height_m;
+    }
     if (t.has("target_force_n")) test.scenario.protocol.target_force_n = t.positive("target_force_n");
     test.scenario.sample_mass_kg = t.number("sample_mass_kg", 0.0);
+    if (test.scenario.apparatus.is_chamber() && test.scenario.sample_mass_kg != 0)
+      t.error_at(nullptr, "sample_mass_kg", "a cuboid_chamber test is poured and levelled at its fill_height_m, not filled by mass");
     if (t.has("lateral_pressure_ratio")) test.measured_lateral_pressure_ratio = t.in_range("lateral_pressure_ratio", 0.01, 2.0);
     if (t.has("base_to_piston_ratio")) test.measured_base_to_piston_ratio = t.in_range("base_to_piston_ratio", 0.01, 1.0);
     // A bed levelled at the fill height and weighed: its bulk density, which the fill must match.

@@ -72,7 +72,9 @@ std::string LiggghtsEngine::version() const {
 std::string LiggghtsEngine::fingerprint(const Scenario& scenario) const {
   // The compression deck follows from the scenario and the packing, and the packing from
   // the fill deck; hashing the fill deck and the whole scenario covers both.
-  const DeckFiles first = scenario.sizes.clumps() ? write_clump_deck(scenario) : write_fill_deck(scenario);
+  const DeckFiles first = scenario.apparatus.is_chamber() ? write_chamber_deck(chamber_test_of(scenario))
+                          : scenario.sizes.clumps()        ? write_clump_deck(scenario)
+                                                           : write_fill_deck(scenario);
   return std::string(kDeckFormat) + "\n" + kResultFormat + "\n" + version() + "\n" + first.at(kDeckName) + "\n" +
          to_json(scenario).dump();
 }
@@ -150,6 +152,21 @@ Expected<fs::path> LiggghtsEngine::fill(const Scenario& scenario, const Progress
 
 Expected<SimulationResult> LiggghtsEngine::run(const Scenario& s, const fs::path& work_dir,
                                                const ProgressFn& progress) const {
+  if (s.apparatus.is_chamber()) {
+    // The chamber's own deck (pour, level, lid); its series read as an oedometer test's.
+    ChamberTest test;
+    try {
+      test = chamber_test_of(s);
+    } catch (const ConfigError& e) {
+      return fail(Failure::Kind::engine_error, e.what());
+    }
+    auto chamber = run_chamber(test, work_dir);
+    if (!chamber) return tl::unexpected(chamber.error());
+    SimulationResult r = simulation_result_of(*chamber, s);
+    r.engine = name();
+    r.engine_version = version();
+    return r;
+  }
   Packing packing;
   DeckFiles deck;
   if (s.sizes.clumps()) {

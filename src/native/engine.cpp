@@ -4,6 +4,7 @@
 
 #include "core/scenario_json.hpp"
 #include "core/version.hpp"
+#include "native/chamber.hpp"
 #include "native/oedometer.hpp"
 
 namespace graincal::native {
@@ -15,7 +16,11 @@ namespace {
 // refused, and a refusal is remembered as a failed run); sphere scenarios keep 5, their
 // results unchanged bit for bit.
 constexpr const char* kGeneration = "graincal-native-6";
-const char* generation_of(const Scenario& scenario) { return scenario.sizes.clumps() ? kGeneration : "graincal-native-5"; }
+// Chamber tests: the REV study's kernel (study/rev_study.cpp's "native graincal-chamber-1").
+const char* generation_of(const Scenario& scenario) {
+  if (scenario.apparatus.is_chamber()) return "graincal-native-chamber-1";
+  return scenario.sizes.clumps() ? kGeneration : "graincal-native-5";
+}
 
 }  // namespace
 
@@ -41,7 +46,9 @@ Expected<SimulationResult> NativeEngine::run(const Scenario& scenario, const std
     progress(q);
   };
   try {
-    SimulationResult r = run_oedometer(scenario, work_dir, adapt, kernel_, &fills_);
+    SimulationResult r = scenario.apparatus.is_chamber()
+                             ? simulation_result_of(run_chamber(chamber_test_of(scenario), work_dir, adapt, kernel_), scenario)
+                             : run_oedometer(scenario, work_dir, adapt, kernel_, &fills_);
     for (double f : r.series.piston_force_n)
       if (!std::isfinite(f)) return fail(Failure::Kind::nan, "NaN in the native kernel's piston force");
     r.engine = name();

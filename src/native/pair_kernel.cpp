@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 #ifdef _OPENMP
 #include <omp.h>
 #endif
@@ -60,7 +61,8 @@ enum class Law { hertz, hertz_sjkr, eepa, hooke };
 // CPU has it; FMA contraction is off for this file, so every clone gives the same bits.
 // Returns the largest overlap / min radius.
 
-template <Law L>
+// Periodic: the pair's z separation takes the list's image shift (NeighborList::shift_z).
+template <Law L, bool Periodic = false>
 [[gnu::always_inline]] inline double contact_loop_body(const PairCoefficients& c, double dt_s, const Particles& p,
                                                        NeighborList& nl, PairForceScratch& s, std::size_t begin,
                                                        std::size_t end) {
@@ -69,6 +71,7 @@ template <Law L>
   const double* __restrict x = p.x.data();
   const double* __restrict y = p.y.data();
   const double* __restrict z = p.z.data();
+  const double* __restrict shift_z = Periodic ? nl.shift_z.data() : nullptr;
   const double* __restrict vx = p.vx.data();
   const double* __restrict vy = p.vy.data();
   const double* __restrict vz = p.vz.data();
@@ -101,7 +104,9 @@ template <Law L>
   for (std::size_t t = begin; t < end; ++t) {
     const std::uint32_t i = owner[t], j = partner[t];
     // The same inputs, in the same operations, as the plain pair loop builds.
-    const Vec3 d{x[i] - x[j], y[i] - y[j], z[i] - z[j]};
+    double dz = z[i] - z[j];
+    if constexpr (Periodic) dz += shift_z[t];
+    const Vec3 d{x[i] - x[j], y[i] - y[j], dz};
     const double ri = radius[i], rj = radius[j];
     const double radsum = ri + rj;
     const double rsq = dot(d, d);
@@ -180,8 +185,21 @@ template <Law L>
   return contact_loop_body<Law::hooke>(c, dt_s, p, nl, s, begin, end);
 }
 
+[[gnu::target_clones("avx2", "default")]] double periodic_elastic_contact_loop(const PairCoefficients& c, double dt_s,
+                                                                              const Particles& p, NeighborList& nl,
+                                                                              PairForceScratch& s, std::size_t begin,
+                                                                              std::size_t end) {
+  return contact_loop_body<Law::hertz, true>(c, dt_s, p, nl, s, begin, end);
+}
+
 double contact_loop(const PairCoefficients& c, double dt_s, const Particles& p, NeighborList& nl, PairForceScratch& s,
                     std::size_t begin, std::size_t end) {
+  if (nl.periodic_z()) {
+    // The one apparatus with a period (the dryer channel) runs Hertz-Mindlin.
+    if (c.linear() || c.plastic() || c.cohesive())
+      throw std::logic_error("a periodic pair list runs the elastic Hertz law only");
+    return periodic_elastic_contact_loop(c, dt_s, p, nl, s, begin, end);
+  }
   if (c.linear()) return linear_contact_loop(c, dt_s, p, nl, s, begin, end);
   if (c.plastic()) return plastic_contact_loop(c, dt_s, p, nl, s, begin, end);
   if (c.cohesive()) return cohesive_contact_loop(c, dt_s, p, nl, s, begin, end);
@@ -259,7 +277,8 @@ double add_pair_forces_plain(const PairCoefficients& c, double dt_s, Particles& 
     Vec3 fi{}, ti{};
     for (std::uint32_t k = nl.row_start[i]; k < nl.row_start[i + 1]; ++k) {
       const std::uint32_t j = nl.partner[k];
-      const Vec3 d = xi - p.pos(j);
+      Vec3 d = xi - p.pos(j);
+      if (nl.periodic_z()) d.z += nl.shift_z[k];
       const double radsum = ri + p.radius[j];
       const double rsq = dot(d, d);
       if (rsq >= radsum * radsum) {

@@ -39,12 +39,56 @@ WallTouch vertical_wall_touch(const VerticalWall& w, double x, double y, double 
   return {r - dist, {d * w.normal_x / dist, d * w.normal_y / dist, below / dist}};
 }
 
+// The overlap of a sphere with a strip wall and the normal from the strip's nearest point to
+// the centre; `period_m` > 0: the centre's image nearest the strip's midpoint.
+WallTouch strip_wall_touch(const StripWall& w, double x, double z, double r, double period_m) {
+  if (period_m > 0) {
+    const double mid = 0.5 * (w.z0_m + w.z1_m);
+    z -= period_m * std::round((z - mid) / period_m);
+  }
+  const double ax = w.x1_m - w.x0_m, az = w.z1_m - w.z0_m;
+  const double t = std::clamp(((x - w.x0_m) * ax + (z - w.z0_m) * az) / (ax * ax + az * az), 0.0, 1.0);
+  const double dx = x - (w.x0_m + t * ax), dz = z - (w.z0_m + t * az);
+  const double dist = std::sqrt(dx * dx + dz * dz);
+  if (dist == 0) return {r, {0, 0, 1}};  // the centre on the strip: no direction to push along
+  return {r - dist, {dx / dist, 0, dz / dist}};
+}
+
 }  // namespace
+
+void Simulation::set_periodic_z(double low_m, double length_m) {
+  neighbors.set_periodic_z(low_m, length_m);
+  periodic_images_.assign(bodies.empty() ? particles.size() : bodies.size(), 0);
+}
+
+void Simulation::wrap_periodic() {
+  if (!neighbors.periodic_z()) return;
+  const double low = neighbors.periodic_low_m(), length = neighbors.periodic_length_m();
+  Particles& p = particles;
+  const std::size_t units = bodies.empty() ? p.size() : bodies.size();
+  if (periodic_images_.size() != units) periodic_images_.resize(units, 0);
+  for (std::size_t u = 0; u < units; ++u) {
+    const double z = bodies.empty() ? p.z[u] : bodies.position_m[u].z;
+    const double periods = std::floor((z - low) / length);
+    if (periods == 0) continue;
+    const double shift = -periods * length;
+    periodic_images_[u] += static_cast<std::int64_t>(periods);
+    if (bodies.empty()) {
+      p.z[u] += shift;
+    } else {
+      bodies.position_m[u].z += shift;
+      for (std::uint32_t i = bodies.first_member[u]; i < bodies.first_member[u + 1]; ++i) p.z[i] += shift;
+    }
+  }
+}
 
 void Simulation::resize_wall_history() {
   const std::size_t n = particles.size();
   vertical_history_.resize(vertical_walls.size());
   for (auto& h : vertical_history_)
+    if (h.size() != n) h.resize(n);
+  strip_history_.resize(strip_walls.size());
+  for (auto& h : strip_history_)
     if (h.size() != n) h.resize(n);
   for (auto* h : {&base_history_, &side_history_, &piston_history_})
     if (h->size() != n) h->resize(n);
@@ -95,7 +139,10 @@ void Simulation::compute_forces() {
   Particles& p = particles;
   const std::size_t n = p.size();
   resize_wall_history();
-  if (neighbors.needs_rebuild(p)) neighbors.build(p);
+  if (neighbors.needs_rebuild(p)) {
+    wrap_periodic();
+    neighbors.build(p);
+  }
   // fix gravity: on each free sphere, or on each body as a whole (gather_body_loads)
   const double member_gravity = bodies.empty() ? gravity_z_m_s2 : 0.0;
   for (std::size_t i = 0; i < n; ++i) {
@@ -114,7 +161,8 @@ void Simulation::compute_forces() {
 void Simulation::update_wall_candidates() {
   WallCandidates& c = wall_candidates_;
   const double skin = neighbors.skin_m();
-  bool vertical_within = c.vertical.size() == vertical_walls.size() && c.vertical_offset_m.size() == vertical_walls.size();
+  bool vertical_within = c.vertical.size() == vertical_walls.size() && c.vertical_offset_m.size() == vertical_walls.size() &&
+                         c.strip.size() == strip_walls.size();
   for (std::size_t w = 0; vertical_within && w < vertical_walls.size(); ++w)
     vertical_within = std::fabs(vertical_walls[w].offset_m - c.vertical_offset_m[w]) <= 0.5 * skin;
   if (c.list_build == neighbors.builds() && c.piston_active == piston.active && vertical_within &&
@@ -146,6 +194,12 @@ void Simulation::update_wall_candidates() {
   collect(c.side, side_history_, [&](std::size_t i) {
     return side.radius_m - std::sqrt(p.x[i] * p.x[i] + p.y[i] * p.y[i]) - p.radius[i];
   });
+  const double period = neighbors.periodic_z() ? neighbors.periodic_length_m() : 0.0;
+  c.strip.resize(strip_walls.size());
+  for (std::size_t w = 0; w < strip_walls.size(); ++w)
+    collect(c.strip[w], strip_history_[w], [&](std::size_t i) {
+      return -strip_wall_touch(strip_walls[w], p.x[i], p.z[i], p.radius[i], period).overlap_m;
+    });
   c.vertical.resize(vertical_walls.size());
   for (std::size_t w = 0; w < vertical_walls.size(); ++w)
     collect(c.vertical[w], vertical_history_[w], [&](std::size_t i) {
@@ -226,9 +280,20 @@ void Simulation::wall_contacts() {
         vertical_history_[w][i] = ContactHistory{};
     }
   }
+  const double period = neighbors.periodic_z() ? neighbors.periodic_length_m() : 0.0;
+  loads_.strip_n.assign(strip_walls.size(), Vec3{});
+  for (std::size_t w = 0; w < strip_walls.size(); ++w)
+    for (const std::uint32_t i : wall_candidates_.strip[w]) {
+      const WallTouch t = strip_wall_touch(strip_walls[w], p.x[i], p.z[i], p.radius[i], period);
+      if (t.overlap_m > 0)
+        loads_.strip_n[w] += touch(i, t.normal, t.overlap_m, Vec3{}, strip_walls[w].coefficients, strip_history_[w][i]);
+      else
+        strip_history_[w][i] = ContactHistory{};
+    }
 }
 
 void Simulation::remove(const std::vector<char>& keep) {
+  const std::vector<std::uint32_t> old_first_member = bodies.first_member;
   if (!bodies.empty()) compact_bodies(bodies, keep);  // first: it refuses a mask that cuts a body
   resize_wall_history();
   auto compact = [&](std::vector<ContactHistory>& h) {
@@ -241,6 +306,19 @@ void Simulation::remove(const std::vector<char>& keep) {
   compact(side_history_);
   compact(piston_history_);
   for (auto& h : vertical_history_) compact(h);
+  for (auto& h : strip_history_) compact(h);
+  if (!periodic_images_.empty()) {
+    // per body, or per free sphere
+    std::vector<std::int64_t> kept;
+    if (bodies.empty()) {
+      for (std::size_t i = 0; i < keep.size(); ++i)
+        if (keep[i]) kept.push_back(periodic_images_[i]);
+    } else {
+      for (std::size_t b = 0; b + 1 < old_first_member.size(); ++b)
+        if (keep[old_first_member[b]]) kept.push_back(periodic_images_[b]);
+    }
+    periodic_images_ = std::move(kept);
+  }
   neighbors.compact(keep);
   particles.compact(keep);
   for (std::size_t b = 0; b < bodies.size(); ++b)
@@ -274,7 +352,8 @@ void for_each_contact(const Simulation& s, F&& f) {
   for (std::size_t i = 0; i + 1 < nl.row_start.size() && i < p.size(); ++i)
     for (std::uint32_t k = nl.row_start[i]; k < nl.row_start[i + 1]; ++k) {
       const std::size_t j = nl.partner[k];
-      const double dx = p.x[i] - p.x[j], dy = p.y[i] - p.y[j], dz = p.z[i] - p.z[j];
+      const double dx = p.x[i] - p.x[j], dy = p.y[i] - p.y[j];
+      const double dz = p.z[i] - p.z[j] + (nl.periodic_z() ? nl.shift_z[k] : 0.0);
       const double overlap = p.radius[i] + p.radius[j] - std::sqrt(dx * dx + dy * dy + dz * dz);
       if (overlap > 0) f(i, static_cast<long>(j), overlap / std::min(p.radius[i], p.radius[j]));
     }
@@ -288,6 +367,11 @@ void for_each_contact(const Simulation& s, F&& f) {
     if (s.side.active && overlap > 0) f(i, -1L, overlap / r);
     for (const VerticalWall& w : s.vertical_walls) {
       const double o = vertical_wall_touch(w, p.x[i], p.y[i], p.z[i], r).overlap_m;
+      if (o > 0) f(i, -1L, o / r);
+    }
+    const double period = nl.periodic_z() ? nl.periodic_length_m() : 0.0;
+    for (const StripWall& w : s.strip_walls) {
+      const double o = strip_wall_touch(w, p.x[i], p.z[i], r, period).overlap_m;
       if (o > 0) f(i, -1L, o / r);
     }
   }

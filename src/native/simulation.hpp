@@ -1,8 +1,9 @@
 #pragma once
-// The native DEM system: particles, walls (base plane, side cylinder, piston plane and the
-// vertical planes of a box), gravity, and the LAMMPS/LIGGGHTS velocity-Verlet step
+// The native DEM system: particles, walls (base plane, side cylinder, piston plane, the
+// vertical planes of a box and inclined strips), an optional period along z, gravity, and the LAMMPS/LIGGGHTS velocity-Verlet step
 // (fix nve/sphere), or, for rigid clumps, that of fix rigid / fix multisphere
 // (native/rigid_bodies.hpp).
+#include <cstdint>
 #include <vector>
 
 #include "native/contact.hpp"
@@ -44,11 +45,21 @@ struct VerticalWall {
   double velocity_m_s = 0;
 };
 
+// A plane strip parallel to the y axis (a baffle of the dryer channel): the points whose (x, z)
+// lie on the segment from (x0, z0) to (x1, z1), for every y. It has no thickness: a sphere
+// touches the segment's nearest point, on either face or at an edge. Where z is periodic the
+// sphere's image nearest the strip's midpoint is the one that touches.
+struct StripWall {
+  double x0_m = 0, z0_m = 0, x1_m = 0, z1_m = 0;
+  PairCoefficients coefficients;
+};
+
 // Totals of one force evaluation: forces exerted BY each wall ON the particles.
 struct WallLoads {
   Vec3 base_n, side_n, piston_n;
   double side_radial_n = 0;  // sum of the radial (normal) force magnitudes on the side wall
   std::vector<Vec3> vertical_n;  // one per Simulation::vertical_walls
+  std::vector<Vec3> strip_n;     // one per Simulation::strip_walls
 };
 
 class Simulation {
@@ -66,6 +77,7 @@ class Simulation {
   CylinderWall side;
   // Plane side walls (a box); the cylinder and these may be used together.
   std::vector<VerticalWall> vertical_walls;
+  std::vector<StripWall> strip_walls;
   NeighborList neighbors;
   // Threads of the pair forces (OpenMP); the results are the same bits for any count.
   int threads = 1;
@@ -75,6 +87,14 @@ class Simulation {
   void step();                // one velocity-Verlet step (forces must be current: call init)
   void compute_forces();      // also call once before the first step
   void remove(const std::vector<char>& keep);  // delete particles with keep[i] == 0
+
+  // Periodic along z over [low_m, low_m + length_m): what leaves through the bottom comes back
+  // at the top. Positions are brought back into the period whenever the pair list is rebuilt
+  // (a body as a whole, by its centre of mass); periodic_images counts, per body (or per free
+  // sphere), the periods it has been moved by: z + images x length is where it would be
+  // without the period.
+  void set_periodic_z(double low_m, double length_m);
+  const std::vector<std::int64_t>& periodic_images() const { return periodic_images_; }
 
   const WallLoads& loads() const { return loads_; }
   double time_s() const { return time_s_; }
@@ -93,6 +113,7 @@ class Simulation {
   void step_rigid_bodies();
   void move_walls();
   void update_wall_candidates();
+  void wrap_periodic();
 
   double time_s_ = 0;
   WallLoads loads_;
@@ -100,12 +121,14 @@ class Simulation {
   // History of each particle's contact with each wall (reset when the contact opens).
   std::vector<ContactHistory> base_history_, side_history_, piston_history_;
   std::vector<std::vector<ContactHistory>> vertical_history_;  // [wall][particle]
+  std::vector<std::vector<ContactHistory>> strip_history_;     // [strip][particle]
+  std::vector<std::int64_t> periodic_images_;
   PairForceScratch pair_scratch_;
   // The particles that may touch each wall before the next rebuild (gap below the skin when
   // built), rebuilt with the pair list and whenever a plane wall has moved half the skin.
   struct WallCandidates {
     std::vector<std::uint32_t> base, side, piston;
-    std::vector<std::vector<std::uint32_t>> vertical;
+    std::vector<std::vector<std::uint32_t>> vertical, strip;
     std::size_t list_build = static_cast<std::size_t>(-1);
     double piston_z_m = 0, base_z_m = 0;
     std::vector<double> vertical_offset_m;

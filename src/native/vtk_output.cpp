@@ -9,6 +9,8 @@
 #include <vtkCellArray.h>
 #include <vtkCellData.h>
 #include <vtkDoubleArray.h>
+#include <vtkImageData.h>
+#include <vtkXMLImageDataWriter.h>
 #include <vtkIntArray.h>
 #include <vtkNew.h>
 #include <vtkPointData.h>
@@ -112,6 +114,64 @@ void write_geometry_vtp(const std::filesystem::path& file, const Simulation& sim
   data->SetPolys(polys);
   data->GetCellData()->AddArray(part);
   write_polydata(file, data);
+}
+
+void write_polygons_vtp(const std::filesystem::path& file, const std::vector<Polygon3>& polygons) {
+  vtkNew<vtkPoints> points;
+  points->SetDataTypeToDouble();
+  vtkNew<vtkCellArray> polys;
+  vtkNew<vtkIntArray> part;
+  part->SetName("part");
+  for (const Polygon3& polygon : polygons) {
+    polys->InsertNextCell(static_cast<int>(polygon.corners.size()));
+    for (const Vec3& c : polygon.corners) polys->InsertCellPoint(points->InsertNextPoint(c.x, c.y, c.z));
+    part->InsertNextValue(polygon.part);
+  }
+  vtkNew<vtkPolyData> data;
+  data->SetPoints(points);
+  data->SetPolys(polys);
+  data->GetCellData()->AddArray(part);
+  write_polydata(file, data);
+}
+
+void write_flow_field_vti(const std::filesystem::path& file, const FlowField& field, double depth_m,
+                          double dead_speed_m_s) {
+  std::filesystem::create_directories(file.parent_path());
+  vtkNew<vtkImageData> image;
+  image->SetDimensions(static_cast<int>(field.nx) + 1, 2, static_cast<int>(field.nz) + 1);
+  image->SetSpacing(field.bin_x_m, depth_m, field.bin_z_m);
+  image->SetOrigin(0, 0, 0);
+  const auto cells = static_cast<vtkIdType>(field.nx * field.nz);
+  auto velocity = vector_array("velocity_m_s", cells);
+  auto scalar = [&](const char* name) {
+    vtkNew<vtkDoubleArray> a;
+    a->SetName(name);
+    a->SetNumberOfTuples(cells);
+    return a;
+  };
+  auto speed = scalar("speed_m_s");
+  auto solid = scalar("solid_fraction");
+  auto grain_speed = scalar("mean_grain_speed_m_s");
+  vtkNew<vtkIntArray> dead;
+  dead->SetName("dead_zone");
+  dead->SetNumberOfTuples(cells);
+  // VTK numbers the cells x fastest, then y (one layer), then z: the field's own order.
+  for (vtkIdType c = 0; c < cells; ++c) {
+    const auto b = static_cast<std::size_t>(c);
+    const double vx = field.velocity_x_m_s[b], vz = field.velocity_z_m_s[b];
+    velocity->SetTuple3(c, vx, 0, vz);
+    speed->SetValue(c, std::hypot(vx, vz));
+    solid->SetValue(c, field.solid_fraction[b]);
+    grain_speed->SetValue(c, field.mean_grain_speed_m_s[b]);
+    dead->SetValue(c, field.solid_fraction[b] > 0 && field.mean_grain_speed_m_s[b] < dead_speed_m_s ? 1 : 0);
+  }
+  vtkDataArray* arrays[] = {velocity.Get(), speed.Get(), solid.Get(), grain_speed.Get(), dead.Get()};
+  for (vtkDataArray* a : arrays) image->GetCellData()->AddArray(a);
+  vtkNew<vtkXMLImageDataWriter> writer;
+  writer->SetFileName(file.string().c_str());
+  writer->SetInputData(image);
+  writer->SetDataModeToBinary();
+  if (writer->Write() != 1) throw std::runtime_error("cannot write " + file.string());
 }
 
 void PvdSeries::write(const std::filesystem::path& pvd_file) const {

@@ -77,4 +77,24 @@ void run_kept(std::vector<KeptRun>& runs, int parallel_runs, const KeptRunHooks&
   if (config_error) std::rethrow_exception(config_error);
 }
 
+KeptRunTally::KeptRunTally(std::size_t runs, int parallel_runs)
+    : start_(std::chrono::steady_clock::now()), to_simulate_(runs),
+      parallel_(static_cast<std::size_t>(std::max(1, parallel_runs))) {}
+
+void KeptRunTally::finished(const KeptRun& run) {
+  ++done_;
+  if (run.reused) --to_simulate_;
+  else ++simulated_;
+}
+
+double KeptRunTally::elapsed_s() const {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+}
+
+double KeptRunTally::left_s() const {
+  if (simulated_ == 0) return 0;
+  const std::size_t pace = std::max(simulated_, std::min(parallel_, to_simulate_));
+  return elapsed_s() * static_cast<double>(to_simulate_ - simulated_) / static_cast<double>(pace);
+}
+
 }  // namespace graincal

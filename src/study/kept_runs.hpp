@@ -3,6 +3,7 @@
 // folder: test.json holds its key (what was simulated, with the engine), result.json its
 // result. A run whose folder holds its key and a result the study accepts is read back, not
 // run again, so a killed study resumes where it stopped.
+#include <chrono>
 #include <cstddef>
 #include <filesystem>
 #include <functional>
@@ -34,5 +35,23 @@ struct KeptRunHooks {
 };
 
 void run_kept(std::vector<KeptRun>& runs, int parallel_runs, const KeptRunHooks& hooks);
+
+// The progress of a batch for its progress lines: runs done, time since the batch began, and
+// about how long the runs still to simulate will take (the pace of those simulated so far,
+// parallel_runs at once; until parallel_runs have finished, each finish stands for a whole
+// round).
+class KeptRunTally {
+ public:
+  KeptRunTally(std::size_t runs, int parallel_runs);
+  void finished(const KeptRun& run);  // from KeptRunHooks::finished
+  std::size_t done() const { return done_; }
+  double elapsed_s() const;
+  double left_s() const;
+
+ private:
+  std::chrono::steady_clock::time_point start_;
+  std::size_t done_ = 0, simulated_ = 0, to_simulate_ = 0;
+  std::size_t parallel_ = 1;
+};
 
 }  // namespace graincal

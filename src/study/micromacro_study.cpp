@@ -33,8 +33,6 @@ double MicroMacroCase::dimensionless(double youngs_modulus_pa) const {
 }
 
 MicroMacroStudy run_micromacro_study(const MicroMacroJob& job, const std::function<void(const std::string&)>& progress) {
-  const auto start = std::chrono::steady_clock::now();
-  const auto elapsed_s = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
   MicroMacroStudy study;
   study.job = job;
   std::vector<KeptRun> runs;
@@ -49,7 +47,7 @@ MicroMacroStudy run_micromacro_study(const MicroMacroJob& job, const std::functi
       run.folder = job.run_dir / "cases" / fmt::format("{}_{}", case_name(kn, ratio), hash_hex(run.key).substr(0, 8));
       runs.push_back(run);
     }
-  std::size_t done = 0, simulated_done = 0, to_simulate = runs.size();
+  KeptRunTally tally(runs.size(), job.parallel_runs);
   KeptRunHooks hooks;
   hooks.accept = [&](std::size_t i, const nlohmann::json& json) {
     MicroMacroCase& c = study.cases[i];
@@ -70,11 +68,8 @@ MicroMacroStudy run_micromacro_study(const MicroMacroJob& job, const std::functi
   hooks.finished = [&](std::size_t i) {
     const KeptRun& run = runs[i];
     const MicroMacroCase& c = study.cases[i];
-    ++done;
-    if (run.reused) --to_simulate;
-    else ++simulated_done;
+    tally.finished(run);
     if (!progress) return;
-    const double left_s = simulated_done ? elapsed_s() * static_cast<double>(to_simulate - simulated_done) / static_cast<double>(simulated_done) : 0;
     const std::string what =
         run.ok ? fmt::format("E r/2k_n {:.4f} (Voigt {:.4f}, best fit {:.4f}), nu {:.3f} ({:.3f}, {:.3f}); Z {:.2f}, solid {:.3f}{}",
                              c.dimensionless(c.measured.youngs_modulus_pa), c.dimensionless(c.voigt.youngs_modulus_pa),
@@ -82,8 +77,8 @@ MicroMacroStudy run_micromacro_study(const MicroMacroJob& job, const std::functi
                              c.best_fit.poisson_ratio, c.result.isotropic.coordination, c.result.isotropic.solid_fraction,
                              run.reused ? " (reused)" : fmt::format(" ({:.1f} s)", c.result.wall_time_s))
                : "FAILED: " + run.error;
-    progress(fmt::format("[micromacro] {}/{} k_n {:g} N/m, k_t/k_n {:g}: {}; {:.0f} s elapsed, about {:.0f} s left", done,
-                         runs.size(), c.normal_stiffness_n_per_m, c.stiffness_ratio, what, elapsed_s(), left_s));
+    progress(fmt::format("[micromacro] {}/{} k_n {:g} N/m, k_t/k_n {:g}: {}; {:.0f} s elapsed, about {:.0f} s left", tally.done(),
+                         runs.size(), c.normal_stiffness_n_per_m, c.stiffness_ratio, what, tally.elapsed_s(), tally.left_s()));
   };
   run_kept(runs, job.parallel_runs, hooks);
   for (std::size_t i = 0; i < runs.size(); ++i) {
@@ -110,7 +105,7 @@ MicroMacroStudy run_micromacro_study(const MicroMacroJob& job, const std::functi
       *v = d.cases ? std::sqrt(*v / static_cast<double>(d.cases)) : NAN;
     study.deviations.push_back(d);
   }
-  study.wall_time_s = elapsed_s();
+  study.wall_time_s = tally.elapsed_s();
   return study;
 }
 
