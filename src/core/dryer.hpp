@@ -110,9 +110,9 @@ struct DryerResult {
   double grain_mass_kg = 0;
   double timestep_s = 0;
   std::size_t steps = 0;
-  // Downward mass flow through a cross-section: from the grains' momentum (the period's
-  // total m v_z over its height, averaged over the samples) and from counting the grains that
-  // crossed the period's bottom; per unit depth as well.
+  // Downward mass flow through a cross-section of the slab: from the grains' momentum (the
+  // period's total m v_z over its height, averaged over the samples) and from counting the
+  // grains that crossed the period's bottom.
   double mass_flow_kg_s = 0;
   double mass_flow_counted_kg_s = 0;
   double mass_flow_first_half_kg_s = 0, mass_flow_second_half_kg_s = 0;  // steadiness

@@ -137,7 +137,8 @@ DryerResult run_dryer(const DryerTest& t, const std::filesystem::path& work_dir,
   const std::size_t total = settle_steps + warm_steps + samples * sample_every;
   std::size_t done = 0;
   double max_overlap = 0;
-  const std::string label = fmt::format("dryer mu_wall {:g} mu {:g}", t.grain_wall_friction, t.particle_friction);
+  const std::string label = fmt::format("dryer (wall friction {:g}, particle friction {:g})", t.grain_wall_friction,
+                                        t.particle_friction);
   // The window's wall impulses, by the trapezoid rule of velocity Verlet's two half kicks:
   // their sum then balances the momentum change to rounding.
   bool measuring = false;

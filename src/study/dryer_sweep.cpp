@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <mutex>
 
 #include <fmt/format.h>
 
@@ -51,6 +52,12 @@ DryerSweep run_dryer_sweep(const DryerJob& job, const std::function<void(const s
       runs.push_back(run);
     }
   KeptRunTally tally(runs.size(), job.parallel_runs);
+  // Lines come from the workers' cases and from the batch: one at a time.
+  std::mutex lines;
+  const auto say = [&](const std::string& line) {
+    std::lock_guard lock(lines);
+    progress(line);
+  };
   KeptRunHooks hooks;
   hooks.accept = [&](std::size_t i, const nlohmann::json& json) {
     DryerCase& c = sweep.cases[i];
@@ -59,7 +66,10 @@ DryerSweep run_dryer_sweep(const DryerJob& job, const std::function<void(const s
   };
   hooks.simulate = [&](std::size_t i) {
     const DryerCase& c = sweep.cases[i];
-    return to_json(native::run_dryer(case_test(job, c.grain_wall_friction, c.particle_friction), runs[i].folder));
+    // The case's own progress (steps, simulated time, time left) every 20000 steps.
+    native::DryerProgressFn case_progress;
+    if (progress) case_progress = say;
+    return to_json(native::run_dryer(case_test(job, c.grain_wall_friction, c.particle_friction), runs[i].folder, case_progress));
   };
   hooks.finished = [&](std::size_t i) {
     const KeptRun& run = runs[i];
@@ -68,12 +78,12 @@ DryerSweep run_dryer_sweep(const DryerJob& job, const std::function<void(const s
     if (!progress) return;
     const DryerResult& r = c.result;
     const std::string what =
-        run.ok ? fmt::format("{:.1f} g/s, dead zones {:.1f} %, median transit {} s (CV {:.2f}){}", 1e3 * r.mass_flow_kg_s,
+        run.ok ? fmt::format("{:.1f} g/s, dead zones {:.1f} %, median transit {} s (CV {}){}", 1e3 * r.mass_flow_kg_s,
                              100 * r.dead_zone_fraction, seconds_or_dash(r.transit.p50_s, r.transit, "{:.3f}"),
-                             r.transit.coefficient_of_variation(),
+                             seconds_or_dash(r.transit.coefficient_of_variation(), r.transit, "{:.2f}"),
                              run.reused ? " (reused)" : fmt::format(" ({:.0f} s)", r.wall_time_s))
                : "FAILED: " + run.error;
-    progress(fmt::format("[sweep] {}/{} wall friction {:g}, particle friction {:g}: {}; {:.0f} s elapsed, about {:.0f} s left",
+    say(fmt::format("[sweep] {}/{} wall friction {:g}, particle friction {:g}: {}; {:.0f} s elapsed, about {:.0f} s left",
                          tally.done(), runs.size(), c.grain_wall_friction, c.particle_friction, what, tally.elapsed_s(), tally.left_s()));
   };
   run_kept(runs, job.parallel_runs, hooks);
