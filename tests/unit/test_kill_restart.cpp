@@ -93,11 +93,17 @@ TEST(KillRestart, RandomSigkillsThenRestartsEndWithTheUninterruptedResult) {
   EXPECT_EQ(simulation_folders(straight / "runs"), simulation_folders(killed / "runs"));
   EXPECT_EQ(b["simulations_run"].get<int>() + b["cache_hits"].get<int>(),
             a["simulations_run"].get<int>() + a["cache_hits"].get<int>());
-  // The killed processes together finished exactly as many simulations as the uninterrupted
-  // one: none twice. The kills left work for the last restart, and it resumed after some.
+  // The killed processes together finished no more simulations than the uninterrupted one:
+  // none twice. A kill that lands after a simulation's result is written and before its
+  // "done" line is logged loses that line (the restart reads the result back), at most one per
+  // simulation running at once (the job's parallel_runs, 2) per kill: seen once in the
+  // sanitizer run, 17 lines of 18 after 4 kills. The kills left work for the last restart, and
+  // it resumed after some.
   const std::size_t total = static_cast<std::size_t>(a["simulations_run"].get<int>());
   EXPECT_EQ(finished_simulations(graincal::read_text_file(straight / "fit.log")), total);
-  EXPECT_EQ(finished_simulations(graincal::read_text_file(killed / "fit.log")), total);
+  const std::size_t finished_killed = finished_simulations(graincal::read_text_file(killed / "fit.log"));
+  EXPECT_LE(finished_killed, total);
+  EXPECT_GE(finished_killed + 2 * static_cast<std::size_t>(kills), total);
   std::cout << fmt::format("    {} kills; {} of {} simulations finished before the last restart; uninterrupted {:.1f} s\n",
                            kills, finished_before_last, total, straight_s);
   EXPECT_GT(finished_before_last, 0u);
