@@ -6,6 +6,7 @@
 
 #include "commands.hpp"
 #include "core/error.hpp"
+#include "io/instron.hpp"
 #include "study/job_init.hpp"
 
 namespace graincal::cli {
@@ -20,7 +21,10 @@ void register_init(CLI::App& app) {
   };
   auto options = std::make_shared<Options>();
   auto* cmd = app.add_subcommand("init", "write a calibration job from a lot's Bluehill exports (one file per specimen)");
-  cmd->add_option("files", options->files, "Bluehill CSV exports of one lot")->required()->check(CLI::ExistingFile);
+  cmd->add_option("files", options->files,
+                  "Bluehill CSV exports of one lot, or a folder of them (its .csv files in natural order)")
+      ->required()
+      ->check(CLI::ExistingPath);
   cmd->add_option("--material", options->init.material, "material file, or a bundled name (sunflower, pea, wheat)")->required();
   cmd->add_option("--radius-mm", options->radius_mm, "grain sizes: equal-volume sphere radii in mm")->required();
   cmd->add_option("--mass-fraction", options->init.mass_fraction, "mass fraction of each radius (default: equal)");
@@ -30,12 +34,16 @@ void register_init(CLI::App& app) {
   cmd->add_option("--fill", options->init.fill,
                   "how the lab filled: mass (each specimen's weighed mass poured in, the default) or levelled (filled "
                   "and levelled at the fill height)");
+  cmd->add_option("--header", options->init.header_lines,
+                  "a header line the exports lack, for every export: --header \"Fill height=80 mm\" (repeat it)");
+  cmd->add_option("--fill-mass", options->init.fill_masses,
+                  "each specimen's weighed mass, one per export in their order (\"262.4 g\"), where the headers give none");
   cmd->add_option("--out", options->out, "the job file to write");
   cmd->add_flag("--force", options->force, "overwrite an existing job file");
   cmd->callback([options] {
     run_command([&] {
       JobInitOptions init = options->init;
-      for (const auto& f : options->files) init.measurements.emplace_back(f);
+      init.measurements = lot_export_files({options->files.begin(), options->files.end()});
       for (double r : options->radius_mm) init.radius_m.push_back(r * 1e-3);
       init.job_file = options->out;
       if (std::filesystem::exists(init.job_file) && !options->force)

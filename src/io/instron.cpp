@@ -164,8 +164,76 @@ std::vector<std::string> split_fields(std::string_view text, char delimiter) {
   return fields;
 }
 
-std::optional<double> to_number(std::string text, char delimiter) {
-  if (delimiter != ',') std::replace(text.begin(), text.end(), ',', '.');
+// Digit-group separators of the locales Bluehill and Excel export in: a (no-break, thin) space
+// or an apostrophe, and a comma or point when the other one ends the number ("1,234.5",
+// "1.234,5"). Only groups of exactly three digits count, so "12,5" stays a decimal comma.
+bool is_grouped(std::string_view integer_part, std::string_view separator) {
+  std::size_t digits = 0, groups = 0, pos = 0;
+  if (integer_part.starts_with('-') || integer_part.starts_with('+')) pos = 1;
+  while (pos < integer_part.size() && std::isdigit(static_cast<unsigned char>(integer_part[pos]))) ++pos, ++digits;
+  if (digits < 1 || digits > 3) return false;
+  while (pos < integer_part.size()) {
+    if (integer_part.substr(pos, separator.size()) != separator) return false;
+    pos += separator.size();
+    std::size_t group = 0;
+    while (pos < integer_part.size() && std::isdigit(static_cast<unsigned char>(integer_part[pos]))) ++pos, ++group;
+    if (group != 3) return false;
+    ++groups;
+  }
+  return groups > 0;
+}
+
+// A field's number as from_chars reads it ('.' decimal, no groups), and the decimal mark the
+// field wrote ('\0' when none), which the mixed-decimals check compares down a column.
+struct NumberText {
+  std::string text;
+  char decimal_mark = '\0';
+};
+
+NumberText normalised_number(std::string text, char delimiter) {
+  for (std::string_view space : {"\xC2\xA0", "\xE2\x80\xAF", "\xE2\x80\x89", " ", "'"}) {
+    const auto first = text.find(space);
+    if (first == std::string::npos) continue;
+    const auto end = text.find_first_of(".,eE", first);
+    if (!is_grouped(std::string_view(text).substr(0, end), space)) continue;
+    std::string out;
+    for (std::size_t i = 0; i < text.size();) {
+      if (i < end && text.compare(i, space.size(), space) == 0) {
+        i += space.size();
+      } else {
+        out += text[i++];
+      }
+    }
+    text = out;
+  }
+  const auto point = text.rfind('.'), comma = text.rfind(',');
+  if (point != std::string::npos && comma != std::string::npos) {
+    const bool comma_decimal = comma > point;
+    const std::size_t decimal = comma_decimal ? comma : point;
+    const std::string_view group = comma_decimal ? "." : ",";
+    if (is_grouped(std::string_view(text).substr(0, decimal), group)) {
+      std::string out;
+      for (std::size_t i = 0; i < text.size(); ++i)
+        if (i >= decimal || text[i] != group[0]) out += text[i];
+      if (comma_decimal) out[out.find(',')] = '.';
+      return {out, comma_decimal ? ',' : '.'};
+    }
+    return {text, '.'};  // "1.2,3": neither reading; from_chars refuses it below
+  }
+  if (comma != std::string::npos && delimiter == ',') {
+    // A quoted "1,234" in a comma file groups digits; a decimal comma needs ';' or tab.
+    if (is_grouped(text, ",")) text.erase(std::remove(text.begin(), text.end(), ','), text.end());
+    return {text, '\0'};
+  }
+  if (comma != std::string::npos) {
+    text[comma] = '.';
+    return {text, ','};
+  }
+  return {text, point != std::string::npos ? '.' : '\0'};
+}
+
+std::optional<double> to_number(const std::string& field, char delimiter) {
+  const std::string text = normalised_number(field, delimiter).text;
   std::string_view view = text;
   if (view.starts_with('+')) view.remove_prefix(1);  // from_chars rejects a leading '+'
   double value = 0;
@@ -186,14 +254,37 @@ double parse_number(const std::string& text, char delimiter, const Where& where)
 enum class Quantity { time, displacement, load };
 constexpr std::array quantity_names{"Time", "Extension", "Load"};
 
+// A column names its quantity by a word of its name, as the testing programs spell it (Bluehill
+// "Compressive extension", "Crosshead", testXpert "Standard travel" and "Standard force", "Test
+// time"); a name with a word of a derived or summary quantity ("Load rate", "Load at break",
+// "Maximum load", "Compressive strain") or with words of two quantities names none.
 std::optional<Quantity> quantity_of(std::string_view name) {
-  const std::string key = lower(name);
-  if (key == "time") return Quantity::time;
-  if (key == "extension" || key == "position" || key == "displacement" ||
-      key == "compressive extension")
-    return Quantity::displacement;
-  if (key == "load" || key == "force" || key == "compressive load") return Quantity::load;
-  return {};
+  static const std::array<std::vector<std::string_view>, 3> words_of{{
+      {"time"},
+      {"extension", "position", "displacement", "travel", "crosshead", "deformation", "deflection", "stroke"},
+      {"load", "force"},
+  }};
+  static const std::vector<std::string_view> refusing{"rate",   "speed", "velocity", "strain",  "stress", "energy",
+                                                      "at",     "max",   "maximum",  "min",     "minimum", "peak",
+                                                      "break",  "limit", "mean",     "average", "modulus", "per"};
+  std::vector<std::string> words(1);
+  for (char c : lower(name)) {
+    if (std::isalnum(static_cast<unsigned char>(c))) {
+      words.back() += c;
+    } else if (!words.back().empty()) {
+      words.emplace_back();
+    }
+  }
+  std::optional<Quantity> found;
+  for (const std::string& word : words) {
+    if (std::find(refusing.begin(), refusing.end(), word) != refusing.end()) return {};
+    for (std::size_t q = 0; q < words_of.size(); ++q) {
+      if (std::find(words_of[q].begin(), words_of[q].end(), word) == words_of[q].end()) continue;
+      if (found && *found != static_cast<Quantity>(q)) return {};
+      found = static_cast<Quantity>(q);
+    }
+  }
+  return found;
 }
 
 std::optional<double> column_unit_to_si(Quantity quantity, std::string_view unit) {
@@ -305,13 +396,12 @@ Curve parse_rows(const std::vector<Line>& lines, std::size_t first, const Column
       const Column& column = *columns[q];
       const Where where{path, lines[i].number, column.label};
       const std::string& text = fields[column.index];
-      if (delimiter != ',') {
-        if (text.find('.') != std::string::npos && point_line[q] == 0) point_line[q] = lines[i].number;
-        if (text.find(',') != std::string::npos && comma_line[q] == 0) comma_line[q] = lines[i].number;
-        if (point_line[q] != 0 && comma_line[q] != 0)
-          fail_at(where, fmt::format("mixes a decimal point (line {}) and a decimal comma (line {}) in one column",
-                                     point_line[q], comma_line[q]));
-      }
+      const char mark = normalised_number(text, delimiter).decimal_mark;
+      if (mark == '.' && point_line[q] == 0) point_line[q] = lines[i].number;
+      if (mark == ',' && comma_line[q] == 0) comma_line[q] = lines[i].number;
+      if (point_line[q] != 0 && comma_line[q] != 0)
+        fail_at(where, fmt::format("mixes a decimal point (line {}) and a decimal comma (line {}) in one column",
+                                   point_line[q], comma_line[q]));
       targets[q]->push_back(parse_number(text, delimiter, where) * column.to_si);
     }
     // Time starts at zero or later and never runs backwards.
@@ -327,16 +417,21 @@ Curve parse_rows(const std::vector<Line>& lines, std::size_t first, const Column
   return curve;
 }
 
-// Bluehill can record compression as negative extension and load. Positive is compression
-// inside graincal, so a mostly negative load (more negative than positive readings) flips both.
+// Bluehill can record compression as negative extension and load, and some methods sign the
+// two differently (a negative load beside a positive "Compressive extension"). Positive is
+// compression inside graincal: a mostly negative load (more negative than positive readings)
+// flips the load, and an extension that falls from the first reading to the highest load flips
+// the extension.
 void make_compression_positive(Curve& curve) {
   const auto negative = std::count_if(curve.force_n.begin(), curve.force_n.end(),
                                       [](double f) { return f < 0; });
   const auto positive = std::count_if(curve.force_n.begin(), curve.force_n.end(),
                                       [](double f) { return f > 0; });
-  if (negative <= positive) return;
-  for (double& f : curve.force_n) f = -f;
-  for (double& d : curve.displacement_m) d = -d;
+  if (negative > positive)
+    for (double& f : curve.force_n) f = -f;
+  const auto peak = std::max_element(curve.force_n.begin(), curve.force_n.end()) - curve.force_n.begin();
+  if (curve.displacement_m[static_cast<std::size_t>(peak)] < curve.displacement_m.front())
+    for (double& d : curve.displacement_m) d = -d;
 }
 
 // ---- Noise.
@@ -398,6 +493,54 @@ std::pair<std::string, std::string> split_name_unit(std::string_view label) {
   if (open == std::string_view::npos || !label.ends_with(')')) return {std::string(trim(label)), ""};
   return {std::string(trim(label.substr(0, open))),
           std::string(trim(label.substr(open + 1, label.size() - open - 2)))};
+}
+
+namespace {
+
+// Natural order: runs of digits compare as numbers, the rest without regard to case.
+bool natural_less(const std::string& a, const std::string& b) {
+  std::size_t i = 0, j = 0;
+  const auto digit = [](char c) { return std::isdigit(static_cast<unsigned char>(c)) != 0; };
+  while (i < a.size() && j < b.size()) {
+    if (digit(a[i]) && digit(b[j])) {
+      std::size_t i_end = i, j_end = j;
+      while (i_end < a.size() && digit(a[i_end])) ++i_end;
+      while (j_end < b.size() && digit(b[j_end])) ++j_end;
+      std::string_view x(a.data() + i, i_end - i), y(b.data() + j, j_end - j);
+      while (x.size() > 1 && x.front() == '0') x.remove_prefix(1);
+      while (y.size() > 1 && y.front() == '0') y.remove_prefix(1);
+      if (x.size() != y.size()) return x.size() < y.size();
+      if (x != y) return x < y;
+      i = i_end;
+      j = j_end;
+    } else {
+      const int ca = std::tolower(static_cast<unsigned char>(a[i])), cb = std::tolower(static_cast<unsigned char>(b[j]));
+      if (ca != cb) return ca < cb;
+      ++i;
+      ++j;
+    }
+  }
+  return a.size() - i < b.size() - j || (a.size() - i == b.size() - j && a < b);
+}
+
+}  // namespace
+
+std::vector<std::filesystem::path> lot_export_files(const std::vector<std::filesystem::path>& paths) {
+  std::vector<fs::path> out;
+  for (const fs::path& path : paths) {
+    if (!fs::is_directory(path)) {
+      out.push_back(path);
+      continue;
+    }
+    std::vector<fs::path> found;
+    for (const auto& entry : fs::directory_iterator(path))
+      if (entry.is_regular_file() && lower(entry.path().extension().string()) == ".csv") found.push_back(entry.path());
+    if (found.empty()) throw ConfigError(fmt::format("{}: holds no .csv file", path.string()));
+    std::sort(found.begin(), found.end(),
+              [](const fs::path& a, const fs::path& b) { return natural_less(a.filename().string(), b.filename().string()); });
+    out.insert(out.end(), found.begin(), found.end());
+  }
+  return out;
 }
 
 InstronData read_instron_csv(const std::filesystem::path& path) {

@@ -3,7 +3,7 @@
 //
 // Units are converted at this edge: inside graincal time is in s, displacement in m, force in N.
 // Compression is positive: Bluehill may record compression as negative extension and load; the
-// reader then flips both signs (see read_instron_csv).
+// reader then flips the sign of each that needs it (see read_instron_csv).
 #include <cstdint>
 #include <filesystem>
 #include <string>
@@ -26,16 +26,25 @@ struct InstronData {
   bool synthetic = false;  // the header says the data are synthetic, not measured
 };
 
-// Reads a Bluehill export: header block of key,value lines, a column-name line with Time,
-// Extension and Load columns (aliases: Position, Displacement, Compressive extension; Force,
-// Compressive load; case-insensitive), units as `Name (unit)` or in a separate units row, then
-// numeric rows. Delimiter (comma, semicolon, tab) is detected; with ; or tab a decimal comma is
-// accepted, but not a column that mixes decimal points and commas. Handles a UTF-8 BOM, UTF-16
-// (with or without its byte-order mark), CRLF, quoted fields and blank lines. Time must start at
-// zero or later and never run backwards.
-// If most nonzero loads are negative, extension and load are both negated (compression positive).
+// Reads a Bluehill export: header block of key,value lines, a column-name line with a time, a
+// travel and a force column (each found by a word of its name: Time; Extension, Position,
+// Displacement, Travel, Crosshead, ...; Load, Force; case-insensitive; never a name with a
+// word of a derived or summary quantity such as "Load rate" or "Maximum load"), units as
+// `Name (unit)` or in a separate units row, then numeric rows. Delimiter (comma, semicolon,
+// tab) is detected; with ; or tab a decimal comma is accepted, but not a column that mixes
+// decimal points and commas; digit groups of three ("1,234.5", "1.234,5", "1 234,5") are read.
+// Handles a UTF-8 BOM, UTF-16 (with or without its byte-order mark), CRLF, quoted fields and
+// blank lines. Time must start at zero or later and never run backwards.
+// A mostly negative load is negated, and so is a travel that falls from the first reading to the
+// highest load (compression positive, each column on its own).
 // Throws ConfigError "<file>[:<line>][: field '<column>']: <problem>" on anything it cannot read.
 InstronData read_instron_csv(const std::filesystem::path& path);
+
+// A lot's exports as a user names them: files as given, and a folder (Bluehill's
+// "<sample>.is_comp_RawData") for the .csv files in it in natural order (Specimen_RawData_2
+// before Specimen_RawData_10). Throws ConfigError "<folder>: holds no .csv file" for a folder
+// without one.
+std::vector<std::filesystem::path> lot_export_files(const std::vector<std::filesystem::path>& paths);
 
 // "Load (kN)" -> {"Load", "kN"}; "Load" -> {"Load", ""}; "(kN)" -> {"", "kN"}.
 std::pair<std::string, std::string> split_name_unit(std::string_view label);

@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include "core/error.hpp"
 #include "io/units.hpp"
@@ -26,8 +27,10 @@ std::string normalised(std::string_view text) {
   return out;
 }
 
+// Line 0: a line from the command line (add_command_line_header), named by its text.
 [[noreturn]] void fail_at(const std::filesystem::path& file, std::size_t line, const std::string& key,
-                          const std::string& problem) {
+                          const std::string& problem, const std::string& value = "") {
+  if (line == 0) throw ConfigError(fmt::format("{}: --header '{}={}': {}", file.string(), key, value, problem));
   throw ConfigError(fmt::format("{}:{}: field '{}': {}", file.string(), line, key, problem));
 }
 
@@ -42,7 +45,7 @@ HeaderQuantity read_quantity(const InstronData& data, std::size_t entry, const L
   const std::optional<double> factor = unit.empty() ? std::optional<double>(1.0) : unit_to_si_any_case(unit, field.si_unit);
   const auto number = factor ? parse_quantity(unit.empty() ? value : value + " " + field.si_unit, field.si_unit)
                              : parse_quantity(value + " " + unit, field.si_unit);  // says what is wrong with the unit
-  if (!number) fail_at(data.path, line, key, number.error());
+  if (!number) fail_at(data.path, line, key, number.error(), raw);
   return {*number * *factor, key, raw, line};
 }
 
@@ -50,30 +53,44 @@ HeaderQuantity read_quantity(const InstronData& data, std::size_t entry, const L
 
 const std::vector<LabHeaderField>& lab_header_fields() {
   static const std::vector<LabHeaderField> fields = {
-      {&LabHeader::diameter_m, "specimen diameter", "m", "\"Specimen diameter (mm)\",\"100\"",
+      {&LabHeader::diameter_m, "specimen diameter", "m", "\"Specimen diameter (mm)\",\"100\"", "--header \"Specimen diameter=100 mm\"",
        {"specimen diameter", "diameter", "cylinder diameter", "sample diameter", "inner diameter"}, true},
-      {&LabHeader::cylinder_height_m, "cylinder height", "m", "\"Cylinder height (mm)\",\"80\"",
+      {&LabHeader::cylinder_height_m, "cylinder height", "m", "\"Cylinder height (mm)\",\"80\"", "--header \"Cylinder height=80 mm\"",
        {"cylinder height", "container height", "cell height"}, false},
-      {&LabHeader::fill_height_m, "fill height", "m", "\"Fill height (mm)\",\"80\"",
+      {&LabHeader::fill_height_m, "fill height", "m", "\"Fill height (mm)\",\"80\"", "--header \"Fill height=80 mm\"",
        {"fill height", "specimen height", "sample height", "bed height", "initial height"}, true},
-      {&LabHeader::fill_mass_kg, "fill mass", "kg", "\"Fill mass (g)\",\"262.4\"",
+      {&LabHeader::fill_mass_kg, "fill mass", "kg", "\"Fill mass (g)\",\"262.4\"", "--fill-mass with one mass per export, such as --fill-mass \"262.4 g\" \"260.1 g\"",
        {"fill mass", "specimen mass", "sample mass", "mass", "specimen weight", "sample weight", "weight"}, true},
-      {&LabHeader::preload_force_n, "preload", "N", "\"Preload (N)\",\"20\"",
+      {&LabHeader::preload_force_n, "preload", "N", "\"Preload (N)\",\"20\"", "--header \"Preload=20 N\"",
        {"preload", "pre-load", "preload force", "preload value"}, true},
-      {&LabHeader::preload_speed_m_s, "preload speed", "m/s", "\"Preload speed (mm/min)\",\"10\"",
+      {&LabHeader::preload_speed_m_s, "preload speed", "m/s", "\"Preload speed (mm/min)\",\"10\"", "--header \"Preload speed=10 mm/min\"",
        {"preload speed", "pre-load speed", "preload rate", "pre-load rate"}, false},
-      {&LabHeader::test_speed_m_s, "test speed", "m/s", "\"Test speed (mm/min)\",\"10\"",
+      {&LabHeader::test_speed_m_s, "test speed", "m/s", "\"Test speed (mm/min)\",\"10\"", "--header \"Test speed=10 mm/min\"",
        {"test speed", "test rate", "crosshead speed", "rate", "rate 1", "loading rate", "loading speed"}, true},
-      {&LabHeader::unloading_speed_m_s, "unloading speed", "m/s", "\"Unload speed (mm/min)\",\"10\"",
+      {&LabHeader::unloading_speed_m_s, "unloading speed", "m/s", "\"Unload speed (mm/min)\",\"10\"", "--header \"Unload speed=10 mm/min\"",
        {"unload speed", "unloading speed", "return speed", "unload rate", "unloading rate"}, false},
-      {&LabHeader::load_limit_n, "load limit", "N", "\"Load limit (N)\",\"800\"",
+      {&LabHeader::load_limit_n, "load limit", "N", "\"Load limit (N)\",\"800\"", "--header \"Load limit=800 N\"",
        {"load limit", "maximum load", "max load", "target load", "end of test load", "peak load limit"}, true},
-      {&LabHeader::unload_end_n, "unload end", "N", "\"Unload end (N)\",\"5\"",
+      {&LabHeader::unload_end_n, "unload end", "N", "\"Unload end (N)\",\"5\"", "--header \"Unload end=5 N\"",
        {"unload end", "unloading end", "unload limit", "unload end load", "return load", "end load"}, true},
-      {&LabHeader::sample_rate_hz, "sample rate", "Hz", "\"Sample rate (Hz)\",\"500\"",
+      {&LabHeader::sample_rate_hz, "sample rate", "Hz", "\"Sample rate (Hz)\",\"500\"", "--header \"Sample rate=500 Hz\"",
        {"sample rate", "data rate", "sampling rate", "acquisition rate"}, false},
   };
   return fields;
+}
+
+void add_command_line_header(InstronData& data, const std::vector<std::string>& key_values) {
+  for (const std::string& line : key_values) {
+    const auto equals = line.find('=');
+    const auto trim = [](std::string_view text) {
+      const auto first = text.find_first_not_of(" \t");
+      return first == std::string_view::npos ? std::string() : std::string(text.substr(first, text.find_last_not_of(" \t") - first + 1));
+    };
+    if (equals == std::string::npos || trim(std::string_view(line).substr(0, equals)).empty())
+      throw ConfigError(fmt::format("--header '{}': expected KEY=VALUE, such as \"Fill height=80 mm\"", line));
+    data.header.emplace_back(trim(std::string_view(line).substr(0, equals)), trim(std::string_view(line).substr(equals + 1)));
+    data.header_line_numbers.push_back(0);
+  }
 }
 
 LabHeader read_lab_header(const InstronData& data) {
@@ -86,14 +103,27 @@ LabHeader read_lab_header(const InstronData& data) {
       auto& slot = header.*field.member;
       if (slot)
         fail_at(data.path, data.header_line_numbers[entry], data.header[entry].first,
-                fmt::format("a second {} (the first is '{}' on line {})", field.name, slot->label, slot->line));
+                fmt::format("a second {} (the first is '{}' on line {})", field.name, slot->label, slot->line),
+                data.header[entry].second);
       slot = read_quantity(data, entry, field);
     }
   }
+  // Every missing field in one message: a bare raw-data export lacks most of them.
+  std::vector<const LabHeaderField*> missing;
   for (const LabHeaderField& field : lab_header_fields())
-    if (field.required && !(header.*field.member))
-      throw ConfigError(fmt::format("{}: the header gives no {} (a line such as {} above the column names)",
-                                    data.path.string(), field.name, field.example));
+    if (field.required && !(header.*field.member)) missing.push_back(&field);
+  if (missing.size() == 1)
+    throw ConfigError(fmt::format("{}: the header gives no {} (a line such as {} above the column names, or {})",
+                                  data.path.string(), missing[0]->name, missing[0]->example, missing[0]->command_line));
+  if (!missing.empty()) {
+    std::vector<std::string> names, lines;
+    for (const LabHeaderField* field : missing) {
+      names.push_back(field->name);
+      lines.push_back(field->command_line);
+    }
+    throw ConfigError(fmt::format("{}: the header gives no {} (lines such as {} above the column names, or: {})",
+                                  data.path.string(), fmt::join(names, ", "), missing[0]->example, fmt::join(lines, "; ")));
+  }
   return header;
 }
 

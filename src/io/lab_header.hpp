@@ -33,14 +33,22 @@ struct LabHeaderField {
   const char* name;     // "fill mass"
   const char* si_unit;  // "kg"
   const char* example;  // "\"Fill mass (g)\",\"262.4\""
+  const char* command_line;  // how `calib init` takes it instead: "--header \"Fill height=80 mm\""
   std::vector<std::string> spellings;
   bool required;
 };
 const std::vector<LabHeaderField>& lab_header_fields();
 
+// Adds header lines given on the command line ("KEY=VALUE", such as "Fill height=80 mm") to
+// `data`'s header, after its own lines and with line number 0, as if the export had them: a
+// line the export gives too is then "a second" one. Throws ConfigError "--header '<text>':
+// expected KEY=VALUE, such as \"Fill height=80 mm\"" for a line without '=' or without a key.
+void add_command_line_header(InstronData& data, const std::vector<std::string>& key_values);
+
 // Reads the recognised header lines of one export. Throws ConfigError
 // "<file>:<line>: field '<key>': <problem>" for a value it cannot read or a unit that is not
-// one of the field's, and "<file>: the header gives no <name> (a line such as <example>)" for
+// one of the field's ("<file>: --header '<key>=<value>': <problem>" for a command-line line),
+// and "<file>: the header gives no <name> (a line such as <example>)" for
 // a required field that is absent. Unrecognised header lines are left alone.
 LabHeader read_lab_header(const InstronData& data);
 

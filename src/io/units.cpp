@@ -12,16 +12,17 @@ namespace graincal {
 
 const std::vector<UnitInfo>& unit_table() {
   // Exact factors where the definition is exact (inch 0.0254 m, lbf 4.4482216152605 N, psi
-  // = lbf/in^2); min = 60 s.
+  // = lbf/in^2, kgf 9.80665 N by the standard gravity); min = 60 s. Bluehill writes seconds as
+  // "sec".
   static const std::vector<UnitInfo> table = {
       {"m", "m", 1.0},          {"cm", "m", 1e-2},         {"mm", "m", 1e-3},
       {"um", "m", 1e-6},        {"µm", "m", 1e-6},         {"in", "m", 0.0254},
-      {"s", "s", 1.0},          {"ms", "s", 1e-3},         {"min", "s", 60.0},
+      {"s", "s", 1.0},          {"sec", "s", 1.0},         {"ms", "s", 1e-3},         {"min", "s", 60.0},
       {"h", "s", 3600.0},
       {"m/s", "m/s", 1.0},      {"mm/s", "m/s", 1e-3},     {"mm/min", "m/s", 1e-3 / 60},
       {"m/min", "m/s", 1.0 / 60}, {"in/min", "m/s", 0.0254 / 60},
       {"N", "N", 1.0},          {"mN", "N", 1e-3},         {"kN", "N", 1e3},
-      {"lbf", "N", 4.4482216152605},
+      {"daN", "N", 10.0},       {"lbf", "N", 4.4482216152605}, {"kgf", "N", 9.80665},
       {"Pa", "Pa", 1.0},        {"kPa", "Pa", 1e3},        {"MPa", "Pa", 1e6},
       {"GPa", "Pa", 1e9},       {"psi", "Pa", 4.4482216152605 / (0.0254 * 0.0254)},
       {"kg", "kg", 1.0},        {"g", "kg", 1e-3},         {"mg", "kg", 1e-6},
@@ -60,8 +61,11 @@ std::optional<std::string> si_unit_of_field(std::string_view field_name) {
 }
 
 std::optional<double> unit_to_si(std::string_view symbol, std::string_view si_unit) {
+  // The Greek mu (U+03BC) some keyboards give spells the micro sign (U+00B5) of the table.
+  std::string spelled(symbol);
+  if (spelled.starts_with("\xCE\xBC")) spelled.replace(0, 2, "\xC2\xB5");
   for (const UnitInfo& unit : unit_table())
-    if (unit.symbol == symbol && unit.si_unit == si_unit) return unit.to_si;
+    if (unit.symbol == spelled && unit.si_unit == si_unit) return unit.to_si;
   return std::nullopt;
 }
 

@@ -72,8 +72,16 @@ JobInit init_job(const JobInitOptions& o) {
   if (!o.mass_fraction.empty() && o.mass_fraction.size() != o.radius_m.size())
     throw ConfigError(fmt::format("calib init: --mass-fraction gives {} values for {} radii", o.mass_fraction.size(),
                                   o.radius_m.size()));
+  if (!o.fill_masses.empty() && o.fill_masses.size() != o.measurements.size())
+    throw ConfigError(fmt::format("calib init: --fill-mass gives {} masses for {} exports (one per export, in their order)",
+                                  o.fill_masses.size(), o.measurements.size()));
   std::vector<LabHeader> headers;
-  for (const auto& file : o.measurements) headers.push_back(read_lab_header(read_instron_csv(file)));
+  for (std::size_t k = 0; k < o.measurements.size(); ++k) {
+    InstronData data = read_instron_csv(o.measurements[k]);
+    add_command_line_header(data, o.header_lines);
+    if (!o.fill_masses.empty()) add_command_line_header(data, {"Fill mass=" + o.fill_masses[k]});
+    headers.push_back(read_lab_header(data));
+  }
   check_same_lot(headers);
   const LabHeader& lot = headers.front();
 
@@ -148,8 +156,9 @@ JobInit init_job(const JobInitOptions& o) {
   t += fmt::format("run_dir = {}\n", quoted("runs/" + name));
   t += fmt::format("material = {}\n", quoted(relative_to(material_file, job_dir)));
   t += "\n[apparatus]\ntype = \"cylinder_oedometer\"\n";
-  t += fmt::format("diameter_m = {}          # {}: '{}'\n", mm(lot.diameter_m->value_si), lot.file.filename().string(),
-                   lot.diameter_m->label);
+  t += fmt::format("diameter_m = {}          # {}\n", mm(lot.diameter_m->value_si),
+                   lot.diameter_m->line ? fmt::format("{}: '{}'", lot.file.filename().string(), lot.diameter_m->label)
+                                        : fmt::format("--header '{}'", lot.diameter_m->label));
   t += fmt::format("height_m = {}{}\n", mm(height_m), lot.cylinder_height_m ? "" : "            # = the fill height (no cylinder height in the exports)");
   t += fmt::format("fill_height_m = {}\n", mm(fill_height_m));
   if (!o.blank_test.empty())
@@ -184,11 +193,14 @@ JobInit init_job(const JobInitOptions& o) {
     const LabHeader& h = headers[k];
     t += fmt::format("\n[[test]]\nname = {}\nmeasurement = {}\n", quoted(file_safe_name(o.measurements[k].stem().string())),
                      quoted(relative_to(o.measurements[k], job_dir)));
+    const std::string mass_source = h.fill_mass_kg->line          ? fmt::format("'{}'", h.fill_mass_kg->label)
+                                    : o.fill_masses.empty() ? fmt::format("--header '{}'", h.fill_mass_kg->label)
+                                                            : std::string("--fill-mass");
     if (levelled)
-      t += fmt::format("weighed_mass_kg = {}   # '{}': the levelled bed's bulk density, which `calib diagnose` compares\n",
-                       gram(h.fill_mass_kg->value_si), h.fill_mass_kg->label);
+      t += fmt::format("weighed_mass_kg = {}   # {}: the levelled bed's bulk density, which `calib diagnose` compares\n",
+                       gram(h.fill_mass_kg->value_si), mass_source);
     else
-      t += fmt::format("sample_mass_kg = {}        # '{}'\n", gram(h.fill_mass_kg->value_si), h.fill_mass_kg->label);
+      t += fmt::format("sample_mass_kg = {}        # {}\n", gram(h.fill_mass_kg->value_si), mass_source);
   }
   t += fmt::format("\n# Bounds: a factor 5 either side of the material's shear modulus ({}), friction 0.1 to 1.\n",
                    mpa(shear_modulus));

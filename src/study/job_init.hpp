@@ -19,6 +19,10 @@ struct JobInitOptions {
   // How the lab filled: "mass" (each specimen's weighed mass poured in; the default) or
   // "levelled" (filled and levelled at the fill height; the weighed mass is its outcome).
   std::string fill = "mass";
+  // What the exports' headers lack, as `calib init` takes it: header lines for every export
+  // ("Fill height=80 mm"), and one fill mass per export in their order ("262.4 g").
+  std::vector<std::string> header_lines;
+  std::vector<std::string> fill_masses;
 };
 
 struct JobInit {

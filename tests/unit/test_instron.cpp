@@ -111,6 +111,30 @@ TEST(InstronRead, NegativeCompressionIsFlippedPositive) {
   expect_curve(data.curve, {0, 1, 2, 3}, {0, 0.1e-3, 0.2e-3, 0.3e-3}, {-0.2, 5, 12, 30});
 }
 
+TEST(InstronRead, LoadAndTravelTakeTheirSignsEachOnItsOwn) {
+  // A negative load beside a positive "Compressive extension": only the load flips.
+  const InstronData data = read_instron_csv(data_dir / "negative_load_positive_extension.csv");
+  expect_curve(data.curve, {0, 1, 2, 3}, {0, 0.1e-3, 0.2e-3, 0.3e-3}, {-0.2, 5, 12, 30});
+}
+
+TEST(InstronRead, ColumnsFoundByAWordOfTheirNames) {
+  // testXpert-style names in daN and seconds as "sec"; a "Load rate" column before the force and
+  // a results line naming "Maximum load" and "Extension at break" above the names are not read
+  // as columns; "1.234,5" daN groups its thousands.
+  const InstronData data = read_instron_csv(data_dir / "testxpert_words.csv");
+  expect_curve(data.curve, {0, 0.5, 1}, {0, 0.125e-3, 0.25e-3}, {0, 15, 12345});
+  EXPECT_EQ(data.header.size(), 3u);
+}
+
+TEST(InstronRead, DigitGroupsOfThreeAreRead) {
+  // Quoted "1,234.5" in a comma file; a tab file with decimal commas grouping by a space, a
+  // no-break space and a narrow no-break space, in minutes, Greek-mu micrometres and kgf.
+  expect_curve(read_instron_csv(data_dir / "grouped_comma.csv").curve, {0, 1000.5, 2000}, {0, 0.000254, 0.000508},
+               {0, 1234.5 * 4.4482216152605, 12345 * 4.4482216152605});
+  expect_curve(read_instron_csv(data_dir / "grouped_tab_micro_kgf.csv").curve, {0, 30, 60}, {0, 1.2505e-3, 2.5e-3},
+               {0, 1000.25 * 9.80665, 2000 * 9.80665});
+}
+
 TEST(InstronRead, PositiveCompressionIsKept) {
   const InstronData data = read_instron_csv(data_dir / "kilonewton.csv");
   EXPECT_GT(data.curve.force_n.back(), 0);
@@ -163,7 +187,10 @@ INSTANTIATE_TEST_SUITE_P(
                   ":5: field 'Time (s)': time goes backwards (0.001 s after 0.002 s on line 4)"},
         ErrorCase{"TimeBelowZero", "error_time_negative.csv", ":3: field 'Time (s)': time starts below zero (-0.1 s)"},
         ErrorCase{"MixedDecimals", "error_mixed_decimals.csv",
-                  ":4: field 'Time (s)': mixes a decimal point (line 4) and a decimal comma (line 3) in one column"}),
+                  ":4: field 'Time (s)': mixes a decimal point (line 4) and a decimal comma (line 3) in one column"},
+        // "1.234,5" writes a decimal comma after "12.5" wrote a point.
+        ErrorCase{"MixedGroupedDecimals", "error_mixed_grouped_decimals.csv",
+                  ":4: field 'Load (N)': mixes a decimal point (line 3) and a decimal comma (line 4) in one column"}),
     [](const testing::TestParamInfo<ErrorCase>& param) { return std::string(param.param.name); });
 
 // ---- Writing
@@ -278,5 +305,29 @@ TEST(InstronRead, Utf16ExportsReadAsTheirText) {
     expect_curve(data.curve, {0, 0.002, 0.004}, {0, 1e-5, 2.5e-5}, {0, 1.5, 4.25});
     ASSERT_EQ(data.header.size(), 1u) << name;
     EXPECT_EQ(data.header[0].second, "S1 \xC2\xB5m") << name;
+  }
+}
+
+// ---- A lot's exports
+
+TEST(LotExportFiles, AFolderStandsForItsCsvFilesInNaturalOrder) {
+  const auto dir = std::filesystem::temp_directory_path() / "graincal_lot_exports";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir / "sub.csv");  // a folder, not an export
+  for (const char* name : {"Specimen_RawData_10.csv", "Specimen_RawData_2.csv", "specimen_rawdata_1.CSV", "notes.txt"})
+    std::ofstream(dir / name) << "x\n";
+  const auto single = data_dir / "basic.csv";
+  const std::vector<std::filesystem::path> files = lot_export_files({single, dir});
+  const std::vector<std::filesystem::path> expected{single, dir / "specimen_rawdata_1.CSV", dir / "Specimen_RawData_2.csv",
+                                                    dir / "Specimen_RawData_10.csv"};
+  EXPECT_EQ(files, expected);
+  std::filesystem::remove_all(dir / "sub.csv");
+  for (const char* name : {"Specimen_RawData_10.csv", "Specimen_RawData_2.csv", "specimen_rawdata_1.CSV"})
+    std::filesystem::remove(dir / name);
+  try {
+    lot_export_files({dir});
+    ADD_FAILURE() << "a folder without exports was accepted";
+  } catch (const ConfigError& error) {
+    EXPECT_EQ(std::string(error.what()), dir.string() + ": holds no .csv file");
   }
 }

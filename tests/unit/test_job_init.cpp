@@ -6,6 +6,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 #include <string>
 
 #include <fmt/format.h>
@@ -151,8 +152,65 @@ TEST(JobInit, AMissingHeaderFieldIsAskedForByName) {
   }();
   files[0] = edited_copy(files[0], dir / "specimen_1.csv", mass_line, "");
   EXPECT_EQ(init_error(options_for(files, dir / "job.toml")),
-            fmt::format("{}: the header gives no fill mass (a line such as \"Fill mass (g)\",\"262.4\" above the column names)",
+            fmt::format("{}: the header gives no fill mass (a line such as \"Fill mass (g)\",\"262.4\" above the column names, "
+                        "or --fill-mass with one mass per export, such as --fill-mass \"262.4 g\" \"260.1 g\")",
                         files[0].string()));
+}
+
+TEST(JobInit, AnExportWithoutAHeaderIsAskedForEveryFieldAtOnce) {
+  // A bare raw-data export: the column names and the rows only.
+  const fs::path dir = fresh_dir("graincal_job_init_bare_export");
+  const fs::path file = dir / "Specimen_RawData_1.csv";
+  std::ofstream(file) << "\"Time\",\"Extension\",\"Load\"\n\"(sec)\",\"(mm)\",\"(N)\"\n0,0,0\n1,0.1,5\n2,0.2,12\n";
+  EXPECT_EQ(init_error(options_for({file}, dir / "job.toml")),
+            file.string() +
+                ": the header gives no specimen diameter, fill height, fill mass, preload, test speed, load limit, unload end "
+                "(lines such as \"Specimen diameter (mm)\",\"100\" above the column names, or: --header \"Specimen "
+                "diameter=100 mm\"; --header \"Fill height=80 mm\"; --fill-mass with one mass per export, such as "
+                "--fill-mass \"262.4 g\" \"260.1 g\"; --header \"Preload=20 N\"; --header \"Test speed=10 mm/min\"; "
+                "--header \"Load limit=800 N\"; --header \"Unload end=5 N\")");
+}
+
+TEST(JobInit, WhatTheHeadersLackComesFromTheCommandLine) {
+  // Exports without their diameter and fill-mass lines, with --header and --fill-mass, write the
+  // job the full exports write, but for the comments that say where each value came from.
+  const fs::path full_dir = fresh_dir("graincal_job_init_full"), bare_dir = fresh_dir("graincal_job_init_bare");
+  const std::vector<std::pair<std::string, std::string>> lines{{"\"Specimen diameter (mm)\",\"40\"", "\"Fill mass (g)\",\"18.9\""},
+                                                               {"\"Specimen diameter (mm)\";\"40\"", "\"Specimen mass (g)\";\"19,3\""},
+                                                               {"Diameter\t40 mm", "Sample mass\t19.0 g"}};
+  std::vector<fs::path> full, bare;
+  for (std::size_t k = 0; k < 3; ++k) {
+    const fs::path from = specimens(kCiLot)[k], name = from.filename();
+    full.push_back(edited_copy(from, full_dir / name, lines[k].first, lines[k].first));
+    edited_copy(from, bare_dir / name, lines[k].first, "");
+    bare.push_back(edited_copy(bare_dir / name, bare_dir / name, lines[k].second, ""));
+  }
+  JobInitOptions with_lines = options_for(bare, bare_dir / "job.toml");
+  with_lines.header_lines = {"Specimen diameter = 40 mm"};
+  with_lines.fill_masses = {"18.9 g", "0.0193 kg", "19 g"};
+  const auto without_comments = [](const std::string& text) {
+    std::string out, line;
+    std::istringstream in(text);
+    while (std::getline(in, line)) out += line.substr(0, line.find('#')) + "\n";
+    return out;
+  };
+  const std::string bare_job = init_job(with_lines).job_text;
+  EXPECT_EQ(without_comments(bare_job), without_comments(init_job(options_for(full, full_dir / "job.toml")).job_text));
+  EXPECT_NE(bare_job.find("diameter_m = \"40 mm\"          # --header 'Specimen diameter'\n"), std::string::npos) << bare_job;
+  EXPECT_NE(bare_job.find("sample_mass_kg = \"19.3 g\"        # --fill-mass\n"), std::string::npos) << bare_job;
+
+  with_lines.fill_masses.pop_back();
+  EXPECT_EQ(init_error(with_lines), "calib init: --fill-mass gives 2 masses for 3 exports (one per export, in their order)");
+  with_lines.fill_masses = {"18.9 g", "19.3 g", "19 mm"};
+  EXPECT_EQ(init_error(with_lines), bare[2].string() + ": --header 'Fill mass=19 mm': 'mm' in \"19 mm\" is a unit of m, not of kg "
+                                                       "(give one of kg, g, mg)");
+  // A line the export gives too is a second one.
+  JobInitOptions twice = options_for(full, full_dir / "job.toml");
+  twice.header_lines = {"Diameter=40 mm"};
+  EXPECT_EQ(init_error(twice), full[0].string() + ": --header 'Diameter=40 mm': a second specimen diameter (the first is "
+                                                  "'Specimen diameter (mm)' on line 12)");
+  twice.header_lines = {"Diameter 40 mm"};
+  EXPECT_EQ(init_error(twice), "--header 'Diameter 40 mm': expected KEY=VALUE, such as \"Fill height=80 mm\"");
 }
 
 TEST(JobInit, AHeaderUnitOfAnotherQuantityIsAnError) {
@@ -163,7 +221,7 @@ TEST(JobInit, AHeaderUnitOfAnotherQuantityIsAnError) {
     FAIL() << "accepted";
   } catch (const ConfigError& e) {
     const std::string message = e.what();
-    EXPECT_NE(message.find(": field 'Preload (mm)': 'mm' in \"20 mm\" is a unit of m, not of N (give one of N, mN, kN, lbf)"),
+    EXPECT_NE(message.find(": field 'Preload (mm)': 'mm' in \"20 mm\" is a unit of m, not of N (give one of N, mN, kN, daN, lbf, kgf)"),
               std::string::npos)
         << message;
   }

@@ -239,7 +239,7 @@ TEST(SlurmConfig, BadExecutorFieldsNameFileLineAndField) {
             ":6: field 'executor.account': '' is not a Slurm name (1 to 64 of A-Z a-z 0-9 _ . -, starting with a letter "
             "or digit)");
   EXPECT_EQ(executor_error("kind = \"slurm\"\ntime_limit_s = \"2 days\""),
-            ":6: field 'executor.time_limit_s': unknown unit 'days' in \"2 days\" (units of s: s, ms, min, h)");
+            ":6: field 'executor.time_limit_s': unknown unit 'days' in \"2 days\" (units of s: s, sec, ms, min, h)");
   EXPECT_EQ(executor_error("kind = \"slurm\"\nextra_args = [\"--wrap=id\"]"),
             ":6: field 'executor.extra_args': '--wrap=id' is not an sbatch option graincal passes on (--qos=NAME, "
             "--constraint=NAME, --reservation=NAME, --mem-per-cpu=N[K|M|G], --mem=N[K|M|G], --exclusive, --nice=N)");

@@ -36,8 +36,10 @@ const UnitCase kCases[] = {
     {"80 mm", "m", 0.08},
     {"350 um", "m", 3.5e-4},
     {"350 µm", "m", 3.5e-4},
+    {"350 \xCE\xBCm", "m", 3.5e-4},  // the Greek mu spells the micro sign
     {"1 in", "m", 0.0254},
     {"3 s", "s", 3},
+    {"3 sec", "s", 3},
     {"250 ms", "s", 0.25},
     {"1.5 min", "s", 90},
     {"2 h", "s", 7200},
@@ -50,6 +52,8 @@ const UnitCase kCases[] = {
     {"500 mN", "N", 0.5},
     {"0.8 kN", "N", 800},
     {"1 lbf", "N", 0.45359237 * 9.80665},
+    {"8 daN", "N", 80},
+    {"1 kgf", "N", 9.80665},
     {"100 Pa", "Pa", 100},
     {"100 kPa", "Pa", 1e5},
     {"11 MPa", "Pa", 11e6},
@@ -121,10 +125,10 @@ TEST(UnitTable, NumberFormsAndBadQuantities) {
   EXPECT_DOUBLE_EQ(*parse_quantity("80mm", "m"), 0.08);
   EXPECT_DOUBLE_EQ(*parse_quantity("  +1.5e1 mm ", "m"), 0.015);
   EXPECT_DOUBLE_EQ(*parse_quantity("-2 mm", "m"), -0.002);
-  EXPECT_EQ(parse_quantity("10 MN", "N").error(), "unknown unit 'MN' in \"10 MN\" (units of N: N, mN, kN, lbf)");
+  EXPECT_EQ(parse_quantity("10 MN", "N").error(), "unknown unit 'MN' in \"10 MN\" (units of N: N, mN, kN, daN, lbf, kgf)");
   EXPECT_EQ(parse_quantity("10 mm", "m/s").error(),
             "'mm' in \"10 mm\" is a unit of m, not of m/s (give one of m/s, mm/s, mm/min, m/min, in/min)");
-  EXPECT_EQ(parse_quantity("10", "N").error(), "\"10\" has no unit (give one of N, mN, kN, lbf, or write a plain number in N)");
+  EXPECT_EQ(parse_quantity("10", "N").error(), "\"10\" has no unit (give one of N, mN, kN, daN, lbf, kgf, or write a plain number in N)");
   EXPECT_EQ(parse_quantity("mm", "m").error(), "\"mm\" is not a number with a unit (units of m: m, cm, mm, um, µm, in)");
   EXPECT_EQ(parse_quantity("10,5 mm", "m").error(), "unknown unit ',5 mm' in \"10,5 mm\" (units of m: m, cm, mm, um, µm, in)");
 }
@@ -183,7 +187,7 @@ INSTANTIATE_TEST_SUITE_P(
         BadUnitCase{"job_unit_wrong_quantity.toml", ":13: field 'protocol.loading_speed_m_s': 'mm' in \"500 mm\" is a unit "
                                                     "of m, not of m/s (give one of m/s, mm/s, mm/min, m/min, in/min)"},
         BadUnitCase{"job_unit_missing.toml", ":12: field 'protocol.target_force_n': \"785\" has no unit (give one of N, mN, "
-                                             "kN, lbf, or write a plain number in N)"},
+                                             "kN, daN, lbf, kgf, or write a plain number in N)"},
         BadUnitCase{"job_unit_on_dimensionless.toml",
                     ":34: field 'free[1].upper': expected a number (this field has no unit, so no unit string)"},
         BadUnitCase{"job_unit_in_array.toml", ":18: field 'particles.radius_m': 'kg' in \"4 kg\" is a unit of kg, not of m "
