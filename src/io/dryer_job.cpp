@@ -18,16 +18,6 @@ const Keys kFlowKeys = {"settle_s", "warm_up_s", "measure_s", "sample_interval_s
                         "dead_speed_fraction", "bin_size_m", "fill_solid_fraction"};
 const Keys kNumericsKeys = {"timestep_fraction", "stiffness_scale", "wall_time_limit_s", "packing_seed"};
 
-// A sorted list of friction coefficients without repeats.
-std::vector<double> frictions(const Section& s, const std::string& key) {
-  std::vector<double> v = s.numbers(key);
-  for (double x : v)
-    if (!(x >= 0 && x <= 2)) s.error_at(nullptr, key, fmt::format("{} is outside [0, 2]", x));
-  std::sort(v.begin(), v.end());
-  if (std::adjacent_find(v.begin(), v.end()) != v.end()) s.error_at(nullptr, key, "a value is listed twice");
-  return v;
-}
-
 }  // namespace
 
 const std::vector<ConfigSection>& dryer_job_sections() {
@@ -74,8 +64,8 @@ DryerJob load_dryer_job(const std::filesystem::path& path) {
   }
   if (s) {
     s->only(kSweepKeys);
-    if (s->has("grain_wall_friction")) job.wall_frictions = frictions(*s, "grain_wall_friction");
-    if (s->has("particle_friction")) job.particle_frictions = frictions(*s, "particle_friction");
+    if (s->has("grain_wall_friction")) job.wall_frictions = s->sweep_values("grain_wall_friction", 0, 2);
+    if (s->has("particle_friction")) job.particle_frictions = s->sweep_values("particle_friction", 0, 2);
   }
   if (f) {
     f->only(kFlowKeys);

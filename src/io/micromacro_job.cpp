@@ -19,16 +19,6 @@ const Keys kProtocolKeys = {"confining_pressure_pa", "strain_window_start", "str
 const Keys kNumericsKeys = {"timestep_fraction", "servo_speed", "servo_band", "compaction_speed_fraction",
                             "stress_tolerance", "unbalanced_force_tolerance", "wall_time_limit_s", "packing_seed"};
 
-// A sorted list without repeats.
-std::vector<double> sweep(const Section& s, const std::string& key, double lo, double hi) {
-  std::vector<double> v = s.numbers(key);
-  for (double x : v)
-    if (!(x >= lo && x <= hi)) s.error_at(nullptr, key, fmt::format("{} is outside [{}, {}]", x, lo, hi));
-  std::sort(v.begin(), v.end());
-  if (std::adjacent_find(v.begin(), v.end()) != v.end()) s.error_at(nullptr, key, "a value is listed twice");
-  return v;
-}
-
 }  // namespace
 
 const std::vector<ConfigSection>& micromacro_job_sections() {
@@ -63,8 +53,8 @@ MicroMacroJob load_micromacro_job(const std::filesystem::path& path) {
   }
   if (auto c = root.sub("contact")) {
     c->only(kContactKeys);
-    if (c->has("normal_stiffnesses_n_m")) job.normal_stiffnesses_n_per_m = sweep(*c, "normal_stiffnesses_n_m", 1e-6, 1e12);
-    if (c->has("stiffness_ratios")) job.stiffness_ratios = sweep(*c, "stiffness_ratios", 0.01, 10);
+    if (c->has("normal_stiffnesses_n_m")) job.normal_stiffnesses_n_per_m = c->sweep_values("normal_stiffnesses_n_m", 1e-6, 1e12);
+    if (c->has("stiffness_ratios")) job.stiffness_ratios = c->sweep_values("stiffness_ratios", 0.01, 10);
     t.contact.friction = c->in_range("friction", 0, 10, t.contact.friction);
     t.contact.restitution = c->number("restitution", t.contact.restitution);
     // core/pair_coefficients.hpp linear_pair: LIGGGHTS' range of restitution.

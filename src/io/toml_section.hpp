@@ -110,6 +110,16 @@ class Section {
     return out;
   }
 
+  // A sweep's values: numbers() within [lo, hi], sorted, none listed twice.
+  std::vector<double> sweep_values(const std::string& key, double lo, double hi) const {
+    std::vector<double> v = numbers(key);
+    for (double x : v)
+      if (!(x >= lo && x <= hi)) error_at(nullptr, key, fmt::format("{} is outside [{}, {}]", x, lo, hi));
+    std::sort(v.begin(), v.end());
+    if (std::adjacent_find(v.begin(), v.end()) != v.end()) error_at(nullptr, key, "a value is listed twice");
+    return v;
+  }
+
   std::vector<std::string> texts(const std::string& key) const {
     const toml::node* node = table_->get(key);
     if (!node) return {};
