@@ -232,9 +232,8 @@ NumberText normalised_number(std::string text, char delimiter) {
   return {text, point != std::string::npos ? '.' : '\0'};
 }
 
-std::optional<double> to_number(const std::string& field, char delimiter) {
-  const std::string text = normalised_number(field, delimiter).text;
-  std::string_view view = text;
+// The number of a normalised_number() text.
+std::optional<double> number_of(std::string_view view) {
   if (view.starts_with('+')) view.remove_prefix(1);  // from_chars rejects a leading '+'
   double value = 0;
   const auto [end, error] = std::from_chars(view.data(), view.data() + view.size(), value);
@@ -242,10 +241,15 @@ std::optional<double> to_number(const std::string& field, char delimiter) {
   return value;
 }
 
-double parse_number(const std::string& text, char delimiter, const Where& where) {
-  const std::optional<double> value = to_number(text, delimiter);
-  if (!value) fail_at(where, fmt::format("cannot read '{}' as a number", text));
-  if (!std::isfinite(*value)) fail_at(where, fmt::format("value '{}' is not finite", text));
+std::optional<double> to_number(const std::string& field, char delimiter) {
+  return number_of(normalised_number(field, delimiter).text);
+}
+
+// `field` as written (for the message) and its normalised_number().
+double parse_number(const std::string& field, const NumberText& number, const Where& where) {
+  const std::optional<double> value = number_of(number.text);
+  if (!value) fail_at(where, fmt::format("cannot read '{}' as a number", field));
+  if (!std::isfinite(*value)) fail_at(where, fmt::format("value '{}' is not finite", field));
   return *value;
 }
 
@@ -396,13 +400,13 @@ Curve parse_rows(const std::vector<Line>& lines, std::size_t first, const Column
       const Column& column = *columns[q];
       const Where where{path, lines[i].number, column.label};
       const std::string& text = fields[column.index];
-      const char mark = normalised_number(text, delimiter).decimal_mark;
-      if (mark == '.' && point_line[q] == 0) point_line[q] = lines[i].number;
-      if (mark == ',' && comma_line[q] == 0) comma_line[q] = lines[i].number;
+      const NumberText number = normalised_number(text, delimiter);
+      if (number.decimal_mark == '.' && point_line[q] == 0) point_line[q] = lines[i].number;
+      if (number.decimal_mark == ',' && comma_line[q] == 0) comma_line[q] = lines[i].number;
       if (point_line[q] != 0 && comma_line[q] != 0)
         fail_at(where, fmt::format("mixes a decimal point (line {}) and a decimal comma (line {}) in one column",
                                    point_line[q], comma_line[q]));
-      targets[q]->push_back(parse_number(text, delimiter, where) * column.to_si);
+      targets[q]->push_back(parse_number(text, number, where) * column.to_si);
     }
     // Time starts at zero or later and never runs backwards.
     const std::vector<double>& t = curve.time_s;

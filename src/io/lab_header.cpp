@@ -86,9 +86,9 @@ void add_command_line_header(InstronData& data, const std::vector<std::string>& 
       const auto first = text.find_first_not_of(" \t");
       return first == std::string_view::npos ? std::string() : std::string(text.substr(first, text.find_last_not_of(" \t") - first + 1));
     };
-    if (equals == std::string::npos || trim(std::string_view(line).substr(0, equals)).empty())
-      throw ConfigError(fmt::format("--header '{}': expected KEY=VALUE, such as \"Fill height=80 mm\"", line));
-    data.header.emplace_back(trim(std::string_view(line).substr(0, equals)), trim(std::string_view(line).substr(equals + 1)));
+    const std::string key = equals == std::string::npos ? std::string() : trim(std::string_view(line).substr(0, equals));
+    if (key.empty()) throw ConfigError(fmt::format("--header '{}': expected KEY=VALUE, such as \"Fill height=80 mm\"", line));
+    data.header.emplace_back(key, trim(std::string_view(line).substr(equals + 1)));
     data.header_line_numbers.push_back(0);
   }
 }
