@@ -22,6 +22,24 @@ double DryerChannel::baffle_tip_z_m(std::size_t k) const {
   return baffle_root_z_m(k) - baffle_length_m * std::sin(baffle_angle_rad(*this));
 }
 
+// The cross-section at any point of the axis is the disc of the nearest member: with the
+// members c = (aspect - 1) r apart, pi integral of (r^2 - u^2) over the three pieces gives
+// pi (2 r^2 c - c^3 / 6 + 4 r^3 / 3) (4/3 pi r^3 at c = 0; valid while c < 2 r).
+double DryerGrain::volume_m3() const {
+  const double r = member_radius_m, c = (clump_aspect_ratio - 1) * r;
+  return std::numbers::pi * (2 * r * r * c - c * c * c / 6 + 4 * r * r * r / 3);
+}
+
+ElasticMaterial dryer_flow_particle(const DryerTest& t) {
+  ElasticMaterial m = t.material.particle;
+  m.shear_modulus_pa *= t.numerics.stiffness_scale;
+  return m;
+}
+
+double dryer_timestep_s(const DryerTest& t) {
+  return t.numerics.timestep_fraction * rayleigh_time_s(dryer_flow_particle(t), t.grain.member_radius_m);
+}
+
 std::optional<DryerProblem> find_dryer_problem(const DryerTest& t) {
   const DryerChannel& c = t.channel;
   const DryerGrain& g = t.grain;

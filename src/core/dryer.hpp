@@ -39,6 +39,7 @@ struct DryerGrain {
   double member_radius_m = 1.6e-3;  // width 3.2 mm
   double clump_aspect_ratio = 2.0;        // length 6.4 mm
   double length_m() const { return 2 * clump_aspect_ratio * member_radius_m; }
+  double volume_m3() const;  // of the union of the three spheres
 };
 
 struct DryerFlow {
@@ -78,6 +79,13 @@ struct DryerTest {
   std::uint32_t packing_seed = 1;
 };
 nlohmann::json to_json(const DryerTest& test);
+
+// The grain's elastic material for the flow: the material's, its shear modulus scaled by
+// numerics.stiffness_scale.
+ElasticMaterial dryer_flow_particle(const DryerTest& test);
+// The time step of a test: numerics.timestep_fraction of the Rayleigh time of a member
+// sphere at the scaled shear modulus (both engines).
+double dryer_timestep_s(const DryerTest& test);
 
 // What makes a test impossible to run, with the job file's section and field it comes from
 // (the job reader names the file and line; the engine refuses the test with it).

@@ -10,7 +10,7 @@ namespace graincal {
 namespace {
 
 using Keys = std::vector<std::string>;
-const Keys kSweepJobKeys = {"name", "run_dir", "parallel_runs", "material", "apparatus", "grain", "sweep", "flow", "numerics"};
+const Keys kSweepJobKeys = {"name", "engine", "run_dir", "parallel_runs", "material", "apparatus", "grain", "sweep", "flow", "numerics"};
 const Keys kApparatusKeys = {"type", "width_m", "depth_m", "baffle_count", "baffle_spacing_m", "baffle_angle_deg", "baffle_length_m"};
 const Keys kGrainKeys = {"member_radius_m", "clump_aspect_ratio"};
 const Keys kSweepKeys = {"grain_wall_friction", "particle_friction"};
@@ -41,6 +41,9 @@ DryerJob load_dryer_job(const std::filesystem::path& path) {
   job.name = root.text("name");
   job.run_dir = resolve_relative_to(path, root.text("run_dir", "runs/" + job.name));
   job.parallel_runs = static_cast<int>(root.integer("parallel_runs", 1, 64, 2));
+  job.engine = root.text("engine", job.engine);
+  if (job.engine != "native" && job.engine != "liggghts")
+    root.error_at(nullptr, "engine", fmt::format("'{}' is not 'native' or 'liggghts'", job.engine));
   DryerTest& t = job.base;
   t.material = load_material_file(resolve_relative_to(path, root.text("material")));
 

@@ -1,5 +1,5 @@
 #pragma once
-// The job file of `calib sweep`: an apparatus (the dryer channel of
+// The job file of `calib sweep`: an engine, an apparatus (the dryer channel of
 // seeds/mixed_flow_dryer_particle_motion.txt, the one kind a sweep runs so far), its grain,
 // the flow's measurement, and the grid of wall and particle friction to run it over. Every
 // error names the file, the line and the field.
@@ -17,6 +17,7 @@ struct DryerJob {
   std::filesystem::path source_path;
   std::filesystem::path run_dir;
   int parallel_runs = 2;
+  std::string engine = "native";  // or "liggghts" (serial runs: fix multisphere)
   DryerTest base;  // its wall and particle friction are set per case
   // The paper's Table 1: wall friction 0.1 to 0.9 x particle friction 0.1, 0.5, 0.9.
   std::vector<double> wall_frictions{0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9};

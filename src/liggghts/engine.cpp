@@ -18,6 +18,8 @@
 #include "core/scenario_json.hpp"
 #include "liggghts/chamber_deck.hpp"
 #include "liggghts/deck_writer.hpp"
+#include "liggghts/dryer_deck.hpp"
+#include "liggghts/dryer_output.hpp"
 #include "liggghts/output_parser.hpp"
 #include "runner/launcher.hpp"
 #include "runner/process.hpp"
@@ -297,6 +299,53 @@ Expected<ChamberResult> LiggghtsEngine::run_chamber(const ChamberTest& test, con
   result.steps = result.series.time_s.empty() ? 0 : result.series.time_s.back() / result.timestep_s;
   result.particle_steps = result.steps * static_cast<double>(result.particle_count);
   result.wall_time_s = outcome.wall_time_s;
+  return result;
+}
+
+Expected<DryerResult> LiggghtsEngine::run_dryer(const DryerTest& test, const fs::path& work_dir,
+                                                const std::function<void(const std::string&)>& progress) const {
+  if (options_.mpi_ranks > 1)
+    return fail(Failure::Kind::engine_error, "the dryer's grains need a serial LIGGGHTS run: PUBLIC LIGGGHTS runs fix multisphere on one rank");
+  const double limit = test.numerics.wall_time_limit_s;
+  const ProcessSpec spec = liggghts_process(options_, work_dir, limit);
+  if (!launcher_->holds_earlier_run(work_dir, spec.output_path)) write_files(work_dir, write_dryer_deck(test));
+  const DryerDeckSteps steps = dryer_deck_steps(test);
+  const double total_s =
+      static_cast<double>(steps.pour + steps.warm_up + steps.sample_every * steps.samples) * dryer_timestep_s(test);
+  const std::string label = fmt::format("dryer (wall friction {:g}, particle friction {:g})", test.grain_wall_friction,
+                                        test.particle_friction);
+  double last_said_s = 0;
+  const auto tick = [&](double elapsed) {
+    if (!progress || elapsed < last_said_s + 30) return;
+    const auto t = last_series_time(read_text_file(work_dir / kDryerProgressFile));
+    if (!t || !(*t > 0)) return;
+    last_said_s = elapsed;
+    progress(fmt::format("{}: LIGGGHTS t = {:.2f} of {:.2f} s ({:.0f} %), {:.0f} s left", label, *t, total_s,
+                         100 * *t / total_s, elapsed * (total_s - *t) / *t));
+  };
+  const ProcessOutcome outcome = launcher_->run(spec, tick, options_.cancel);
+  if (auto failure = check_run(outcome, work_dir, "GRAINCAL_DRYER_DONE", limit)) return tl::unexpected(*failure);
+  DryerOutputs o;
+  o.members_name = (work_dir / kDryerMembersDump).string();
+  o.flow_name = (work_dir / kDryerFlowDump).string();
+  o.forces_name = (work_dir / kDryerForcesFile).string();
+  auto members = parse_dump_frames(read_text_file(work_dir / kDryerMembersDump), o.members_name, kDryerMemberColumns);
+  if (!members) return tl::unexpected(members.error());
+  if (members->size() != 1) return fail(Failure::Kind::parse, o.members_name + ": expected one frame");
+  o.members = std::move(members->front());
+  auto flow = parse_dump_frames(read_text_file(work_dir / kDryerFlowDump), o.flow_name, kDryerFlowColumns);
+  if (!flow) return tl::unexpected(flow.error());
+  o.flow = std::move(*flow);
+  auto forces = parse_numeric_rows(read_text_file(work_dir / kDryerForcesFile), o.forces_name, 4);
+  if (!forces) return tl::unexpected(forces.error());
+  o.forces = std::move(*forces);
+  const fs::path overlap_path = work_dir / kDryerOverlapFile;
+  auto overlaps = parse_numeric_rows(read_text_file(overlap_path), overlap_path.string(), 2);
+  if (!overlaps) return tl::unexpected(overlaps.error());
+  o.overlaps = std::move(*overlaps);
+  auto result = dryer_result_from_outputs(test, o);
+  if (!result) return result;
+  result->wall_time_s = outcome.wall_time_s;
   return result;
 }
 

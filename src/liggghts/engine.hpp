@@ -2,11 +2,13 @@
 // The LIGGGHTS engine: deck writer -> runner -> output parser.
 #include <atomic>
 #include <filesystem>
+#include <functional>
 #include <memory>
 #include <mutex>
 #include <string>
 
 #include "core/chamber.hpp"
+#include "core/dryer.hpp"
 #include "core/engine.hpp"
 #include "core/packing.hpp"
 #include "liggghts/deck_writer.hpp"
@@ -42,6 +44,10 @@ class LiggghtsEngine final : public Engine {
                                       const std::filesystem::path& work_dir, const ProgressFn& progress) const;
   // The cuboid chamber test (liggghts/chamber_deck.hpp): its deck run in work_dir and read back.
   Expected<ChamberResult> run_chamber(const ChamberTest& test, const std::filesystem::path& work_dir) const;
+  // The dryer channel (liggghts/dryer_deck.hpp), serial only (fix multisphere): its deck run in
+  // work_dir and read back (liggghts/dryer_output.hpp); `progress` gets a line now and then.
+  Expected<DryerResult> run_dryer(const DryerTest& test, const std::filesystem::path& work_dir,
+                                  const std::function<void(const std::string&)>& progress = {}) const;
 
  private:
   // The compression deck (or the clump deck, which fills too) run in work_dir and read back.

@@ -1,7 +1,9 @@
 #include "liggghts/output_parser.hpp"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <functional>
 #include <numbers>
 #include <sstream>
 #include <vector>
@@ -78,12 +80,73 @@ Expected<Packing> parse_dump(const std::string& text, const std::string& source_
   return packing;
 }
 
+Expected<std::vector<DumpFrame>> parse_dump_frames(const std::string& text, const std::string& source_name,
+                                                  const std::vector<std::string>& columns) {
+  std::vector<DumpFrame> frames;
+  std::istringstream in(text);
+  std::string line;
+  std::size_t line_no = 0;
+  const auto next = [&](std::string& out) {
+    ++line_no;
+    return static_cast<bool>(std::getline(in, out));
+  };
+  // The first word of the line just read as a whole number >= 0.
+  const auto whole = [&](long& value) {
+    const auto words = split_ws(line);
+    if (words.empty()) return false;
+    const auto* end = words[0].data() + words[0].size();
+    auto [ptr, ec] = std::from_chars(words[0].data(), end, value);
+    return ec == std::errc() && ptr == end && value >= 0;
+  };
+  const auto bad = [&](const std::string& what) {
+    return fail(Failure::Kind::parse, fmt::format("{}:{}: {}", source_name, line_no, what));
+  };
+  while (next(line)) {
+    if (line.empty()) continue;
+    if (line.rfind("ITEM: TIMESTEP", 0) != 0) return bad("expected 'ITEM: TIMESTEP'");
+    DumpFrame frame;
+    long atoms = 0;
+    if (!next(line) || !whole(frame.step)) return bad("expected a time step");
+    if (!frames.empty() && frame.step <= frames.back().step) return bad("the time steps do not increase");
+    if (!next(line) || line.rfind("ITEM: NUMBER OF ATOMS", 0) != 0) return bad("expected 'ITEM: NUMBER OF ATOMS'");
+    if (!next(line) || !whole(atoms)) return bad("expected a number of atoms");
+    if (!next(line) || line.rfind("ITEM: BOX BOUNDS", 0) != 0) return bad("expected 'ITEM: BOX BOUNDS'");
+    for (int k = 0; k < 3; ++k)
+      if (!next(line)) return bad("the box bounds end early");
+    if (!next(line) || line.rfind("ITEM: ATOMS", 0) != 0) return bad("expected 'ITEM: ATOMS'");
+    const auto names = split_ws(line.substr(11));
+    std::vector<std::size_t> index;
+    for (const std::string& c : columns) {
+      const auto it = std::find(names.begin(), names.end(), c);
+      if (it == names.end()) return bad(fmt::format("the dump has no column '{}'", c));
+      index.push_back(static_cast<std::size_t>(it - names.begin()));
+    }
+    frame.values.reserve(static_cast<std::size_t>(atoms) * columns.size());
+    for (long a = 0; a < atoms; ++a) {
+      if (!next(line)) return bad(fmt::format("the frame of step {} ends after {} of {} atoms", frame.step, a, atoms));
+      const auto words = split_ws(line);
+      if (words.size() != names.size()) return bad(fmt::format("expected {} columns, found {}", names.size(), words.size()));
+      for (std::size_t k : index) {
+        double v = 0;
+        if (!to_double(words[k], v) || !std::isfinite(v))
+          return fail(Failure::Kind::nan, fmt::format("{}:{}: '{}' is not a finite number", source_name, line_no, words[k]));
+        frame.values.push_back(v);
+      }
+    }
+    frame.atoms = static_cast<std::size_t>(atoms);
+    frames.push_back(std::move(frame));
+  }
+  if (frames.empty()) return fail(Failure::Kind::parse, source_name + ": no dump frame");
+  return frames;
+}
+
 namespace {
 
-// The data rows of a deck's series file: `columns` finite numbers each, the second a stage id
-// (a small whole number); '#' lines are titles.
-Expected<std::vector<std::vector<double>>> series_rows(const std::string& text, const std::string& source_name,
-                                                       std::size_t columns) {
+// The rows of `columns` finite numbers; `check` (if any) may refuse a row by its words with
+// a message that follows "<file>:<line>: ".
+using RowCheck = std::function<std::optional<std::string>(const std::vector<double>&, const std::vector<std::string>&)>;
+Expected<std::vector<std::vector<double>>> checked_rows(const std::string& text, const std::string& source_name,
+                                                        std::size_t columns, const RowCheck& check) {
   std::vector<std::vector<double>> rows;
   std::istringstream in(text);
   std::string line;
@@ -99,16 +162,33 @@ Expected<std::vector<std::vector<double>>> series_rows(const std::string& text, 
     for (std::size_t c = 0; c < columns; ++c)
       if (!to_double(words[c], v[c]) || !std::isfinite(v[c]))
         return fail(Failure::Kind::nan, fmt::format("{}:{}: '{}' is not a finite number", source_name, line_no, words[c]));
-    // The deck's stage ids are small whole numbers; anything else is no series of a deck.
-    if (!(v[1] >= 0 && v[1] <= 99 && v[1] == std::floor(v[1])))
-      return fail(Failure::Kind::parse, fmt::format("{}:{}: stage '{}' is not a stage number", source_name, line_no, words[1]));
+    if (check)
+      if (const auto problem = check(v, words))
+        return fail(Failure::Kind::parse, fmt::format("{}:{}: {}", source_name, line_no, *problem));
     rows.push_back(std::move(v));
   }
   if (rows.empty()) return fail(Failure::Kind::parse, source_name + ": no data rows");
   return rows;
 }
 
+// The data rows of a deck's series file, the second column a stage id (a small whole number).
+Expected<std::vector<std::vector<double>>> series_rows(const std::string& text, const std::string& source_name,
+                                                       std::size_t columns) {
+  // The deck's stage ids are small whole numbers; anything else is no series of a deck.
+  return checked_rows(text, source_name, columns,
+                      [](const std::vector<double>& v, const std::vector<std::string>& words) -> std::optional<std::string> {
+                        if (v[1] >= 0 && v[1] <= 99 && v[1] == std::floor(v[1])) return std::nullopt;
+                        return fmt::format("stage '{}' is not a stage number", words[1]);
+                      });
+}
+
 }  // namespace
+
+Expected<std::vector<std::vector<double>>> parse_numeric_rows(const std::string& text, const std::string& source_name,
+                                                             std::size_t columns) {
+  return checked_rows(text, source_name, columns, {});
+}
+
 
 Expected<TimeSeries> parse_series(const std::string& text, const std::string& source_name) {
   const auto rows = series_rows(text, source_name, 9);

@@ -2,6 +2,7 @@
 // Pure text-to-data parsers for what the LIGGGHTS decks write.
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "core/chamber.hpp"
 #include "core/error.hpp"
@@ -12,6 +13,21 @@ namespace graincal::liggghts {
 
 // The last snapshot of a `dump custom` file with columns x y z radius and mass (or density).
 Expected<Packing> parse_dump(const std::string& text, const std::string& source_name);
+
+// Every frame of a `dump custom` file, with the named columns of each atom (values[atom *
+// columns.size() + column]), time steps increasing.
+struct DumpFrame {
+  long step = 0;
+  std::size_t atoms = 0;
+  std::vector<double> values;
+};
+Expected<std::vector<DumpFrame>> parse_dump_frames(const std::string& text, const std::string& source_name,
+                                                  const std::vector<std::string>& columns);
+
+// The rows of a file of `columns` finite numbers per line ('#' lines are titles), as fix
+// ave/time writes them.
+Expected<std::vector<std::vector<double>>> parse_numeric_rows(const std::string& text, const std::string& source_name,
+                                                             std::size_t columns);
 
 // series.txt as the compression deck writes it (one row per output interval).
 Expected<TimeSeries> parse_series(const std::string& text, const std::string& source_name);

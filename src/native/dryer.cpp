@@ -20,12 +20,6 @@ namespace {
 
 constexpr double kDegree = std::numbers::pi / 180.0;
 
-ElasticMaterial flow_particle(const DryerTest& t) {
-  ElasticMaterial m = t.material.particle;
-  m.shear_modulus_pa *= t.numerics.stiffness_scale;
-  return m;
-}
-
 Orientation multiply(const Orientation& a, const Orientation& b) {
   return {a.w * b.w - a.x * b.x - a.y * b.y - a.z * b.z, a.w * b.x + a.x * b.w + a.y * b.z - a.z * b.y,
           a.w * b.y - a.x * b.z + a.y * b.w + a.z * b.x, a.w * b.z + a.x * b.y - a.y * b.x + a.z * b.w};
@@ -76,13 +70,9 @@ void place_grains(Simulation& sim, const DryerTest& t, std::size_t count) {
 
 }  // namespace
 
-double dryer_timestep_s(const DryerTest& test) {
-  return test.numerics.timestep_fraction * rayleigh_time_s(flow_particle(test), test.grain.member_radius_m);
-}
-
 void add_dryer_walls(Simulation& sim, const DryerTest& t) {
   const DryerChannel& c = t.channel;
-  const ElasticMaterial grain = flow_particle(t);
+  const ElasticMaterial grain = dryer_flow_particle(t);
   const PairProperties& pw = t.material.particle_wall;
   const PairCoefficients steel = mix_pair(grain, t.material.wall, {pw.restitution, t.grain_wall_friction, pw.rolling_friction});
   const PairCoefficients smooth = mix_pair(grain, t.material.wall, {pw.restitution, 0.0, 0.0});
@@ -91,6 +81,20 @@ void add_dryer_walls(Simulation& sim, const DryerTest& t) {
   sim.strip_walls.clear();
   for (std::size_t k = 0; k < c.baffle_count; ++k)
     sim.strip_walls.push_back({0, c.baffle_root_z_m(k), c.baffle_tip_x_m(), c.baffle_tip_z_m(k), steel});
+}
+
+void write_dryer_channel_vtk(const DryerTest& t, const DryerResult& result, const std::filesystem::path& vtk_dir) {
+  const DryerChannel& c = t.channel;
+  const double w = c.width_m, d = c.depth_m, height = c.height_m();
+  std::vector<Polygon3> walls;
+  walls.push_back({{{0, 0, 0}, {0, d, 0}, {0, d, height}, {0, 0, height}}, 0});  // steel wall
+  walls.push_back({{{w, 0, 0}, {w, d, 0}, {w, d, height}, {w, 0, height}}, 1});  // plane of symmetry
+  for (std::size_t k = 0; k < c.baffle_count; ++k) {
+    const double x1 = c.baffle_tip_x_m(), z0 = c.baffle_root_z_m(k), z1 = c.baffle_tip_z_m(k);
+    walls.push_back({{{0, 0, z0}, {0, d, z0}, {x1, d, z1}, {x1, 0, z1}}, 2});
+  }
+  write_polygons_vtp(vtk_dir / "channel.vtp", walls);
+  write_flow_field_vti(vtk_dir / "flow_field.vti", result.field, d, t.flow.dead_speed_fraction * result.mean_grain_speed_m_s);
 }
 
 DryerResult run_dryer(const DryerTest& t, const std::filesystem::path& work_dir, const DryerProgressFn& progress) {
@@ -103,7 +107,7 @@ DryerResult run_dryer(const DryerTest& t, const std::filesystem::path& work_dir,
   const double height = c.height_m();
   Simulation sim(dt, 0.4 * r);
   sim.threads = 1;
-  const ElasticMaterial grain = flow_particle(t);
+  const ElasticMaterial grain = dryer_flow_particle(t);
   const PairProperties& pp = t.material.particle_particle;
   sim.particle_particle = mix_pair(grain, grain, {pp.restitution, t.particle_friction, pp.rolling_friction});
   add_dryer_walls(sim, t);
@@ -252,17 +256,7 @@ DryerResult run_dryer(const DryerTest& t, const std::filesystem::path& work_dir,
 
   if (!work_dir.empty()) {
     pvd.write(work_dir / "vtk" / "particles.pvd");
-    std::vector<Polygon3> walls;
-    const double w = c.width_m, d = c.depth_m;
-    walls.push_back({{{0, 0, 0}, {0, d, 0}, {0, d, height}, {0, 0, height}}, 0});  // steel wall
-    walls.push_back({{{w, 0, 0}, {w, d, 0}, {w, d, height}, {w, 0, height}}, 1});  // plane of symmetry
-    for (std::size_t k = 0; k < c.baffle_count; ++k) {
-      const double x1 = c.baffle_tip_x_m(), z0 = c.baffle_root_z_m(k), z1 = c.baffle_tip_z_m(k);
-      walls.push_back({{{0, 0, z0}, {0, d, z0}, {x1, d, z1}, {x1, 0, z1}}, 2});
-    }
-    write_polygons_vtp(work_dir / "vtk" / "channel.vtp", walls);
-    write_flow_field_vti(work_dir / "vtk" / "flow_field.vti", result.field, d,
-                         t.flow.dead_speed_fraction * result.mean_grain_speed_m_s);
+    write_dryer_channel_vtk(t, result, work_dir / "vtk");
   }
   return result;
 }

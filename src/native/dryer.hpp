@@ -20,10 +20,10 @@ void add_dryer_walls(Simulation& sim, const DryerTest& test);
 // work_dir: ParaView files in work_dir/vtk (particle frames with a .pvd, the channel's walls,
 // the binned field); empty path: none. Throws ConfigError for a channel that makes no sense
 // and std::runtime_error for a run that fails (wall time limit, grains escaping the channel).
-DryerResult run_dryer(const DryerTest& test, const std::filesystem::path& work_dir, const DryerProgressFn& progress = {});
+// vtk_dir/channel.vtp (the walls and baffles) and vtk_dir/flow_field.vti (the binned field of
+// `result`), for a run on either engine.
+void write_dryer_channel_vtk(const DryerTest& test, const DryerResult& result, const std::filesystem::path& vtk_dir);
 
-// The time step of a test: numerics.timestep_fraction of the Rayleigh time of a member
-// sphere at the scaled shear modulus.
-double dryer_timestep_s(const DryerTest& test);
+DryerResult run_dryer(const DryerTest& test, const std::filesystem::path& work_dir, const DryerProgressFn& progress = {});
 
 }  // namespace graincal::native

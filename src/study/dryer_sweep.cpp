@@ -1,14 +1,20 @@
 #include "study/dryer_sweep.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <mutex>
 
 #include <fmt/format.h>
 
+#include "core/error.hpp"
 #include "core/hash.hpp"
 #include "core/text_file.hpp"
+#include "liggghts/dryer_deck.hpp"
+#include "liggghts/engine.hpp"
 #include "native/dryer.hpp"
+#include "native/vtk_output.hpp"
 
 namespace graincal {
 namespace {
@@ -16,7 +22,26 @@ namespace {
 namespace fs = std::filesystem;
 
 // Bump when the native dryer run's results change.
-constexpr const char* kEngine = "native graincal-dryer-1";
+constexpr const char* kNativeEngine = "native graincal-dryer-1";
+// Bump when the LIGGGHTS dryer deck or what is read from it changes.
+constexpr const char* kLiggghtsGeneration = "graincal-dryer-deck-1";
+
+// particles.pvd over the deck's frames vtk/particles_<step>.vtp, in step order.
+void write_liggghts_pvd(const fs::path& vtk_dir, double timestep_s) {
+  std::vector<std::pair<long, std::string>> frames;
+  if (!fs::is_directory(vtk_dir)) return;
+  for (const auto& entry : fs::directory_iterator(vtk_dir)) {
+    const std::string name = entry.path().filename().string();
+    long step = 0;
+    if (name.rfind("particles_", 0) == 0 && entry.path().extension() == ".vtp" &&
+        std::sscanf(name.c_str(), "particles_%ld.vtp", &step) == 1)
+      frames.push_back({step, name});
+  }
+  std::sort(frames.begin(), frames.end());
+  native::PvdSeries pvd;
+  for (const auto& [step, name] : frames) pvd.add(static_cast<double>(step) * timestep_s, name);
+  pvd.write(vtk_dir / "particles.pvd");
+}
 
 DryerTest case_test(const DryerJob& job, double wall, double particle) {
   DryerTest t = job.base;
@@ -34,11 +59,38 @@ double baffle_share(const DryerResult& r) { return r.weight_n > 0 ? r.baffle_for
 
 }  // namespace
 
+DryerRunner make_dryer_runner(const std::string& engine) {
+  if (engine == "native")
+    return {kNativeEngine, [](const DryerTest&) { return std::string(); },
+            [](const DryerTest& t, const fs::path& dir, const std::function<void(const std::string&)>& progress) {
+              return native::run_dryer(t, dir, progress);
+            }};
+  if (engine == "liggghts") {
+    auto liggghts = std::make_shared<liggghts::LiggghtsEngine>(liggghts::LiggghtsOptions{});
+    return {fmt::format("liggghts {} {}", liggghts->version(), kLiggghtsGeneration),
+            [](const DryerTest& t) {
+              std::string text;
+              for (const auto& [name, contents] : liggghts::write_dryer_deck(t)) text += name + "\n" + contents;
+              return "deck " + hash_hex(text) + "\n";
+            },
+            [liggghts](const DryerTest& t, const fs::path& dir, const std::function<void(const std::string&)>& progress) {
+              auto result = liggghts->run_dryer(t, dir, progress);
+              if (!result) throw std::runtime_error(result.error().message);
+              write_liggghts_pvd(dir / "vtk", result->timestep_s);
+              native::write_dryer_channel_vtk(t, *result, dir / "vtk");
+              return *result;
+            }};
+  }
+  throw ConfigError(fmt::format("engine '{}' is not 'native' or 'liggghts'", engine));
+}
+
 std::string DryerCase::name() const { return fmt::format("wall{:g}_particle{:g}", grain_wall_friction, particle_friction); }
 
 DryerSweep run_dryer_sweep(const DryerJob& job, const std::function<void(const std::string&)>& progress) {
+  const DryerRunner runner = make_dryer_runner(job.engine);
   DryerSweep sweep;
   sweep.job = job;
+  sweep.engine = runner.engine;
   std::vector<KeptRun> runs;
   for (double particle : job.particle_frictions)
     for (double wall : job.wall_frictions) {
@@ -46,7 +98,8 @@ DryerSweep run_dryer_sweep(const DryerJob& job, const std::function<void(const s
       c.grain_wall_friction = wall;
       c.particle_friction = particle;
       KeptRun run;
-      run.key = to_json(case_test(job, wall, particle)).dump(1) + "\nengine " + kEngine + "\n";
+      run.key = to_json(case_test(job, wall, particle)).dump(1) + "\nengine " + runner.engine + "\n" +
+                runner.fingerprint(case_test(job, wall, particle));
       run.folder = job.run_dir / "cases" / fmt::format("{}_{}", c.name(), hash_hex(run.key).substr(0, 8));
       sweep.cases.push_back(c);
       runs.push_back(run);
@@ -66,10 +119,10 @@ DryerSweep run_dryer_sweep(const DryerJob& job, const std::function<void(const s
   };
   hooks.simulate = [&](std::size_t i) {
     const DryerCase& c = sweep.cases[i];
-    // The case's own progress (steps, simulated time, time left) every 20000 steps.
-    native::DryerProgressFn case_progress;
+    // The case's own progress lines (simulated time, share done, time left), as its engine gives them.
+    std::function<void(const std::string&)> case_progress;
     if (progress) case_progress = say;
-    return to_json(native::run_dryer(case_test(job, c.grain_wall_friction, c.particle_friction), runs[i].folder, case_progress));
+    return to_json(runner.run(case_test(job, c.grain_wall_friction, c.particle_friction), runs[i].folder, case_progress));
   };
   hooks.finished = [&](std::size_t i) {
     const KeptRun& run = runs[i];
@@ -122,7 +175,7 @@ nlohmann::json DryerSweep::to_json() const {
     }
     cases_json.push_back(j);
   }
-  return {{"name", job.name},          {"engine", kEngine},          {"apparatus", "dryer_channel"},
+  return {{"name", job.name},          {"engine", engine},          {"apparatus", "dryer_channel"},
           {"cases", cases_json},       {"simulated_runs", simulated}, {"reused_runs", reused},
           {"failed_runs", failed},     {"wall_time_s", wall_time_s}};
 }
@@ -130,9 +183,9 @@ nlohmann::json DryerSweep::to_json() const {
 std::string format_dryer_sweep(const DryerSweep& s) {
   const DryerChannel& ch = s.job.base.channel;
   std::string out = fmt::format(
-      "dryer sweep '{}' (native, channel {:g} x {:g} mm, {} baffles of {:g} mm at {:g} deg every {:g} mm): {} cases ({} simulated, "
+      "dryer sweep '{}' ({}, channel {:g} x {:g} mm, {} baffles of {:g} mm at {:g} deg every {:g} mm): {} cases ({} simulated, "
       "{} reused, {} failed) in {:.0f} s\n",
-      s.job.name, 1e3 * ch.width_m, 1e3 * ch.depth_m, ch.baffle_count, 1e3 * ch.baffle_length_m, ch.baffle_angle_deg,
+      s.job.name, s.engine, 1e3 * ch.width_m, 1e3 * ch.depth_m, ch.baffle_count, 1e3 * ch.baffle_length_m, ch.baffle_angle_deg,
       1e3 * ch.baffle_spacing_m, s.cases.size(), s.simulated, s.reused, s.failed, s.wall_time_s);
   out += fmt::format("{:>6} {:>6} {:>6} | {:>9} {:>9} {:>8} | {:>7} {:>9} | {:>7} {:>7} {:>7} {:>5} {:>6}\n", "wall", "grain",
                      "grains", "flow g/s", "counted", "speed", "dead %", "baffles %", "t10 s", "t50 s", "t90 s", "CV", "stuck");

@@ -28,6 +28,7 @@
 #include "native/pair_kernel.hpp"
 #include "native/simulation.hpp"
 #include "study/dryer_sweep.hpp"
+#include "../common/ci_dryer.hpp"
 #include "../common/expect_config_error.hpp"
 
 using namespace graincal;
@@ -222,23 +223,7 @@ TEST(PeriodicChannel, FreeFallThroughThePeriodKeepsItsUnwrappedPath) {
   EXPECT_GE(sim.bodies.position_m[0].z, -0.5 * 0.4 * r);  // back in the period (to half a skin)
 }
 
-DryerTest ci_dryer(double grain_wall_friction, double particle_friction) {
-  DryerTest t;
-  t.material = load_material_file(kSource / "data/materials/wheat.toml");
-  t.channel.width_m = 0.03;
-  t.channel.depth_m = 0.008;
-  t.channel.baffle_count = 1;
-  t.channel.baffle_spacing_m = 0.045;
-  t.channel.baffle_length_m = 0.012;
-  t.flow.settle_s = 0.25;
-  t.flow.warm_up_s = 0.1;
-  t.flow.measure_s = 0.3;
-  t.flow.dead_zone_interval_s = 0.1;
-  t.grain_wall_friction = grain_wall_friction;
-  t.particle_friction = particle_friction;
-  t.packing_seed = 3;
-  return t;
-}
+using test_scenarios::ci_dryer;
 
 // A CI-scale channel (about 150 grains, one baffle): the momentum balance of the window holds
 // to rounding (walls' impulses - weight x window = the change of momentum; the trapezoid of
