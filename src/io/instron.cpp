@@ -291,9 +291,9 @@ std::optional<Quantity> quantity_of(std::string_view name) {
   return found;
 }
 
-std::optional<double> column_unit_to_si(Quantity quantity, std::string_view unit) {
+std::string_view si_unit_of(Quantity quantity) {
   static constexpr std::array<std::string_view, 3> si_units{"s", "m", "N"};
-  return unit_to_si_any_case(unit, si_units[static_cast<std::size_t>(quantity)]);
+  return si_units[static_cast<std::size_t>(quantity)];
 }
 
 struct Column {
@@ -341,8 +341,15 @@ void resolve_units(Columns& columns, const std::vector<std::string>* units_row,
       where.line = units_line;
     }
     if (column.unit.empty()) fail_at(where, "no unit given");
-    const std::optional<double> to_si = column_unit_to_si(static_cast<Quantity>(q), column.unit);
-    if (!to_si) fail_at(where, fmt::format("unknown unit '{}'", column.unit));
+    const std::string_view si_unit = si_unit_of(static_cast<Quantity>(q));
+    const std::optional<double> to_si = unit_to_si_any_case(column.unit, si_unit);
+    if (!to_si) {
+      if (const auto near = unit_differing_in_prefix_case(column.unit, si_unit))
+        fail_at(where, fmt::format("unit '{}' is '{}' only with its prefix's case changed (m is milli, M mega): write the "
+                                   "unit the column holds",
+                                   column.unit, *near));
+      fail_at(where, fmt::format("unknown unit '{}'", column.unit));
+    }
     column.to_si = *to_si;
   }
 }

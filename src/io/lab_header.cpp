@@ -54,27 +54,27 @@ HeaderQuantity read_quantity(const InstronData& data, std::size_t entry, const L
 const std::vector<LabHeaderField>& lab_header_fields() {
   static const std::vector<LabHeaderField> fields = {
       {&LabHeader::diameter_m, "specimen diameter", "m", "\"Specimen diameter (mm)\",\"100\"", "--header \"Specimen diameter=100 mm\"",
-       {"specimen diameter", "diameter", "cylinder diameter", "sample diameter", "inner diameter"}, true},
+       {"specimen diameter", "diameter", "cylinder diameter", "sample diameter", "inner diameter"}, true, false},
       {&LabHeader::cylinder_height_m, "cylinder height", "m", "\"Cylinder height (mm)\",\"80\"", "--header \"Cylinder height=80 mm\"",
-       {"cylinder height", "container height", "cell height"}, false},
+       {"cylinder height", "container height", "cell height"}, false, false},
       {&LabHeader::fill_height_m, "fill height", "m", "\"Fill height (mm)\",\"80\"", "--header \"Fill height=80 mm\"",
-       {"fill height", "specimen height", "sample height", "bed height", "initial height"}, true},
+       {"fill height", "specimen height", "sample height", "bed height", "initial height"}, true, false},
       {&LabHeader::fill_mass_kg, "fill mass", "kg", "\"Fill mass (g)\",\"262.4\"", "--fill-mass with one mass per export, such as --fill-mass \"262.4 g\" \"260.1 g\"",
-       {"fill mass", "specimen mass", "sample mass", "mass", "specimen weight", "sample weight", "weight"}, true},
+       {"fill mass", "specimen mass", "sample mass", "mass", "specimen weight", "sample weight", "weight"}, true, false},
       {&LabHeader::preload_force_n, "preload", "N", "\"Preload (N)\",\"20\"", "--header \"Preload=20 N\"",
-       {"preload", "pre-load", "preload force", "preload value"}, true},
+       {"preload", "pre-load", "preload force", "preload value"}, true, false},
       {&LabHeader::preload_speed_m_s, "preload speed", "m/s", "\"Preload speed (mm/min)\",\"10\"", "--header \"Preload speed=10 mm/min\"",
-       {"preload speed", "pre-load speed", "preload rate", "pre-load rate"}, false},
+       {"preload speed", "pre-load speed", "preload rate", "pre-load rate"}, false, false},
       {&LabHeader::test_speed_m_s, "test speed", "m/s", "\"Test speed (mm/min)\",\"10\"", "--header \"Test speed=10 mm/min\"",
-       {"test speed", "test rate", "crosshead speed", "rate", "rate 1", "loading rate", "loading speed"}, true},
+       {"test speed", "test rate", "crosshead speed", "rate", "rate 1", "loading rate", "loading speed"}, true, true},
       {&LabHeader::unloading_speed_m_s, "unloading speed", "m/s", "\"Unload speed (mm/min)\",\"10\"", "--header \"Unload speed=10 mm/min\"",
-       {"unload speed", "unloading speed", "return speed", "unload rate", "unloading rate"}, false},
+       {"unload speed", "unloading speed", "return speed", "unload rate", "unloading rate"}, false, false},
       {&LabHeader::load_limit_n, "load limit", "N", "\"Load limit (N)\",\"800\"", "--header \"Load limit=800 N\"",
-       {"load limit", "maximum load", "max load", "target load", "end of test load", "peak load limit"}, true},
+       {"load limit", "maximum load", "max load", "target load", "end of test load", "peak load limit"}, true, true},
       {&LabHeader::unload_end_n, "unload end", "N", "\"Unload end (N)\",\"5\"", "--header \"Unload end=5 N\"",
-       {"unload end", "unloading end", "unload limit", "unload end load", "return load", "end load"}, true},
+       {"unload end", "unloading end", "unload limit", "unload end load", "return load", "end load"}, true, true},
       {&LabHeader::sample_rate_hz, "sample rate", "Hz", "\"Sample rate (Hz)\",\"500\"", "--header \"Sample rate=500 Hz\"",
-       {"sample rate", "data rate", "sampling rate", "acquisition rate"}, false},
+       {"sample rate", "data rate", "sampling rate", "acquisition rate"}, false, false},
   };
   return fields;
 }
@@ -93,7 +93,83 @@ void add_command_line_header(InstronData& data, const std::vector<std::string>& 
   }
 }
 
-LabHeader read_lab_header(const InstronData& data) {
+namespace {
+
+// The curve's value of a from_curves field.
+std::optional<double> curve_value(const CurveProtocol& c, const LabHeaderField& field) {
+  if (field.member == &LabHeader::test_speed_m_s) return c.test_speed_m_s;
+  if (field.member == &LabHeader::load_limit_n) return c.peak_load_n;
+  if (field.member == &LabHeader::unload_end_n) return c.end_load_n;
+  return std::nullopt;
+}
+
+}  // namespace
+
+CurveProtocol protocol_of_curve(const Curve& curve) {
+  CurveProtocol p;
+  const std::size_t n = curve.size();
+  if (n < 3 || curve.time_s.size() != n || curve.force_n.size() != n) return p;
+  const std::size_t peak = static_cast<std::size_t>(std::max_element(curve.force_n.begin(), curve.force_n.end()) - curve.force_n.begin());
+  const double peak_n = curve.force_n[peak];
+  if (!(peak_n > 0)) return p;
+  // The loading between 20 and 80 % of the peak, after the last sample below 20 %: the seating before it
+  // runs at the preload speed.
+  std::size_t from = 0;
+  for (std::size_t i = 0; i < peak; ++i)
+    if (curve.force_n[i] < 0.2 * peak_n) from = i + 1;
+  double st = 0, sx = 0, stt = 0, stx = 0, count = 0;
+  for (std::size_t i = from; i < peak && curve.force_n[i] <= 0.8 * peak_n; ++i) {
+    const double t = curve.time_s[i], x = curve.displacement_m[i];
+    st += t, sx += x, stt += t * t, stx += t * x, count += 1;
+  }
+  const double spread = count * stt - st * st;
+  if (count >= 3 && spread > 0) {
+    const double slope = (count * stx - st * sx) / spread;
+    if (slope > 0) p.test_speed_m_s = slope;
+  }
+  // A test that came down after its peak stopped loading at its limit.
+  if (peak + 1 < n && curve.force_n.back() < 0.5 * peak_n) {
+    p.peak_load_n = peak_n;
+    p.end_load_n = std::max(0.0, curve.force_n.back());
+  }
+  return p;
+}
+
+std::vector<std::string> fill_from_curves(std::vector<LabHeader>& headers, const std::vector<Curve>& curves) {
+  std::vector<std::string> notes;
+  if (headers.empty() || headers.size() != curves.size()) return notes;
+  std::vector<CurveProtocol> protocols;
+  for (const Curve& c : curves) protocols.push_back(protocol_of_curve(c));
+  for (const LabHeaderField& field : lab_header_fields()) {
+    if (!field.from_curves || headers.front().*field.member) continue;
+    std::vector<double> values;
+    for (const CurveProtocol& p : protocols)
+      if (const auto v = curve_value(p, field)) values.push_back(*v);
+    if (values.size() != curves.size()) continue;  // read_lab_header has asked for it
+    std::sort(values.begin(), values.end());
+    double value = values[values.size() / 2];
+    std::string how;
+    if (field.member == &LabHeader::test_speed_m_s) {
+      if (values.size() % 2 == 0) value = 0.5 * (values[values.size() / 2 - 1] + values[values.size() / 2]);
+      how = fmt::format("{:.4g} mm/min, the median of the specimens' rates of travel while the load rose from 20 to 80 % "
+                        "of its peak ({:.4g} to {:.4g} mm/min)",
+                        value * 6e4, values.front() * 6e4, values.back() * 6e4);
+    } else if (field.member == &LabHeader::load_limit_n) {
+      value = values.front();
+      how = fmt::format("{:.5g} N, the lowest peak load of the lot (the others {:.5g} N at most: a sample's overshoot)", value,
+                        values.back());
+    } else {
+      value = values.back();
+      how = fmt::format("{:.4g} N, the highest last load of the lot's unloading", value);
+    }
+    for (LabHeader& h : headers) h.*field.member = HeaderQuantity{value, "the curves", fmt::format("{:.6g}", value), 0};
+    notes.push_back(fmt::format("the exports give no {}: the job takes {}; if the lab's method says otherwise, {}", field.name,
+                                how, field.command_line));
+  }
+  return notes;
+}
+
+LabHeader read_lab_header(const InstronData& data, bool curves_may_give) {
   LabHeader header;
   header.file = data.path;
   for (std::size_t entry = 0; entry < data.header.size(); ++entry) {
@@ -110,8 +186,9 @@ LabHeader read_lab_header(const InstronData& data) {
   }
   // Every missing field in one message: a bare raw-data export lacks most of them.
   std::vector<const LabHeaderField*> missing;
+  const CurveProtocol curve = curves_may_give ? protocol_of_curve(data.curve) : CurveProtocol{};
   for (const LabHeaderField& field : lab_header_fields())
-    if (field.required && !(header.*field.member)) missing.push_back(&field);
+    if (field.required && !(header.*field.member) && !(field.from_curves && curve_value(curve, field))) missing.push_back(&field);
   if (missing.size() == 1)
     throw ConfigError(fmt::format("{}: the header gives no {} (a line such as {} above the column names, or {})",
                                   data.path.string(), missing[0]->name, missing[0]->example, missing[0]->command_line));

@@ -36,6 +36,7 @@ struct LabHeaderField {
   const char* command_line;  // how `calib init` takes it instead: "--header \"Fill height=80 mm\""
   std::vector<std::string> spellings;
   bool required;
+  bool from_curves;  // a required field `calib init` can read off the lot's curves (fill_from_curves)
 };
 const std::vector<LabHeaderField>& lab_header_fields();
 
@@ -50,7 +51,25 @@ void add_command_line_header(InstronData& data, const std::vector<std::string>& 
 // one of the field's ("<file>: --header '<key>=<value>': <problem>" for a command-line line),
 // and "<file>: the header gives no <name> (a line such as <example>)" for
 // a required field that is absent. Unrecognised header lines are left alone.
-LabHeader read_lab_header(const InstronData& data);
+// With curves_may_give, a required field that protocol_of_curve reads off this export's curve
+// may be absent (fill_from_curves then gives it for the whole lot).
+LabHeader read_lab_header(const InstronData& data, bool curves_may_give = false);
+
+// What a test's curve says of the protocol that ran it, for exports whose header does not say:
+// the test speed (the least-squares rate of travel while the load rises from 20 to 80 % of its
+// peak), and, once the curve has come down below half its peak, the peak load (the load limit)
+// and the last load (the unload end). Each is empty where the curve does not show it.
+struct CurveProtocol {
+  std::optional<double> test_speed_m_s, peak_load_n, end_load_n;
+};
+CurveProtocol protocol_of_curve(const Curve& curve);
+
+// For each from_curves field that no header of the lot gives (check_same_lot has seen that all
+// give it or none): the lot's value from its curves, the same in every header: the median test
+// speed, the lowest peak as the load limit (the limit the machine stopped at, the others
+// overshot it by a sample), the highest last load as the unload end. Returns a note per field
+// filled, for the job's reader.
+std::vector<std::string> fill_from_curves(std::vector<LabHeader>& headers, const std::vector<Curve>& curves);
 
 // The specimens of one lot must share apparatus and protocol: every field but the fill mass
 // agrees within 1e-6 relative, and an optional field is given by all or none. Throws

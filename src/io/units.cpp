@@ -69,15 +69,34 @@ std::optional<double> unit_to_si(std::string_view symbol, std::string_view si_un
   return std::nullopt;
 }
 
+namespace {
+
+std::string lower(std::string_view text) {
+  std::string out(text);
+  for (char& c : out) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return out;
+}
+
+// The table's symbols that differ from `symbol` in case only: whether the first differs in
+// the case of an m or M that is a prefix (milli against mega: the rest is a unit of its own).
+bool prefix_case_differs(std::string_view symbol, const UnitInfo& unit) {
+  if (symbol.size() < 2 || (symbol[0] != 'm' && symbol[0] != 'M') || symbol[0] == unit.symbol[0]) return false;
+  return unit_to_si(unit.symbol.substr(1), unit.si_unit).has_value();
+}
+
+}  // namespace
+
 std::optional<double> unit_to_si_any_case(std::string_view symbol, std::string_view si_unit) {
   if (const auto exact = unit_to_si(symbol, si_unit)) return exact;
-  const auto lower = [](std::string_view text) {
-    std::string out(text);
-    for (char& c : out) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-    return out;
-  };
   for (const UnitInfo& unit : unit_table())
-    if (unit.si_unit == si_unit && lower(unit.symbol) == lower(symbol)) return unit.to_si;
+    if (unit.si_unit == si_unit && lower(unit.symbol) == lower(symbol) && !prefix_case_differs(symbol, unit)) return unit.to_si;
+  return std::nullopt;
+}
+
+std::optional<std::string> unit_differing_in_prefix_case(std::string_view symbol, std::string_view si_unit) {
+  for (const UnitInfo& unit : unit_table())
+    if (unit.si_unit == si_unit && lower(unit.symbol) == lower(symbol) && prefix_case_differs(symbol, unit))
+      return std::string(unit.symbol);
   return std::nullopt;
 }
 

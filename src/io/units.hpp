@@ -31,8 +31,12 @@ std::optional<std::string> si_unit_of_field(std::string_view field_name);
 std::optional<double> unit_to_si(std::string_view symbol, std::string_view si_unit);
 
 // The same, the exact symbol first, else one that differs only in case: instrument exports
-// write "KN" or "n" where a person writes "kN" and "N".
+// write "KN" or "n" where a person writes "kN" and "N". A leading m or M keeps its case
+// (milli against mega): "MN" is no millinewton, and "MM" is refused rather than guessed.
 std::optional<double> unit_to_si_any_case(std::string_view symbol, std::string_view si_unit);
+// The table's symbol that `symbol` matches but for the case of its leading m or M prefix
+// ("MN": "mN"), which unit_to_si_any_case refuses; none otherwise.
+std::optional<std::string> unit_differing_in_prefix_case(std::string_view symbol, std::string_view si_unit);
 
 // "10 mm/min" in m/s -> 1.6667e-4. The number is a TOML-style decimal (point, optional
 // exponent); the unit follows with or without a space. The error says what is wrong with the

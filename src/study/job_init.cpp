@@ -76,13 +76,17 @@ JobInit init_job(const JobInitOptions& o) {
     throw ConfigError(fmt::format("calib init: --fill-mass gives {} masses for {} exports (one per export, in their order)",
                                   o.fill_masses.size(), o.measurements.size()));
   std::vector<LabHeader> headers;
+  std::vector<Curve> curves;
   for (std::size_t k = 0; k < o.measurements.size(); ++k) {
     InstronData data = read_instron_csv(o.measurements[k]);
     add_command_line_header(data, o.header_lines);
     if (!o.fill_masses.empty()) add_command_line_header(data, {"Fill mass=" + o.fill_masses[k]});
-    headers.push_back(read_lab_header(data));
+    headers.push_back(read_lab_header(data, true));
+    curves.push_back(std::move(data.curve));
   }
   check_same_lot(headers);
+  // Raw-data exports carry no method: the test speed, load limit and unload end from the curves.
+  const std::vector<std::string> from_curves = fill_from_curves(headers, curves);
   const LabHeader& lot = headers.front();
 
   const fs::path material_file = resolve_material(o.material);
@@ -91,6 +95,7 @@ JobInit init_job(const JobInitOptions& o) {
   const std::string name = o.name.empty() ? file_safe_name(material.name + "-" + o.measurements.front().stem().string()) : o.name;
 
   JobInit init;
+  init.notes = from_curves;
   const double fill_height_m = lot.fill_height_m->value_si;
   const double height_m = lot.cylinder_height_m ? lot.cylinder_height_m->value_si : fill_height_m;
   if (!lot.cylinder_height_m)
@@ -167,10 +172,11 @@ JobInit init_job(const JobInitOptions& o) {
   t += "\n[protocol]\n";
   t += fmt::format("preload_force_n = {}\n", newton(lot.preload_force_n->value_si));
   t += fmt::format("preload_speed_m_s = {}\n", mm_per_min(preload_speed));
-  t += fmt::format("target_force_n = {}        # the load limit\n", newton(lot.load_limit_n->value_si));
-  t += fmt::format("loading_speed_m_s = {}\n", mm_per_min(test_speed));
+  const auto curve_note = [](const std::optional<HeaderQuantity>& q) { return q->line == 0 && q->label == "the curves" ? " (from the curves)" : ""; };
+  t += fmt::format("target_force_n = {}        # the load limit{}\n", newton(lot.load_limit_n->value_si), curve_note(lot.load_limit_n));
+  t += fmt::format("loading_speed_m_s = {}{}\n", mm_per_min(test_speed), *curve_note(lot.test_speed_m_s) ? "   # from the curves" : "");
   t += fmt::format("unloading_speed_m_s = {}\n", mm_per_min(unloading_speed));
-  t += fmt::format("end_force_n = {}             # the unload end\n", newton(lot.unload_end_n->value_si));
+  t += fmt::format("end_force_n = {}             # the unload end{}\n", newton(lot.unload_end_n->value_si), curve_note(lot.unload_end_n));
   t += "\n[particles]\n# Equal-volume sphere radii of the grain (from calib init --radius-mm).\n";
   t += "distribution = \"discrete\"\n";
   t += fmt::format("radius_m = [{}]\n", join_numbers(o.radius_m, mm));

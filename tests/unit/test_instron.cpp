@@ -174,6 +174,13 @@ INSTANTIATE_TEST_SUITE_P(
         // A unit from the units row is blamed on that row's line.
         ErrorCase{"UnknownUnitInUnitsRow", "error_unknown_unit_row.csv",
                   ":3: field 'Load': unknown unit 'stone'"},
+        // m is milli and M mega: a unit matched but for its prefix's case is no guess.
+        ErrorCase{"PrefixCase", "error_prefix_case.csv",
+                  ":2: field 'Load (MN)': unit 'MN' is 'mN' only with its prefix's case changed (m is milli, M mega): "
+                  "write the unit the column holds"},
+        ErrorCase{"AllCapsMillimetres", "error_all_caps_millimetres.csv",
+                  ":2: field 'EXTENSION (MM)': unit 'MM' is 'mm' only with its prefix's case changed (m is milli, M "
+                  "mega): write the unit the column holds"},
         ErrorCase{"NoUnit", "error_no_unit.csv", ":2: field 'Load': no unit given"},
         ErrorCase{"NotANumber", "error_not_a_number.csv",
                   ":5: field 'Load (N)': cannot read 'abc' as a number"},

@@ -3,9 +3,11 @@
 // field get exact messages; and the written job runs `calib fit` unchanged.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <regex>
 #include <sstream>
 #include <string>
 
@@ -211,6 +213,49 @@ TEST(JobInit, WhatTheHeadersLackComesFromTheCommandLine) {
                                                   "'Specimen diameter (mm)' on line 12)");
   twice.header_lines = {"Diameter 40 mm"};
   EXPECT_EQ(init_error(twice), "--header 'Diameter 40 mm': expected KEY=VALUE, such as \"Fill height=80 mm\"");
+}
+
+// Raw-data exports carry no method: without their test speed, load limit and unload end lines
+// the lot's curves give them (the bundled lot: 10 mm/min, 800 N, 5 N), and the job says so.
+TEST(JobInit, TheTestSpeedLoadLimitAndUnloadEndComeFromTheCurves) {
+  const fs::path dir = fresh_dir("graincal_job_init_from_curves");
+  std::vector<fs::path> files;
+  for (const fs::path& from : specimens(kLot)) {
+    // Each export spells its lines its own way ("Crosshead speed", ...): drop them by number.
+    const LabHeader h = read_lab_header(read_instron_csv(from));
+    const std::vector<std::size_t> drop{h.test_speed_m_s->line, h.load_limit_n->line, h.unload_end_n->line};
+    std::istringstream in(read_text_file(from));
+    std::string text;
+    std::size_t number = 0;
+    for (std::string line; std::getline(in, line);)
+      if (std::find(drop.begin(), drop.end(), ++number) == drop.end()) text += line + "\n";
+    files.push_back(dir / from.filename());
+    std::ofstream(files.back()) << text;
+  }
+  const JobInit init = init_job(options_for(files, dir / "job.toml"));
+  const auto value = [&](const std::string& key) {
+    std::smatch m;
+    EXPECT_TRUE(std::regex_search(init.job_text, m, std::regex(key + " = \"([0-9.e+-]+) (mm/min|N)\""))) << key;
+    return std::stod(m[1]);
+  };
+  // Positions carry +-0.02 mm of noise over a travel of about 4 mm: the rate to well within 1 %.
+  EXPECT_NEAR(value("loading_speed_m_s"), 10, 0.1);
+  // The machine stops at the first sample at or above the limit; the load's noise (0.5 % of the
+  // reading) puts the highest sample near the peak up to about two of its sigmas high: 1 %.
+  EXPECT_GE(value("target_force_n"), 800 * 0.99);
+  EXPECT_LT(value("target_force_n"), 800 * 1.01);
+  EXPECT_NEAR(value("end_force_n"), 5, 0.05);
+  EXPECT_NE(init.job_text.find("# the load limit (from the curves)"), std::string::npos) << init.job_text;
+  EXPECT_NE(init.job_text.find("# - the exports give no test speed: the job takes "), std::string::npos) << init.job_text;
+  // A curve that never comes down says nothing of the limit: it is asked for.
+  const fs::path rising = dir / "rising.csv";
+  std::string text = "\"Specimen diameter (mm)\",\"100\"\n\"Fill height (mm)\",\"80\"\n\"Fill mass (g)\",\"264\"\n"
+                     "\"Preload (N)\",\"20\"\n\"Time (s)\",\"Extension (mm)\",\"Load (N)\"\n";
+  for (int i = 0; i <= 10; ++i) text += fmt::format("{},{},{}\n", 6 * i, i, 80 * i);  // 10 mm/min to 800 N
+  std::ofstream(rising) << text;
+  EXPECT_EQ(init_error(options_for({rising}, dir / "job.toml")),
+            rising.string() + ": the header gives no load limit, unload end (lines such as \"Load limit (N)\",\"800\" above the "
+                              "column names, or: --header \"Load limit=800 N\"; --header \"Unload end=5 N\")");
 }
 
 TEST(JobInit, AHeaderUnitOfAnotherQuantityIsAnError) {

@@ -133,6 +133,21 @@ TEST(UnitTable, NumberFormsAndBadQuantities) {
   EXPECT_EQ(parse_quantity("10,5 mm", "m").error(), "unknown unit ',5 mm' in \"10,5 mm\" (units of m: m, cm, mm, um, µm, in)");
 }
 
+// Exports vary the case of a unit, but m (milli) and M (mega) are different prefixes.
+TEST(UnitTable, CaseFoldingKeepsTheMilliMegaPrefix) {
+  EXPECT_EQ(unit_to_si_any_case("KN", "N"), 1e3);
+  EXPECT_EQ(unit_to_si_any_case("n", "N"), 1.0);
+  EXPECT_EQ(unit_to_si_any_case("MPA", "Pa"), 1e6);
+  EXPECT_EQ(unit_to_si_any_case("MIN", "s"), 60.0);   // no prefix: minutes
+  EXPECT_EQ(unit_to_si_any_case("Mm/Min", "m/s"), std::nullopt);
+  EXPECT_EQ(unit_to_si_any_case("mm/Min", "m/s"), 1e-3 / 60);
+  EXPECT_EQ(unit_to_si_any_case("MN", "N"), std::nullopt);
+  EXPECT_EQ(unit_to_si_any_case("mpa", "Pa"), std::nullopt);
+  EXPECT_EQ(unit_differing_in_prefix_case("MN", "N"), "mN");
+  EXPECT_EQ(unit_differing_in_prefix_case("mpa", "Pa"), "MPa");
+  EXPECT_EQ(unit_differing_in_prefix_case("KN", "N"), std::nullopt);
+}
+
 TEST(UnitTable, AFieldsNameCarriesItsUnit) {
   EXPECT_EQ(si_unit_of_field("loading_speed_m_s"), "m/s");
   EXPECT_EQ(si_unit_of_field("fill_height_m"), "m");
