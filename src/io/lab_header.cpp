@@ -156,13 +156,14 @@ std::vector<std::string> fill_from_curves(std::vector<LabHeader>& headers, const
                         value * 6e4, values.front() * 6e4, values.back() * 6e4);
     } else if (field.member == &LabHeader::load_limit_n) {
       value = values.front();
-      how = fmt::format("{:.5g} N, the lowest peak load of the lot (the others {:.5g} N at most: a sample's overshoot)", value,
-                        values.back());
+      how = fmt::format("{:.5g} N, the lowest peak load of the lot's {} (the highest {:.5g} N: the machine stops a sample "
+                        "past its limit, and the load's noise adds to the highest sample)",
+                        value, values.size() == 1 ? "one test" : fmt::format("{} tests", values.size()), values.back());
     } else {
       value = values.back();
       how = fmt::format("{:.4g} N, the highest last load of the lot's unloading", value);
     }
-    for (LabHeader& h : headers) h.*field.member = HeaderQuantity{value, "the curves", fmt::format("{:.6g}", value), 0};
+    for (LabHeader& h : headers) h.*field.member = HeaderQuantity{value, kFromCurvesLabel, fmt::format("{:.6g}", value), 0};
     notes.push_back(fmt::format("the exports give no {}: the job takes {}; if the lab's method says otherwise, {}", field.name,
                                 how, field.command_line));
   }

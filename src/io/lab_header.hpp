@@ -69,6 +69,7 @@ CurveProtocol protocol_of_curve(const Curve& curve);
 // speed, the lowest peak as the load limit (the limit the machine stopped at, the others
 // overshot it by a sample), the highest last load as the unload end. Returns a note per field
 // filled, for the job's reader.
+inline constexpr const char* kFromCurvesLabel = "the curves";
 std::vector<std::string> fill_from_curves(std::vector<LabHeader>& headers, const std::vector<Curve>& curves);
 
 // The specimens of one lot must share apparatus and protocol: every field but the fill mass

@@ -172,7 +172,7 @@ JobInit init_job(const JobInitOptions& o) {
   t += "\n[protocol]\n";
   t += fmt::format("preload_force_n = {}\n", newton(lot.preload_force_n->value_si));
   t += fmt::format("preload_speed_m_s = {}\n", mm_per_min(preload_speed));
-  const auto curve_note = [](const std::optional<HeaderQuantity>& q) { return q->line == 0 && q->label == "the curves" ? " (from the curves)" : ""; };
+  const auto curve_note = [](const std::optional<HeaderQuantity>& q) { return q->line == 0 && q->label == kFromCurvesLabel ? " (from the curves)" : ""; };
   t += fmt::format("target_force_n = {}        # the load limit{}\n", newton(lot.load_limit_n->value_si), curve_note(lot.load_limit_n));
   t += fmt::format("loading_speed_m_s = {}{}\n", mm_per_min(test_speed), *curve_note(lot.test_speed_m_s) ? "   # from the curves" : "");
   t += fmt::format("unloading_speed_m_s = {}\n", mm_per_min(unloading_speed));
