@@ -41,9 +41,9 @@ Expected<DryerResult> dryer_result_from_outputs(const DryerTest& t, const DryerO
     const auto centre = std::min_element(atoms.begin(), atoms.end(), [&](const auto& a, const auto& b) {
       return norm(a.second - mean) < norm(b.second - mean);
     });
-    // The dump's six digits place a member to about 1e-7 m; a member a thousandth of a radius
-    // from the members' mean is the centre one.
-    if (norm(centre->second - mean) > 1e-3 * r)
+    // The dump's six digits place a member to 1e-6 m (1e-5 m in a period of metres); the end
+    // members stand (aspect - 1) radii from the mean, the centre one at rounding from it.
+    if (norm(centre->second - mean) > 0.05 * r)
       return bad(o.members_name, fmt::format("no member of grain {} sits at its centre (nearest {:.3g} m off)", mol,
                                              norm(centre->second - mean)));
     middle[mol] = centre->first;

@@ -227,6 +227,12 @@ TEST(DryerOutputs, OutputsThatDoNotFitAreRefusedWithTheirFileAndStep) {
   }
   {
     KnownPaths k;
+    k.outputs.members.values[8] += 0.2 * k.test.grain.member_radius_m;  // grain 1 bent: its centre member moved in y
+    EXPECT_EQ(dryer_result_from_outputs(k.test, k.outputs).error().message,
+              "m.dump: no member of grain 1 sits at its centre (nearest 0.000213 m off)");
+  }
+  {
+    KnownPaths k;
     k.outputs.flow.resize(2);
     EXPECT_EQ(dryer_result_from_outputs(k.test, k.outputs).error().message,
               "f.dump: 2 sample(s); the window needs two after the first");
