@@ -120,7 +120,7 @@ DeckFiles write_dryer_deck(const DryerTest& t) {
 
   // The window.
   d += fmt::format("write_dump all custom {} id mol x y z\n", kDryerMembersDump);
-  d += fmt::format("variable middle atom (id%3)==2\n");
+  d += "variable middle atom (id%3)==2\n";
   d += fmt::format("dump flow all custom {} {} id mol x y z vx vy vz iz mass\ndump_modify flow thresh v_middle == 1\n",
                    steps.sample_every, kDryerFlowDump);
   d += "compute fsteel all reduce sum f_force_steel[3]\n";

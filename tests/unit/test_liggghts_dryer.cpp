@@ -9,13 +9,10 @@
 
 #include <cmath>
 #include <filesystem>
-#include <fstream>
 #include <regex>
 
 #include <fmt/format.h>
 
-#include "core/flow_record.hpp"
-#include "io/config.hpp"
 #include "liggghts/dryer_deck.hpp"
 #include "liggghts/dryer_output.hpp"
 #include "liggghts/output_parser.hpp"
