@@ -1,6 +1,39 @@
 #include "core/triaxial.hpp"
 
+#include <cmath>
+#include <numbers>
+
 namespace graincal {
+
+namespace {
+double sphere_mass_kg(double radius_m, double density_kg_m3) {
+  return density_kg_m3 * (4.0 / 3.0 * std::numbers::pi * radius_m * radius_m * radius_m);
+}
+}  // namespace
+
+double contact_strain_scale(const TriaxialTest& t) {
+  return t.protocol.confining_pressure_pa * 2 * t.specimen.mean_radius_m / t.contact.normal_stiffness_n_per_m;
+}
+
+double mean_grain_mass_kg(const TriaxialTest& t) { return sphere_mass_kg(t.specimen.mean_radius_m, t.specimen.density_kg_m3); }
+
+double chain_speed_m_s(const TriaxialTest& t) {
+  const double m = mean_grain_mass_kg(t);
+  return 2 * t.specimen.mean_radius_m * std::sqrt(t.contact.normal_stiffness_n_per_m / m);
+}
+
+double servo_top_speed_m_s(const TriaxialTest& t) {
+  return t.numerics.servo_speed * contact_strain_scale(t) * chain_speed_m_s(t);
+}
+
+double loading_speed_m_s(const TriaxialTest& t) {
+  return t.protocol.strain_window * contact_strain_scale(t) * chain_speed_m_s(t) / t.protocol.window_crossings;
+}
+
+double triaxial_timestep_s(const TriaxialTest& t) {
+  const double m_min = sphere_mass_kg(t.specimen.mean_radius_m * (1 - t.specimen.radius_spread), t.specimen.density_kg_m3);
+  return t.numerics.timestep_fraction * std::numbers::pi * std::sqrt(0.5 * m_min / t.contact.normal_stiffness_n_per_m);
+}
 
 nlohmann::json to_json(const TriaxialTest& t) {
   const TriaxialSpecimen& s = t.specimen;

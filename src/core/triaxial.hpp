@@ -10,6 +10,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "core/packing.hpp"
+
 namespace graincal {
 
 struct TriaxialSpecimen {
@@ -72,6 +74,30 @@ struct TriaxialTest {
 };
 nlohmann::json to_json(const TriaxialTest& test);
 
+// A specimen's grains in the cube [-side/2, side/2]^2 x [0, side] between the six walls: a
+// given start (a lattice whose moduli are known) or the jammed gas both engines start from.
+struct TriaxialPacking {
+  std::vector<Sphere> spheres;
+  double side_m = 0;
+};
+
+// The contact strain scale p 2r / k_n of a test: the overlap / diameter of a contact carrying
+// p (2r)^2, the unit of the protocol's strains.
+double contact_strain_scale(const TriaxialTest& test);
+// The mass of a grain of the mean radius.
+double mean_grain_mass_kg(const TriaxialTest& test);
+// The speed of a compression wave along a chain of mean grains, 2r sqrt(k_n / m): the time
+// scale of the loading rate and of the servo walls.
+double chain_speed_m_s(const TriaxialTest& test);
+// The servo walls' top speed (TriaxialNumerics::servo_speed) and the top wall's loading speed
+// (it reaches the end of the strain window after TriaxialProtocol::window_crossings crossings
+// of the specimen's height at the chain speed, whatever the height).
+double servo_top_speed_m_s(const TriaxialTest& test);
+double loading_speed_m_s(const TriaxialTest& test);
+// The time step: timestep_fraction of the contact time pi sqrt(m_min / (2 k_n)) of the
+// smallest pair.
+double triaxial_timestep_s(const TriaxialTest& test);
+
 // The axial loading, one row per sample. Strains from the walls' positions, compression
 // positive, counted from the isotropic state; stresses are the walls' normal forces over their
 // faces, compression positive, each the mean of the two opposite walls.
@@ -82,6 +108,7 @@ struct TriaxialSeries {
 };
 
 // The isotropic state before loading: what the micro-macro formulas take (N contacts in V).
+// contact_stress_pa is 0 where the engine does not measure it (LIGGGHTS).
 struct TriaxialState {
   double volume_m3 = 0;       // the walls' box
   double solid_fraction = 0;

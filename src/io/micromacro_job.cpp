@@ -11,7 +11,7 @@ namespace graincal {
 namespace {
 
 using Keys = std::vector<std::string>;
-const Keys kMicroMacroKeys = {"name", "run_dir", "parallel_runs", "specimen", "contact", "protocol", "numerics"};
+const Keys kMicroMacroKeys = {"name", "engine", "run_dir", "parallel_runs", "specimen", "contact", "protocol", "numerics"};
 const Keys kSpecimenKeys = {"particle_count", "mean_radius_m", "radius_spread", "density_kg_m3", "initial_solid_fraction"};
 const Keys kContactKeys = {"normal_stiffnesses_n_m", "stiffness_ratios", "friction", "restitution"};
 const Keys kProtocolKeys = {"confining_pressure_pa", "strain_window_start", "strain_window", "loading_strain",
@@ -41,6 +41,9 @@ MicroMacroJob load_micromacro_job(const std::filesystem::path& path) {
   job.name = root.text("name");
   job.run_dir = resolve_relative_to(path, root.text("run_dir", "runs/" + job.name));
   job.parallel_runs = static_cast<int>(root.integer("parallel_runs", 1, 64, 2));
+  job.engine = root.text("engine", job.engine);
+  if (job.engine != "native" && job.engine != "liggghts")
+    root.error_at(nullptr, "engine", fmt::format("'{}' is not 'native' or 'liggghts'", job.engine));
   TriaxialTest& t = job.base;
   if (auto s = root.sub("specimen")) {
     s->only(kSpecimenKeys);

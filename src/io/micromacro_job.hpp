@@ -16,6 +16,8 @@ struct MicroMacroJob {
   std::filesystem::path source_path;
   std::filesystem::path run_dir;
   int parallel_runs = 2;
+  // "native" or "liggghts" (liggghts/triaxial_deck.hpp, from the native run's jammed gas).
+  std::string engine = "native";
   TriaxialTest base;  // its contact's k_n and k_t / k_n are set per case
   // The paper's Fig. 1 (9 and 34 kN/m) and ratios 0.1 to 1.0.
   std::vector<double> normal_stiffnesses_n_per_m{9e3, 34e3};

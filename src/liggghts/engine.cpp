@@ -21,6 +21,8 @@
 #include "liggghts/dryer_deck.hpp"
 #include "liggghts/dryer_output.hpp"
 #include "liggghts/output_parser.hpp"
+#include "liggghts/triaxial_deck.hpp"
+#include "liggghts/triaxial_output.hpp"
 #include "runner/launcher.hpp"
 #include "runner/process.hpp"
 
@@ -344,6 +346,30 @@ Expected<DryerResult> LiggghtsEngine::run_dryer(const DryerTest& test, const fs:
   if (!overlaps) return tl::unexpected(overlaps.error());
   o.overlaps = std::move(*overlaps);
   auto result = dryer_result_from_outputs(test, o);
+  if (!result) return result;
+  result->wall_time_s = outcome.wall_time_s;
+  return result;
+}
+
+Expected<TriaxialResult> LiggghtsEngine::run_triaxial(const TriaxialTest& test, const TriaxialPacking& start,
+                                                      const fs::path& work_dir) const {
+  const double limit = test.numerics.wall_time_limit_s;
+  LiggghtsOptions serial = options_;
+  serial.mpi_ranks = 1;
+  const ProcessSpec spec = liggghts_process(serial, work_dir, limit);
+  if (!launcher_->holds_earlier_run(work_dir, spec.output_path)) write_files(work_dir, write_triaxial_deck(test, start));
+  const ProcessOutcome outcome = launcher_->run(spec, {}, options_.cancel);
+  if (auto failure = check_run(outcome, work_dir, "GRAINCAL_TRIAXIAL_DONE", limit)) return tl::unexpected(*failure);
+  TriaxialOutputs o;
+  o.log_name = (work_dir / kLogFile).string();
+  o.series_name = (work_dir / kTriaxialSeriesFile).string();
+  auto isotropic = triaxial_isotropic_row(read_text_file(work_dir / kLogFile), o.log_name);
+  if (!isotropic) return tl::unexpected(isotropic.error());
+  o.isotropic = std::move(*isotropic);
+  auto rows = parse_numeric_rows(read_text_file(work_dir / kTriaxialSeriesFile), o.series_name, kTriaxialRowColumns);
+  if (!rows) return tl::unexpected(rows.error());
+  o.loading = std::move(*rows);
+  auto result = triaxial_result_from_outputs(test, start, o);
   if (!result) return result;
   result->wall_time_s = outcome.wall_time_s;
   return result;

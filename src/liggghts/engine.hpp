@@ -11,6 +11,7 @@
 #include "core/dryer.hpp"
 #include "core/engine.hpp"
 #include "core/packing.hpp"
+#include "core/triaxial.hpp"
 #include "liggghts/deck_writer.hpp"
 #include "core/executor.hpp"
 #include "runner/launcher.hpp"
@@ -48,6 +49,10 @@ class LiggghtsEngine final : public Engine {
   // work_dir and read back (liggghts/dryer_output.hpp); `progress` gets a line now and then.
   Expected<DryerResult> run_dryer(const DryerTest& test, const std::filesystem::path& work_dir,
                                   const std::function<void(const std::string&)>& progress = {}) const;
+  // The triaxial test (liggghts/triaxial_deck.hpp) from `start`: its deck run in work_dir and
+  // read back (liggghts/triaxial_output.hpp). Serial: the specimen is small.
+  Expected<TriaxialResult> run_triaxial(const TriaxialTest& test, const TriaxialPacking& start,
+                                        const std::filesystem::path& work_dir) const;
 
  private:
   // The compression deck (or the clump deck, which fills too) run in work_dir and read back.

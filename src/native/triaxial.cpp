@@ -62,10 +62,9 @@ class TriaxialRun {
       : t_(t), dir_(std::move(dir)), progress_(progress), sim_(1, 1), start_(std::chrono::steady_clock::now()) {
     const TriaxialSpecimen& s = t.specimen;
     const double r = s.mean_radius_m, r_min = r * (1 - s.radius_spread);
-    const double m_mean = s.density_kg_m3 * sphere_volume_m3(r), m_min = s.density_kg_m3 * sphere_volume_m3(r_min);
+    const double m_mean = mean_grain_mass_kg(t);
     const double kn = t.contact.normal_stiffness_n_per_m;
-    // A pair's contact time pi sqrt(m* / k_n) with m* = m_min / 2 (the shortest).
-    sim_ = Simulation(t.numerics.timestep_fraction * pi * std::sqrt(0.5 * m_min / kn), kNativeSkinRadiusFraction * r_min);
+    sim_ = Simulation(triaxial_timestep_s(t), kNativeSkinRadiusFraction * r_min);
     sim_.gravity_z_m_s2 = 0;
     LinearSpringProperties grains{kn, t.contact.tangential_stiffness_n_per_m(), t.contact.restitution, t.contact.friction,
                                   0.5 * m_mean};
@@ -74,8 +73,8 @@ class TriaxialRun {
     walls.friction = 0;
     walls.reference_meff_kg = m_mean;  // a wall contact's m* is the grain's mass
     wall_ = linear_pair(walls);
-    chain_speed_m_s_ = 2 * r * std::sqrt(kn / m_mean);
-    servo_top_speed_m_s_ = t.numerics.servo_speed * contact_strain_scale(t) * chain_speed_m_s_;
+    chain_speed_m_s_ = chain_speed_m_s(t);
+    servo_top_speed_m_s_ = servo_top_speed_m_s(t);
     result_.timestep_s = sim_.dt_s;
   }
 
@@ -84,12 +83,25 @@ class TriaxialRun {
       place(*start);
     else
       insert();
-    compact();
+    compact_gas();
+    settle_isotropic();
     load();
     result_.particle_count = sim_.particles.size();
     result_.wall_time_s = elapsed_s();
     if (!dir_.empty()) pvd_.write(dir_ / "vtk" / "particles.pvd");
     return result_;
+  }
+
+  TriaxialPacking jammed_gas() {
+    insert();
+    compact_gas();
+    const Box b = box_of(sim_);
+    TriaxialPacking out;
+    out.side_m = b.lx();
+    const Particles& q = sim_.particles;
+    for (std::size_t i = 0; i < q.size(); ++i)
+      out.spheres.push_back({q.x[i], q.y[i], q.z[i] - b.z_min, q.radius[i], t_.specimen.density_kg_m3});
+    return out;
   }
 
  private:
@@ -112,7 +124,7 @@ class TriaxialRun {
 
   void place(const TriaxialPacking& start) {
     walls(start.side_m);
-    for (const Sphere& s : start.spheres) sim_.particles.add({s.x_m, s.y_m, s.z_m}, s.radius_m, t_.specimen.density_kg_m3);
+    for (const graincal::Sphere& s : start.spheres) sim_.particles.add({s.x_m, s.y_m, s.z_m}, s.radius_m, t_.specimen.density_kg_m3);
     sim_.compute_forces();
   }
 
@@ -195,11 +207,11 @@ class TriaxialRun {
     pvd_.add(sim_.time_s(), name);
   }
 
-  void compact() {
+  // Stage 1: the box shrinks at the compaction speed on every face and the centres follow it
+  // affinely (no wall layer piles up) until the grains carry a fifth of the pressure.
+  void compact_gas() {
     const double p = t_.protocol.confining_pressure_pa;
     const double top_speed = t_.numerics.compaction_speed_fraction * chain_speed_m_s_;
-    // Stage 1: the box shrinks at top_speed on every face and the centres follow it affinely
-    // (no wall layer piles up) until the grains carry a fifth of the pressure.
     for (;;) {
       const Box b = box_of(sim_);
       const std::array<double, 6> s = wall_stresses(sim_);
@@ -220,7 +232,11 @@ class TriaxialRun {
       }
       if (steps_ > 20'000'000) throw std::runtime_error("triaxial run: the gas did not jam");
     }
-    // Stage 2: six servo walls, until every wall is within the tolerance and the grains at rest.
+  }
+
+  // Stage 2: six servo walls, until every wall is within the tolerance and the grains at rest.
+  void settle_isotropic() {
+    const double p = t_.protocol.confining_pressure_pa;
     const std::size_t cap = steps_ + 20'000'000;
     for (std::size_t k = 0;; ++k) {
       const std::array<double, 6> s = wall_stresses(sim_);
@@ -324,10 +340,6 @@ class TriaxialRun {
 
 }  // namespace
 
-double contact_strain_scale(const TriaxialTest& t) {
-  return t.protocol.confining_pressure_pa * 2 * t.specimen.mean_radius_m / t.contact.normal_stiffness_n_per_m;
-}
-
 std::array<double, 3> contact_stress_pa(const Simulation& sim, double volume_m3) {
   const Particles& p = sim.particles;
   const NeighborList& nl = sim.neighbors;
@@ -358,6 +370,11 @@ std::array<double, 3> contact_stress_pa(const Simulation& sim, double volume_m3)
   }
   for (double& v : s) v /= volume_m3;
   return s;
+}
+
+TriaxialPacking jammed_gas(const TriaxialTest& test, const TriaxialProgressFn& progress) {
+  check(test);
+  return TriaxialRun(test, {}, progress).jammed_gas();
 }
 
 TriaxialResult run_triaxial(const TriaxialTest& test, const std::filesystem::path& work_dir,

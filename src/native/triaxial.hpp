@@ -16,22 +16,16 @@ namespace graincal::native {
 
 using TriaxialProgressFn = std::function<void(const std::string&)>;
 
-// A given start instead of the random gas (a lattice whose moduli are known): the spheres, in
-// the cube [-side/2, side/2]^2 x [0, side].
-struct TriaxialPacking {
-  std::vector<Sphere> spheres;
-  double side_m = 0;
-};
-
 // work_dir: ParaView frames (the isotropic state and the end of loading) in work_dir/vtk;
 // empty path: no files. Throws ConfigError for a test that makes no sense and
 // std::runtime_error for a run that fails (wall time limit, no equilibrium).
 TriaxialResult run_triaxial(const TriaxialTest& test, const std::filesystem::path& work_dir,
                             const TriaxialProgressFn& progress = {}, const TriaxialPacking* start = nullptr);
 
-// The contact strain scale p 2r / k_n of a test: the overlap / diameter of a contact carrying
-// p (2r)^2, the unit of the protocol's strains.
-double contact_strain_scale(const TriaxialTest& test);
+// The random gas of the test's packing seed, compressed affinely until its grains carry a
+// fifth of the pressure (the first stage of run_triaxial), at rest: the start both engines
+// share (run_triaxial's `start`, liggghts/triaxial_deck.hpp).
+TriaxialPacking jammed_gas(const TriaxialTest& test, const TriaxialProgressFn& progress = {});
 
 // The Love-Weber stress of the grains (compression positive, x, y, z): (1/V) sum over touching
 // pairs of branch (i - j) x force on i, plus each wall contact's (r - delta/2) n x force; the

@@ -13,6 +13,7 @@
 #include "core/text_file.hpp"
 #include "liggghts/dryer_deck.hpp"
 #include "liggghts/engine.hpp"
+#include "study/liggghts_frames.hpp"
 #include "native/dryer.hpp"
 #include "native/vtk_output.hpp"
 
@@ -25,23 +26,6 @@ namespace fs = std::filesystem;
 constexpr const char* kNativeEngine = "native graincal-dryer-1";
 // Bump when the LIGGGHTS dryer deck or what is read from it changes.
 constexpr const char* kLiggghtsGeneration = "graincal-dryer-deck-1";
-
-// particles.pvd over the deck's frames vtk/particles_<step>.vtp, in step order.
-void write_liggghts_pvd(const fs::path& vtk_dir, double timestep_s) {
-  std::vector<std::pair<long, std::string>> frames;
-  if (!fs::is_directory(vtk_dir)) return;
-  for (const auto& entry : fs::directory_iterator(vtk_dir)) {
-    const std::string name = entry.path().filename().string();
-    long step = 0;
-    if (name.rfind("particles_", 0) == 0 && entry.path().extension() == ".vtp" &&
-        std::sscanf(name.c_str(), "particles_%ld.vtp", &step) == 1)
-      frames.push_back({step, name});
-  }
-  std::sort(frames.begin(), frames.end());
-  native::PvdSeries pvd;
-  for (const auto& [step, name] : frames) pvd.add(static_cast<double>(step) * timestep_s, name);
-  pvd.write(vtk_dir / "particles.pvd");
-}
 
 DryerTest case_test(const DryerJob& job, double wall, double particle) {
   DryerTest t = job.base;

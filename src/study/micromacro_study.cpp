@@ -7,7 +7,10 @@
 
 #include "core/hash.hpp"
 #include "core/text_file.hpp"
+#include "core/error.hpp"
+#include "liggghts/engine.hpp"
 #include "native/triaxial.hpp"
+#include "study/liggghts_frames.hpp"
 
 namespace graincal {
 namespace {
@@ -16,6 +19,33 @@ namespace fs = std::filesystem;
 
 // Bump when the native triaxial run's results change.
 constexpr const char* kEngine = "native graincal-triaxial-1";
+// Bump when the LIGGGHTS triaxial deck or its reader change what a case gives.
+constexpr const char* kLiggghtsGeneration = "graincal-triaxial-deck-1";
+
+// One case's run on the job's engine. On LIGGGHTS the case starts from the native run's own
+// first stage (native::jammed_gas: the same random gas, compacted affinely to a fifth of the
+// pressure), so both engines take the same grains from there (liggghts/triaxial_deck.hpp).
+struct TriaxialRunner {
+  std::string engine;  // for the cases' keys and micromacro.json
+  std::function<TriaxialResult(const TriaxialTest&, const fs::path&)> run;
+};
+
+TriaxialRunner make_triaxial_runner(const std::string& engine) {
+  if (engine == "native")
+    return {kEngine, [](const TriaxialTest& t, const fs::path& dir) { return native::run_triaxial(t, dir); }};
+  if (engine == "liggghts") {
+    auto liggghts = std::make_shared<liggghts::LiggghtsEngine>(liggghts::LiggghtsOptions{});
+    return {fmt::format("liggghts {} {} from {}", liggghts->version(), kLiggghtsGeneration, kEngine),
+            [liggghts](const TriaxialTest& t, const fs::path& dir) {
+              const TriaxialPacking start = native::jammed_gas(t);
+              auto result = liggghts->run_triaxial(t, start, dir / "liggghts");
+              if (!result) throw std::runtime_error(result.error().message);
+              write_liggghts_pvd(dir / "liggghts" / liggghts::kVtkDir, result->timestep_s);
+              return *result;
+            }};
+  }
+  throw ConfigError(fmt::format("engine '{}' is not 'native' or 'liggghts'", engine));
+}
 
 std::string case_name(double kn, double ratio) { return fmt::format("kn{:g}_ratio{:g}", kn, ratio); }
 
@@ -35,6 +65,8 @@ double MicroMacroCase::dimensionless(double youngs_modulus_pa) const {
 MicroMacroStudy run_micromacro_study(const MicroMacroJob& job, const std::function<void(const std::string&)>& progress) {
   MicroMacroStudy study;
   study.job = job;
+  const TriaxialRunner runner = make_triaxial_runner(job.engine);
+  study.engine = runner.engine;
   std::vector<KeptRun> runs;
   for (double kn : job.normal_stiffnesses_n_per_m)
     for (double ratio : job.stiffness_ratios) {
@@ -43,7 +75,7 @@ MicroMacroStudy run_micromacro_study(const MicroMacroJob& job, const std::functi
       c.stiffness_ratio = ratio;
       study.cases.push_back(c);
       KeptRun run;
-      run.key = to_json(case_test(job, kn, ratio)).dump(1) + "\nengine " + kEngine + "\n";
+      run.key = to_json(case_test(job, kn, ratio)).dump(1) + "\nengine " + runner.engine + "\n";
       run.folder = job.run_dir / "cases" / fmt::format("{}_{}", case_name(kn, ratio), hash_hex(run.key).substr(0, 8));
       runs.push_back(run);
     }
@@ -53,7 +85,7 @@ MicroMacroStudy run_micromacro_study(const MicroMacroJob& job, const std::functi
     MicroMacroCase& c = study.cases[i];
     const TriaxialTest t = case_test(job, c.normal_stiffness_n_per_m, c.stiffness_ratio);
     c.result = triaxial_result_from_json(json);
-    const double scale = native::contact_strain_scale(t);
+    const double scale = contact_strain_scale(t);
     c.measured = initial_slopes(c.result.loading, t.protocol.strain_window_start * scale, t.protocol.strain_window * scale);
     const TriaxialState& s = c.result.isotropic;
     const double n = static_cast<double>(s.contacts), kt = t.contact.tangential_stiffness_n_per_m();
@@ -63,7 +95,7 @@ MicroMacroStudy run_micromacro_study(const MicroMacroJob& job, const std::functi
   };
   hooks.simulate = [&](std::size_t i) {
     const MicroMacroCase& c = study.cases[i];
-    return to_json(native::run_triaxial(case_test(job, c.normal_stiffness_n_per_m, c.stiffness_ratio), runs[i].folder));
+    return to_json(runner.run(case_test(job, c.normal_stiffness_n_per_m, c.stiffness_ratio), runs[i].folder));
   };
   hooks.finished = [&](std::size_t i) {
     const KeptRun& run = runs[i];
@@ -137,13 +169,13 @@ nlohmann::json MicroMacroStudy::to_json() const {
                               {"cases", d.cases},
                               {"rms_dimensionless_modulus", {{"voigt", d.voigt_modulus}, {"best_fit", d.best_fit_modulus}}},
                               {"rms_poisson_ratio", {{"voigt", d.voigt_poisson}, {"best_fit", d.best_fit_poisson}}}});
-  return {{"name", job.name},        {"engine", kEngine},          {"cases", cases_json}, {"rms_deviation", deviation_json},
+  return {{"name", job.name},        {"engine", engine},          {"cases", cases_json}, {"rms_deviation", deviation_json},
           {"simulated_runs", simulated}, {"reused_runs", reused}, {"failed_runs", failed}, {"wall_time_s", wall_time_s}};
 }
 
 std::string format_micromacro_study(const MicroMacroStudy& s) {
-  std::string out = fmt::format("micro-macro study '{}' (native, {} grains, {:g} kPa): {} cases ({} simulated, {} reused, {} failed) in {:.0f} s\n",
-                                s.job.name, s.job.base.specimen.particle_count, 1e-3 * s.job.base.protocol.confining_pressure_pa,
+  std::string out = fmt::format("micro-macro study '{}' ({}, {} grains, {:g} kPa): {} cases ({} simulated, {} reused, {} failed) in {:.0f} s\n",
+                                s.job.name, s.job.engine, s.job.base.specimen.particle_count, 1e-3 * s.job.base.protocol.confining_pressure_pa,
                                 s.cases.size(), s.simulated, s.reused, s.failed, s.wall_time_s);
   out += fmt::format("{:>10} {:>7} {:>6} {:>6} | {:>9} {:>9} {:>9} | {:>7} {:>7} {:>7}\n", "k_n N/m", "k_t/k_n", "Z", "solid",
                      "Er/2k_n", "Voigt", "best fit", "nu", "Voigt", "best fit");

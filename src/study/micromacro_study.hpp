@@ -1,6 +1,6 @@
 #pragma once
 // `calib micromacro`: the micro-macro check of seeds/micro_macro_elastic_constants.txt on the
-// native kernel. For each k_n and k_t / k_n of the job a triaxial test (native/triaxial.hpp)
+// native kernel or LIGGGHTS (the job's engine). For each k_n and k_t / k_n of the job a triaxial test (native/triaxial.hpp)
 // gives Young's modulus and Poisson's ratio from its initial slopes; each is set beside the
 // Voigt and best-fit estimates from the specimen's own contacts N, volume V and mean radius r,
 // as E r / (2 k_n) and nu, with the RMS deviation from each formula. Each case is kept in its
@@ -40,6 +40,7 @@ struct MicroMacroDeviation {
 
 struct MicroMacroStudy {
   MicroMacroJob job;
+  std::string engine;  // the engine and its version, as the cases' keys name it
   std::vector<MicroMacroCase> cases;  // k_n-major, ratios ascending
   std::vector<MicroMacroDeviation> deviations;  // one per k_n, then all together
   double wall_time_s = 0;

@@ -23,6 +23,7 @@
 #include "io/micromacro_job.hpp"
 #include "study/micromacro_study.hpp"
 #include "../common/expect_config_error.hpp"
+#include "../common/triaxial_specimens.hpp"
 
 using namespace graincal;
 using namespace graincal::native;
@@ -34,14 +35,7 @@ namespace fs = std::filesystem;
 constexpr double pi = std::numbers::pi;
 const fs::path kSource = GRAINCAL_SOURCE_DIR;
 
-// CI scale: 300 grains of 1 mm at the paper's softer k_n (9 kN/m).
-TriaxialTest ci_test(double stiffness_ratio) {
-  TriaxialTest t;
-  t.specimen.particle_count = 300;
-  t.contact.normal_stiffness_n_per_m = 9e3;
-  t.contact.stiffness_ratio = stiffness_ratio;
-  return t;
-}
+TriaxialTest ci_test(double stiffness_ratio) { return test_support::ci_triaxial_test(stiffness_ratio); }
 
 double sphere_mass(double r, double density) { return density * 4.0 / 3.0 * pi * r * r * r; }
 
@@ -145,43 +139,23 @@ TEST(MicroMacroFormulas, VoigtIsTheAverageOfAffineContactsOverAllDirections) {
 }
 
 TEST(NativeTriaxial, ASimpleCubicLatticeHasTheModulusOfItsSpringColumns) {
-  // n^3 equal spheres in a simple cubic lattice between the walls: each column of n grains is
-  // n - 1 grain springs and 2 wall springs in series (all k_n), so under axial load
-  // d sigma_a / d eps_a = n^2 k_n Lz0 / ((n + 1) Lx0 Ly0). The lateral contacts do not shear,
-  // but the lateral stress is force over the current face: as Lz shortens, the servo lets each
-  // lateral column's force F0 fall by eps_a F0, and the column lengthens by (n + 1) eps_a F0 /
-  // k_n: nu = (n + 1) F0 / (k_n Lx0) to first order, and the axial stress falls by 2 nu p eps_a
-  // as the face widens.
+  // tests/common/triaxial_specimens.hpp: springs in series, in closed form.
   const int n = 4;
-  TriaxialTest t;
-  t.specimen.particle_count = n * n * n;
-  t.specimen.radius_spread = 0;
-  t.contact.normal_stiffness_n_per_m = 1e4;
-  t.contact.stiffness_ratio = 0.5;
-  TriaxialPacking lattice;
-  const double r = t.specimen.mean_radius_m;
-  lattice.side_m = 2 * r * n;
-  for (int i = 0; i < n; ++i)
-    for (int j = 0; j < n; ++j)
-      for (int k = 0; k < n; ++k)
-        lattice.spheres.push_back({-n * r + (2 * i + 1) * r, -n * r + (2 * j + 1) * r, (2 * k + 1) * r, r, 0});
-  const TriaxialResult result = run_triaxial(t, {}, {}, &lattice);
+  const TriaxialTest t = test_support::lattice_test(n);
+  const TriaxialPacking start = test_support::lattice(t, n);
+  const TriaxialResult result = run_triaxial(t, {}, {}, &start);
   const TriaxialState& iso = result.isotropic;
   const double scale = contact_strain_scale(t);
   const InitialSlopes slopes = initial_slopes(result.loading, t.protocol.strain_window_start * scale, t.protocol.strain_window * scale);
-  // The box at the isotropic state, from the series' first sample: every wall at its pressure.
-  const double lz0 = std::cbrt(iso.volume_m3), lx0 = lz0, ly0 = lz0;
-  const double kn = t.contact.normal_stiffness_n_per_m, p = t.protocol.confining_pressure_pa;
-  const double column_force_n = p * ly0 * lz0 / (n * n);
-  const double nu = (n + 1) * column_force_n / (kn * lx0);
-  const double modulus = n * n * kn * lz0 / ((n + 1) * lx0 * ly0) - 2 * nu * p;
+  const ElasticConstants expected = test_support::lattice_constants(t, n, iso.volume_m3);
   fmt::print("lattice: E {:.6g} Pa against {:.6g} Pa, nu {:.5f} against {:.5f}, {} points, steps {} + {}\n", slopes.youngs_modulus_pa,
-             modulus, slopes.poisson_ratio, nu, slopes.points, result.compaction_steps, result.loading_steps);
+             expected.youngs_modulus_pa, slopes.poisson_ratio, expected.poisson_ratio, slopes.points, result.compaction_steps,
+             result.loading_steps);
   EXPECT_EQ(iso.contacts, static_cast<std::size_t>(3 * n * n * (n - 1)));
   // Measured 1e-4 and 2e-4 off at 100 and 400 wall crossings (the rate's share); what is left is
   // second order in the contact strain (2 %): 1e-3 and 0.002 hold it with room.
-  EXPECT_NEAR(slopes.youngs_modulus_pa / modulus, 1, 1e-3);
-  EXPECT_NEAR(slopes.poisson_ratio, nu, 0.002);
+  EXPECT_NEAR(slopes.youngs_modulus_pa / expected.youngs_modulus_pa, 1, 1e-3);
+  EXPECT_NEAR(slopes.poisson_ratio, expected.poisson_ratio, 0.002);
 }
 
 TEST(NativeTriaxial, ARandomSpecimenCarriesTheWallStressThroughItsContacts) {
@@ -265,6 +239,11 @@ TEST(MicroMacroJob, TheBundledJobReadsAndBadFieldsAreNamed) {
                       bad.string() + ":6: field 'protocol.strain_window': must be above strain_window_start");
   write("restitution = 0.01", "");
   expect_config_error([&] { load_micromacro_job(bad); }, bad.string() + ":3: field 'contact.restitution': must be in (0.05, 1], got 0.01");
+  EXPECT_EQ(job.engine, "native");
+  std::ofstream(bad) << "name = \"e\"\nengine = \"liggghts\"\n";
+  EXPECT_EQ(load_micromacro_job(bad).engine, "liggghts");
+  std::ofstream(bad) << "name = \"e\"\nengine = \"lammps\"\n";
+  expect_config_error([&] { load_micromacro_job(bad); }, bad.string() + ":2: field 'engine': 'lammps' is not 'native' or 'liggghts'");
   fs::remove(bad);
 }
 
