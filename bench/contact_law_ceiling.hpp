@@ -15,7 +15,8 @@ namespace graincal::bench {
 
 struct ContactLawCeiling {
   double evaluations_per_s = 0;
-  double entries_per_particle = 0;
+  double entries_per_particle = 0;            // of the contact list, which pass 1 runs on
+  double pair_list_entries_per_particle = 0;  // of the pair list (skin) it is drawn from
   double particle_steps_per_s = 0;  // evaluations_per_s / entries_per_particle
 };
 
@@ -33,20 +34,21 @@ inline ContactLawCeiling measure_contact_law_ceiling(const Scenario& s, const st
   double elapsed = 0, evaluations = 0;
   while (elapsed < seconds) {
     for (int k = 0; k < 100; ++k) native::evaluate_contact_law(c, 2e-5, p, list, scratch);
-    evaluations += 100.0 * static_cast<double>(list.partner.size());
+    evaluations += 100.0 * static_cast<double>(scratch.owner.size());
     elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   }
   ContactLawCeiling out;
   out.evaluations_per_s = evaluations / elapsed;
-  out.entries_per_particle = static_cast<double>(list.partner.size()) / static_cast<double>(p.size());
+  out.entries_per_particle = static_cast<double>(scratch.owner.size()) / static_cast<double>(p.size());
+  out.pair_list_entries_per_particle = static_cast<double>(list.partner.size()) / static_cast<double>(p.size());
   out.particle_steps_per_s = out.evaluations_per_s / out.entries_per_particle;
   return out;
 }
 
 inline void print_contact_law_ceiling(const ContactLawCeiling& c, double best_rate) {
-  std::printf("contact law alone (pass 1 in a tight loop, one core): %.3g pair evaluations/s, %.2f list "
-              "entries per particle -> ceiling %.3g particle-steps/s\n",
-              c.evaluations_per_s, c.entries_per_particle, c.particle_steps_per_s);
+  std::printf("contact law alone (pass 1 in a tight loop, one core): %.3g pair evaluations/s, %.2f contact-list "
+              "entries per particle (pair list %.2f) -> ceiling %.3g particle-steps/s\n",
+              c.evaluations_per_s, c.entries_per_particle, c.pair_list_entries_per_particle, c.particle_steps_per_s);
   std::printf("ratio best native step / ceiling: %.3f\n", best_rate / c.particle_steps_per_s);
 }
 

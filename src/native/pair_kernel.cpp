@@ -18,37 +18,101 @@ double effective_radius(double ri, double rj) { return ri * rj / (ri + rj); }
 double effective_mass(double mi, double mj) { return mi * mj / (mi + mj); }
 double inverse_min_radius(double ri, double rj) { return 1.0 / std::min(ri, rj); }
 
-// Owner of each entry, the transposed list and the pair constants, rebuilt with the list or
-// when the particles change.
-void index_list(const Particles& p, const NeighborList& nl, PairForceScratch& s) {
-  const std::size_t n = p.size(), m = nl.partner.size();
-  if (s.indexed_build == nl.builds() && s.indexed_entries == m && s.column_start.size() == n + 1 &&
-      s.indexed_generation == p.generation)
-    return;
+// The contact list: the pair-list entries whose gap was below the contact skin when it was
+// built, with their own owner, partner, image shift, pair constants and histories, so that
+// the contact law streams through contiguous arrays and skips the pairs that cannot touch
+// (docs/decisions/0006-native-pair-kernel.md: 43 % of the pair list does not touch). A pair
+// left out had a gap of at least the contact skin; it closes by at most twice the largest
+// displacement since, so it cannot touch while that stays below kContactSkinMargin of the
+// skin: the list is rebuilt before it could. Rebuilt too with the pair list and when the
+// particles change. A pair left out does not touch now, so its history is cleared, as the
+// plain loop clears an open pair's.
+constexpr double kContactSkinMargin = 0.9;  // 10 % of the skin for rounding, far above it
+
+double contact_skin_m(const NeighborList& nl) { return kContactSkinFraction * nl.skin_m(); }
+
+bool contact_list_holds(const Particles& p, const NeighborList& nl, const PairForceScratch& s) {
+  const std::size_t n = p.size();
+  if (s.indexed_build != nl.builds() || s.indexed_entries != nl.partner.size() || s.row_start.size() != n + 1 ||
+      s.indexed_generation != p.generation)
+    return false;
+  double max_displacement_sq = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double dx = p.x[i] - s.x0[i], dy = p.y[i] - s.y0[i], dz = p.z[i] - s.z0[i];
+    max_displacement_sq = std::max(max_displacement_sq, dx * dx + dy * dy + dz * dz);
+  }
+  const double allowed = 0.5 * kContactSkinMargin * contact_skin_m(nl);
+  return max_displacement_sq < allowed * allowed;
+}
+
+void build_contact_list(const Particles& p, NeighborList& nl, PairForceScratch& s) {
+  const std::size_t n = p.size();
+  ++s.contact_list_builds;
   s.indexed_build = nl.builds();
-  s.indexed_entries = m;
+  s.indexed_entries = nl.partner.size();
   s.indexed_generation = p.generation;
-  s.owner.resize(m);
-  s.column_start.assign(n + 1, 0);
-  for (std::size_t i = 0; i < n; ++i)
+  s.x0 = p.x;
+  s.y0 = p.y;
+  s.z0 = p.z;
+  for (auto* v : {&s.owner, &s.partner, &s.pair_entry}) v->clear();
+  for (auto* v : {&s.shift_z, &s.shear_x, &s.shear_y, &s.shear_z, &s.plastic_overlap_m, &s.previous_overlap_m,
+                  &s.reff_m, &s.meff_kg, &s.inv_min_radius_per_m})
+    v->clear();
+  s.row_start.assign(n + 1, 0);
+  const double skin = contact_skin_m(nl);
+  for (std::size_t i = 0; i < n; ++i) {
+    s.row_start[i] = static_cast<std::uint32_t>(s.owner.size());
     for (std::uint32_t k = nl.row_start[i]; k < nl.row_start[i + 1]; ++k) {
-      s.owner[k] = static_cast<std::uint32_t>(i);
-      ++s.column_start[nl.partner[k] + 1];
+      const std::uint32_t j = nl.partner[k];
+      const double shift = nl.periodic_z() ? nl.shift_z[k] : 0.0;
+      const double dx = p.x[i] - p.x[j], dy = p.y[i] - p.y[j], dz = p.z[i] - p.z[j] + shift;
+      if (std::sqrt(dx * dx + dy * dy + dz * dz) - (p.radius[i] + p.radius[j]) >= skin) {
+        nl.shear_x[k] = nl.shear_y[k] = nl.shear_z[k] = 0;
+        nl.plastic_overlap_m[k] = nl.previous_overlap_m[k] = 0;
+        continue;
+      }
+      s.owner.push_back(static_cast<std::uint32_t>(i));
+      s.partner.push_back(j);
+      s.pair_entry.push_back(k);
+      s.shift_z.push_back(shift);
+      s.shear_x.push_back(nl.shear_x[k]);
+      s.shear_y.push_back(nl.shear_y[k]);
+      s.shear_z.push_back(nl.shear_z[k]);
+      s.plastic_overlap_m.push_back(nl.plastic_overlap_m[k]);
+      s.previous_overlap_m.push_back(nl.previous_overlap_m[k]);
+      s.reff_m.push_back(effective_radius(p.radius[i], p.radius[j]));
+      s.meff_kg.push_back(effective_mass(p.mass[i], p.mass[j]));
+      s.inv_min_radius_per_m.push_back(inverse_min_radius(p.radius[i], p.radius[j]));
     }
+  }
+  const std::size_t m = s.owner.size();
+  s.row_start[n] = static_cast<std::uint32_t>(m);
+  s.column_start.assign(n + 1, 0);
+  for (std::size_t k = 0; k < m; ++k) ++s.column_start[s.partner[k] + 1];
   for (std::size_t q = 0; q < n; ++q) s.column_start[q + 1] += s.column_start[q];
   s.column_entry.resize(m);
   std::vector<std::uint32_t> fill(s.column_start.begin(), s.column_start.end() - 1);
   for (std::size_t k = 0; k < m; ++k)  // k increases with the owner: columns come out by owner
-    s.column_entry[fill[nl.partner[k]]++] = static_cast<std::uint32_t>(k);
-  for (auto* v : {&s.reff_m, &s.meff_kg, &s.inv_min_radius_per_m}) v->resize(m);
-  for (std::size_t k = 0; k < m; ++k) {
-    const std::uint32_t i = s.owner[k], j = nl.partner[k];
-    s.reff_m[k] = effective_radius(p.radius[i], p.radius[j]);
-    s.meff_kg[k] = effective_mass(p.mass[i], p.mass[j]);
-    s.inv_min_radius_per_m[k] = inverse_min_radius(p.radius[i], p.radius[j]);
-  }
+    s.column_entry[fill[s.partner[k]]++] = static_cast<std::uint32_t>(k);
   for (auto* v : {&s.fx, &s.fy, &s.fz, &s.tix, &s.tiy, &s.tiz, &s.tjx, &s.tjy, &s.tjz, &s.overlap_ratio})
     v->resize(m);
+}
+
+void refresh_contact_list(const Particles& p, NeighborList& nl, PairForceScratch& s) {
+  if (!contact_list_holds(p, nl, s)) build_contact_list(p, nl, s);
+}
+
+// The contact list's histories back into the pair list, which keeps them across its rebuilds
+// and is what the rest of the simulation reads.
+void store_histories(NeighborList& nl, const PairForceScratch& s, std::size_t begin, std::size_t end) {
+  for (std::size_t t = begin; t < end; ++t) {
+    const std::uint32_t k = s.pair_entry[t];
+    nl.shear_x[k] = s.shear_x[t];
+    nl.shear_y[k] = s.shear_y[t];
+    nl.shear_z[k] = s.shear_z[t];
+    nl.plastic_overlap_m[k] = s.plastic_overlap_m[t];
+    nl.previous_overlap_m[k] = s.previous_overlap_m[t];
+  }
 }
 
 // The contact laws a loop is instantiated for: Hertz, Hertz with SJKR cohesion, EEPA (with its
@@ -64,14 +128,13 @@ enum class Law { hertz, hertz_sjkr, eepa, hooke };
 // Periodic: the pair's z separation takes the list's image shift (NeighborList::shift_z).
 template <Law L, bool Periodic = false>
 [[gnu::always_inline]] inline double contact_loop_body(const PairCoefficients& c, double dt_s, const Particles& p,
-                                                       NeighborList& nl, PairForceScratch& s, std::size_t begin,
-                                                       std::size_t end) {
+                                                       PairForceScratch& s, std::size_t begin, std::size_t end) {
   const std::uint32_t* __restrict owner = s.owner.data();
-  const std::uint32_t* __restrict partner = nl.partner.data();
+  const std::uint32_t* __restrict partner = s.partner.data();
   const double* __restrict x = p.x.data();
   const double* __restrict y = p.y.data();
   const double* __restrict z = p.z.data();
-  const double* __restrict shift_z = Periodic ? nl.shift_z.data() : nullptr;
+  const double* __restrict shift_z = Periodic ? s.shift_z.data() : nullptr;
   const double* __restrict vx = p.vx.data();
   const double* __restrict vy = p.vy.data();
   const double* __restrict vz = p.vz.data();
@@ -82,12 +145,12 @@ template <Law L, bool Periodic = false>
   const double* __restrict reff = s.reff_m.data();
   const double* __restrict meff = s.meff_kg.data();
   const double* __restrict inv_min_radius = s.inv_min_radius_per_m.data();
-  double* __restrict sx = nl.shear_x.data();
-  double* __restrict sy = nl.shear_y.data();
-  double* __restrict sz = nl.shear_z.data();
+  double* __restrict sx = s.shear_x.data();
+  double* __restrict sy = s.shear_y.data();
+  double* __restrict sz = s.shear_z.data();
   constexpr bool plastic = L == Law::eepa;
-  double* __restrict plastic_overlap = plastic ? nl.plastic_overlap_m.data() : nullptr;
-  double* __restrict previous_overlap = plastic ? nl.previous_overlap_m.data() : nullptr;
+  double* __restrict plastic_overlap = plastic ? s.plastic_overlap_m.data() : nullptr;
+  double* __restrict previous_overlap = plastic ? s.previous_overlap_m.data() : nullptr;
   double* __restrict fx = s.fx.data();
   double* __restrict fy = s.fy.data();
   double* __restrict fz = s.fz.data();
@@ -158,59 +221,54 @@ template <Law L, bool Periodic = false>
 }
 
 [[gnu::target_clones("avx2", "default")]] double elastic_contact_loop(const PairCoefficients& c, double dt_s,
-                                                                     const Particles& p, NeighborList& nl,
-                                                                     PairForceScratch& s, std::size_t begin,
-                                                                     std::size_t end) {
-  return contact_loop_body<Law::hertz>(c, dt_s, p, nl, s, begin, end);
+                                                                   const Particles& p, PairForceScratch& s,
+                                                                   std::size_t begin, std::size_t end) {
+  return contact_loop_body<Law::hertz>(c, dt_s, p, s, begin, end);
 }
 
 [[gnu::target_clones("avx2", "default")]] double cohesive_contact_loop(const PairCoefficients& c, double dt_s,
-                                                                      const Particles& p, NeighborList& nl,
-                                                                      PairForceScratch& s, std::size_t begin,
-                                                                      std::size_t end) {
-  return contact_loop_body<Law::hertz_sjkr>(c, dt_s, p, nl, s, begin, end);
+                                                                   const Particles& p, PairForceScratch& s,
+                                                                   std::size_t begin, std::size_t end) {
+  return contact_loop_body<Law::hertz_sjkr>(c, dt_s, p, s, begin, end);
 }
 
 [[gnu::target_clones("avx2", "default")]] double plastic_contact_loop(const PairCoefficients& c, double dt_s,
-                                                                     const Particles& p, NeighborList& nl,
-                                                                     PairForceScratch& s, std::size_t begin,
-                                                                     std::size_t end) {
-  return contact_loop_body<Law::eepa>(c, dt_s, p, nl, s, begin, end);
+                                                                   const Particles& p, PairForceScratch& s,
+                                                                   std::size_t begin, std::size_t end) {
+  return contact_loop_body<Law::eepa>(c, dt_s, p, s, begin, end);
 }
 
 [[gnu::target_clones("avx2", "default")]] double linear_contact_loop(const PairCoefficients& c, double dt_s,
-                                                                    const Particles& p, NeighborList& nl,
-                                                                    PairForceScratch& s, std::size_t begin,
-                                                                    std::size_t end) {
-  return contact_loop_body<Law::hooke>(c, dt_s, p, nl, s, begin, end);
+                                                                   const Particles& p, PairForceScratch& s,
+                                                                   std::size_t begin, std::size_t end) {
+  return contact_loop_body<Law::hooke>(c, dt_s, p, s, begin, end);
 }
 
 [[gnu::target_clones("avx2", "default")]] double periodic_elastic_contact_loop(const PairCoefficients& c, double dt_s,
-                                                                              const Particles& p, NeighborList& nl,
-                                                                              PairForceScratch& s, std::size_t begin,
-                                                                              std::size_t end) {
-  return contact_loop_body<Law::hertz, true>(c, dt_s, p, nl, s, begin, end);
+                                                                   const Particles& p, PairForceScratch& s,
+                                                                   std::size_t begin, std::size_t end) {
+  return contact_loop_body<Law::hertz, true>(c, dt_s, p, s, begin, end);
 }
 
-double contact_loop(const PairCoefficients& c, double dt_s, const Particles& p, NeighborList& nl, PairForceScratch& s,
-                    std::size_t begin, std::size_t end) {
+double contact_loop(const PairCoefficients& c, double dt_s, const Particles& p, const NeighborList& nl,
+                    PairForceScratch& s, std::size_t begin, std::size_t end) {
   if (nl.periodic_z()) {
     // The one apparatus with a period (the dryer channel) runs Hertz-Mindlin.
     if (c.linear() || c.plastic() || c.cohesive())
       throw std::logic_error("a periodic pair list runs the elastic Hertz law only");
-    return periodic_elastic_contact_loop(c, dt_s, p, nl, s, begin, end);
+    return periodic_elastic_contact_loop(c, dt_s, p, s, begin, end);
   }
-  if (c.linear()) return linear_contact_loop(c, dt_s, p, nl, s, begin, end);
-  if (c.plastic()) return plastic_contact_loop(c, dt_s, p, nl, s, begin, end);
-  if (c.cohesive()) return cohesive_contact_loop(c, dt_s, p, nl, s, begin, end);
-  return elastic_contact_loop(c, dt_s, p, nl, s, begin, end);
+  if (c.linear()) return linear_contact_loop(c, dt_s, p, s, begin, end);
+  if (c.plastic()) return plastic_contact_loop(c, dt_s, p, s, begin, end);
+  if (c.cohesive()) return cohesive_contact_loop(c, dt_s, p, s, begin, end);
+  return elastic_contact_loop(c, dt_s, p, s, begin, end);
 }
 
 // Particle q's pair forces, added in the plain loop's order: that loop subtracts an entry's
 // force from its partner when it meets the entry (owners below q, in order), and adds q's own
-// row, summed from zero, when it reaches q. Entries that do not touch hold zeros: the plain
-// loop skips them, and adding a zero changes no sum.
-void sum_particle(std::size_t q, const NeighborList& nl, const PairForceScratch& s, Particles& p) {
+// row, summed from zero, when it reaches q. Contact-list entries that do not touch hold zeros:
+// the plain loop skips them, and adding a zero changes no sum.
+void sum_particle(std::size_t q, const PairForceScratch& s, Particles& p) {
   for (std::uint32_t c = s.column_start[q]; c < s.column_start[q + 1]; ++c) {
     const std::uint32_t t = s.column_entry[c];
     p.fx[q] -= s.fx[t];
@@ -221,7 +279,7 @@ void sum_particle(std::size_t q, const NeighborList& nl, const PairForceScratch&
     p.tz[q] += s.tjz[t];
   }
   Vec3 f{}, t{};
-  for (std::uint32_t k = nl.row_start[q]; k < nl.row_start[q + 1]; ++k) {
+  for (std::uint32_t k = s.row_start[q]; k < s.row_start[q + 1]; ++k) {
     f += Vec3{s.fx[k], s.fy[k], s.fz[k]};
     t += Vec3{s.tix[k], s.tiy[k], s.tiz[k]};
   }
@@ -237,8 +295,8 @@ void sum_particle(std::size_t q, const NeighborList& nl, const PairForceScratch&
 
 double add_pair_forces(const PairCoefficients& c, double dt_s, Particles& p, NeighborList& nl,
                        PairForceScratch& s, int threads) {
-  const std::size_t n = p.size(), m = nl.partner.size();
-  index_list(p, nl, s);
+  refresh_contact_list(p, nl, s);
+  const std::size_t n = p.size(), m = s.owner.size();
   const int team = std::max(1, threads);
   double max_ratio = 0;
   const auto range = [](std::size_t total, int part, int parts) {
@@ -255,18 +313,21 @@ double add_pair_forces(const PairCoefficients& c, double dt_s, Particles& p, Nei
 #endif
     const std::size_t begin = range(m, me, size), end = range(m, me + 1, size);
     max_ratio = std::max(max_ratio, contact_loop(c, dt_s, p, nl, s, begin, end));
+    store_histories(nl, s, begin, end);
 #ifdef _OPENMP
 #pragma omp barrier
 #endif
-    for (std::size_t q = range(n, me, size); q < range(n, me + 1, size); ++q) sum_particle(q, nl, s, p);
+    for (std::size_t q = range(n, me, size); q < range(n, me + 1, size); ++q) sum_particle(q, s, p);
   }
   return max_ratio;
 }
 
 double evaluate_contact_law(const PairCoefficients& c, double dt_s, const Particles& p, NeighborList& nl,
                             PairForceScratch& s) {
-  index_list(p, nl, s);
-  return contact_loop(c, dt_s, p, nl, s, 0, nl.partner.size());
+  refresh_contact_list(p, nl, s);
+  const double max_ratio = contact_loop(c, dt_s, p, nl, s, 0, s.owner.size());
+  store_histories(nl, s, 0, s.owner.size());
+  return max_ratio;
 }
 
 double add_pair_forces_plain(const PairCoefficients& c, double dt_s, Particles& p, NeighborList& nl) {

@@ -104,6 +104,45 @@ TEST(NativePairKernel, BatchedPassesGiveThePlainLoopsBitsOnAnyThreadCount) {
   }
 }
 
+// Grains that move far each step: the contact list (the pair list's entries within the
+// contact skin) is rebuilt many times between pair-list rebuilds, pairs enter and leave it,
+// and forces, torques and histories stay the plain loop's bits.
+TEST(NativePairKernel, TheContactListFollowsMovingGrainsWithThePlainLoopsBits) {
+  for (const PairCoefficients& c : {sunflower_pair(0.3), with_eepa(sunflower_pair(0.3), 0.4, 0.97)}) {
+    Particles plain = jumbled_particles(11, 300), batched = plain;
+    const double skin_m = 0.001;
+    NeighborList plain_list(skin_m), batched_list(skin_m);
+    PairForceScratch scratch;
+    std::size_t pair_list_builds = 0;
+    for (int step = 0; step < 60; ++step) {
+      for (auto* p : {&plain, &batched})
+        for (std::size_t i = 0; i < p->size(); ++i) {
+          // up to 2.5e-5 m a step: past the contact list's allowance (0.45 of a tenth of the
+          // skin, 4.5e-5 m) every two steps or so, past the pair list's (5e-4 m) after about 20
+          p->x[i] += 5e-5 * p->vx[i];
+          p->fx[i] = p->fy[i] = p->fz[i] = p->tx[i] = p->ty[i] = p->tz[i] = 0;
+        }
+      if (plain_list.needs_rebuild(plain)) {
+        plain_list.build(plain);
+        batched_list.build(batched);
+        ++pair_list_builds;
+      }
+      const double plain_ratio = add_pair_forces_plain(c, 2e-5, plain, plain_list);
+      const double batched_ratio = add_pair_forces(c, 2e-5, batched, batched_list, scratch);
+      ASSERT_EQ(plain_ratio, batched_ratio) << "step " << step;
+      for (const auto field : {&Particles::fx, &Particles::fy, &Particles::fz, &Particles::tx, &Particles::ty,
+                               &Particles::tz})
+        ASSERT_TRUE(same_values(plain.*field, batched.*field)) << "step " << step;
+      for (const auto field : {&NeighborList::shear_x, &NeighborList::shear_y, &NeighborList::shear_z,
+                               &NeighborList::plastic_overlap_m, &NeighborList::previous_overlap_m})
+        ASSERT_TRUE(same_bits(plain_list.*field, batched_list.*field)) << "step " << step;
+    }
+    EXPECT_GE(pair_list_builds, 3u);
+    EXPECT_GE(scratch.contact_list_builds, 5 * pair_list_builds);
+    EXPECT_LT(scratch.owner.size(), batched_list.partner.size());  // it does leave pairs out
+  }
+}
+
 // One thread only: the thread counts are compared above, and a few-grain run on two threads is
 // all synchronisation (90 s instead of 1 s on a busy 2-core machine).
 TEST(NativePairKernel, BatchedAndPlainGiveTheSameOedometerCurve) {
