@@ -103,13 +103,18 @@ void refresh_contact_list(const Particles& p, NeighborList& nl, PairForceScratch
 }
 
 // The contact list's histories back into the pair list, which keeps them across its rebuilds
-// and is what the rest of the simulation reads.
-void store_histories(NeighborList& nl, const PairForceScratch& s, std::size_t begin, std::size_t end) {
+// and is what the rest of the simulation reads. Only the EEPA law changes its normal history.
+void store_histories(const PairCoefficients& c, NeighborList& nl, const PairForceScratch& s, std::size_t begin,
+                     std::size_t end) {
   for (std::size_t t = begin; t < end; ++t) {
     const std::uint32_t k = s.pair_entry[t];
     nl.shear_x[k] = s.shear_x[t];
     nl.shear_y[k] = s.shear_y[t];
     nl.shear_z[k] = s.shear_z[t];
+  }
+  if (!c.plastic()) return;
+  for (std::size_t t = begin; t < end; ++t) {
+    const std::uint32_t k = s.pair_entry[t];
     nl.plastic_overlap_m[k] = s.plastic_overlap_m[t];
     nl.previous_overlap_m[k] = s.previous_overlap_m[t];
   }
@@ -269,15 +274,24 @@ double contact_loop(const PairCoefficients& c, double dt_s, const Particles& p, 
 // row, summed from zero, when it reaches q. Contact-list entries that do not touch hold zeros:
 // the plain loop skips them, and adding a zero changes no sum.
 void sum_particle(std::size_t q, const PairForceScratch& s, Particles& p) {
+  // In locals: through p.fx[q] the compiler would store and reload at every entry (it cannot
+  // rule out that s.fx aliases it). The same operations in the same order.
+  Vec3 column_f{p.fx[q], p.fy[q], p.fz[q]}, column_t{p.tx[q], p.ty[q], p.tz[q]};
   for (std::uint32_t c = s.column_start[q]; c < s.column_start[q + 1]; ++c) {
     const std::uint32_t t = s.column_entry[c];
-    p.fx[q] -= s.fx[t];
-    p.fy[q] -= s.fy[t];
-    p.fz[q] -= s.fz[t];
-    p.tx[q] += s.tjx[t];
-    p.ty[q] += s.tjy[t];
-    p.tz[q] += s.tjz[t];
+    column_f.x -= s.fx[t];
+    column_f.y -= s.fy[t];
+    column_f.z -= s.fz[t];
+    column_t.x += s.tjx[t];
+    column_t.y += s.tjy[t];
+    column_t.z += s.tjz[t];
   }
+  p.fx[q] = column_f.x;
+  p.fy[q] = column_f.y;
+  p.fz[q] = column_f.z;
+  p.tx[q] = column_t.x;
+  p.ty[q] = column_t.y;
+  p.tz[q] = column_t.z;
   Vec3 f{}, t{};
   for (std::uint32_t k = s.row_start[q]; k < s.row_start[q + 1]; ++k) {
     f += Vec3{s.fx[k], s.fy[k], s.fz[k]};
@@ -313,7 +327,7 @@ double add_pair_forces(const PairCoefficients& c, double dt_s, Particles& p, Nei
 #endif
     const std::size_t begin = range(m, me, size), end = range(m, me + 1, size);
     max_ratio = std::max(max_ratio, contact_loop(c, dt_s, p, nl, s, begin, end));
-    store_histories(nl, s, begin, end);
+    store_histories(c, nl, s, begin, end);
 #ifdef _OPENMP
 #pragma omp barrier
 #endif
@@ -326,7 +340,7 @@ double evaluate_contact_law(const PairCoefficients& c, double dt_s, const Partic
                             PairForceScratch& s) {
   refresh_contact_list(p, nl, s);
   const double max_ratio = contact_loop(c, dt_s, p, nl, s, 0, s.owner.size());
-  store_histories(nl, s, 0, s.owner.size());
+  store_histories(c, nl, s, 0, s.owner.size());
   return max_ratio;
 }
 
