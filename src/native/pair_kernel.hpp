@@ -29,7 +29,7 @@ struct PairForceScratch {
   std::size_t indexed_build = static_cast<std::size_t>(-1);  // NeighborList::builds() indexed
   std::size_t indexed_entries = 0;
   std::size_t indexed_generation = 0;                      // Particles::generation indexed
-  std::size_t contact_list_builds = 0;
+  std::size_t contact_list_builds = 0;                     // how often the list was built
   std::vector<double> x0, y0, z0;                          // positions when the list was built
   std::vector<std::uint32_t> owner, partner, pair_entry;   // i, j and the pair list's entry
   std::vector<std::uint32_t> row_start;                    // CSR rows by owner
