@@ -47,6 +47,30 @@ bool same_values(const std::vector<double>& a, const std::vector<double>& b) {
   return true;
 }
 
+// One step of straight motion (x += dt_s vx) with the loads cleared, the same for both copies.
+void advance(Particles& plain, Particles& batched, double dt_s) {
+  for (auto* p : {&plain, &batched})
+    for (std::size_t i = 0; i < p->size(); ++i) {
+      p->x[i] += dt_s * p->vx[i];
+      p->fx[i] = p->fy[i] = p->fz[i] = p->tx[i] = p->ty[i] = p->tz[i] = 0;
+    }
+}
+
+// The plain loop's and the batched kernel's step results: the overlap ratio, the forces and
+// torques (values), the histories (bits).
+::testing::AssertionResult same_step(double plain_ratio, double batched_ratio, const Particles& plain,
+                                     const Particles& batched, const NeighborList& plain_list,
+                                     const NeighborList& batched_list) {
+  if (plain_ratio != batched_ratio) return ::testing::AssertionFailure() << "overlap ratio differs";
+  for (const auto field : {&Particles::fx, &Particles::fy, &Particles::fz, &Particles::tx, &Particles::ty,
+                           &Particles::tz})
+    if (!same_values(plain.*field, batched.*field)) return ::testing::AssertionFailure() << "a force or torque differs";
+  for (const auto field : {&NeighborList::shear_x, &NeighborList::shear_y, &NeighborList::shear_z,
+                           &NeighborList::plastic_overlap_m, &NeighborList::previous_overlap_m})
+    if (!same_bits(plain_list.*field, batched_list.*field)) return ::testing::AssertionFailure() << "a history differs";
+  return ::testing::AssertionSuccess();
+}
+
 PairCoefficients sunflower_pair(double rolling_friction) {
   const MaterialSet m = sunflower_on_steel();
   PairProperties pair = m.particle_particle;
@@ -73,20 +97,11 @@ TEST(NativePairKernel, BatchedPassesGiveThePlainLoopsBitsOnAnyThreadCount) {
       std::size_t touching = 0;
       // Five steps of the same motion: the histories grow, slide and reset as in a run.
       for (int step = 0; step < 5; ++step) {
-        for (auto* p : {&plain, &batched})
-          for (std::size_t i = 0; i < p->size(); ++i) {
-            p->x[i] += 1e-5 * p->vx[i];
-            p->fx[i] = p->fy[i] = p->fz[i] = p->tx[i] = p->ty[i] = p->tz[i] = 0;
-          }
+        advance(plain, batched, 1e-5);
         const double plain_ratio = add_pair_forces_plain(c, 2e-5, plain, plain_list);
         const double batched_ratio = add_pair_forces(c, 2e-5, batched, batched_list, scratch, threads);
-        EXPECT_EQ(plain_ratio, batched_ratio) << "threads " << threads << " step " << step;
-        for (const auto field : {&Particles::fx, &Particles::fy, &Particles::fz, &Particles::tx, &Particles::ty,
-                                 &Particles::tz})
-          EXPECT_TRUE(same_values(plain.*field, batched.*field)) << "threads " << threads << " step " << step;
-        for (const auto field : {&NeighborList::shear_x, &NeighborList::shear_y, &NeighborList::shear_z,
-                                 &NeighborList::plastic_overlap_m, &NeighborList::previous_overlap_m})
-          EXPECT_TRUE(same_bits(plain_list.*field, batched_list.*field)) << "threads " << threads;
+        EXPECT_TRUE(same_step(plain_ratio, batched_ratio, plain, batched, plain_list, batched_list))
+            << "threads " << threads << " step " << step;
         touching = 0;
         for (double sx : plain_list.shear_x) touching += sx != 0;
       }
@@ -115,13 +130,9 @@ TEST(NativePairKernel, TheContactListFollowsMovingGrainsWithThePlainLoopsBits) {
     PairForceScratch scratch;
     std::size_t pair_list_builds = 0;
     for (int step = 0; step < 60; ++step) {
-      for (auto* p : {&plain, &batched})
-        for (std::size_t i = 0; i < p->size(); ++i) {
-          // up to 2.5e-5 m a step: past the contact list's allowance (0.45 of a tenth of the
-          // skin, 4.5e-5 m) every two steps or so, past the pair list's (5e-4 m) after about 20
-          p->x[i] += 5e-5 * p->vx[i];
-          p->fx[i] = p->fy[i] = p->fz[i] = p->tx[i] = p->ty[i] = p->tz[i] = 0;
-        }
+      // up to 2.5e-5 m a step: past the contact list's allowance (0.45 of a tenth of the
+      // skin, 4.5e-5 m) every two steps or so, past the pair list's (5e-4 m) after about 20
+      advance(plain, batched, 5e-5);
       if (plain_list.needs_rebuild(plain)) {
         plain_list.build(plain);
         batched_list.build(batched);
@@ -129,13 +140,7 @@ TEST(NativePairKernel, TheContactListFollowsMovingGrainsWithThePlainLoopsBits) {
       }
       const double plain_ratio = add_pair_forces_plain(c, 2e-5, plain, plain_list);
       const double batched_ratio = add_pair_forces(c, 2e-5, batched, batched_list, scratch);
-      ASSERT_EQ(plain_ratio, batched_ratio) << "step " << step;
-      for (const auto field : {&Particles::fx, &Particles::fy, &Particles::fz, &Particles::tx, &Particles::ty,
-                               &Particles::tz})
-        ASSERT_TRUE(same_values(plain.*field, batched.*field)) << "step " << step;
-      for (const auto field : {&NeighborList::shear_x, &NeighborList::shear_y, &NeighborList::shear_z,
-                               &NeighborList::plastic_overlap_m, &NeighborList::previous_overlap_m})
-        ASSERT_TRUE(same_bits(plain_list.*field, batched_list.*field)) << "step " << step;
+      ASSERT_TRUE(same_step(plain_ratio, batched_ratio, plain, batched, plain_list, batched_list)) << "step " << step;
     }
     EXPECT_GE(pair_list_builds, 3u);
     EXPECT_GE(scratch.contact_list_builds, 5 * pair_list_builds);
